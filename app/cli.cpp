@@ -1,0 +1,294 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "app/cli.h"
+
+#include <cstdio>
+#include <exception>
+#include <optional>
+#include <thread>
+
+#include <QCommandLineParser>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QRegularExpression>
+#include <QtGlobal>
+
+#include <Eigen/Core>
+
+#include "app/builtin_studies.h"
+#include "app/exit_codes.h"
+#include "app/run_executor.h"
+#include "app/run_output.h"
+#include "app/study_file.h"
+#include "koopinv_version.h"
+
+namespace koopinv::app {
+namespace {
+
+void writeOut(const QString& text) {
+  const QByteArray bytes = text.toUtf8();
+  std::fwrite(bytes.constData(), 1, static_cast<std::size_t>(bytes.size()), stdout);
+  std::fflush(stdout);
+}
+
+void writeErr(const QString& text) {
+  const QByteArray bytes = text.toUtf8();
+  std::fwrite(bytes.constData(), 1, static_cast<std::size_t>(bytes.size()), stderr);
+}
+
+void writeJson(const QJsonObject& object) {
+  writeOut(QString::fromUtf8(QJsonDocument(object).toJson(QJsonDocument::Indented)));
+}
+
+const QString kUsage = QStringLiteral(
+    "Usage: koopinv COMMAND [OPTIONS]\n"
+    "\n"
+    "Data-driven output tracking of linear non-minimum-phase systems with the Koopman-type\n"
+    "inverse operator u(t) = <K, Phi(t)>, K identified from plant experiments (K^T = O_d O^+).\n"
+    "\n"
+    "Commands:\n"
+    "  run [STUDY...]       identify K and track the reference for each study (default: paper)\n"
+    "  studies              list the built-in studies\n"
+    "  studies show NAME    print a built-in study file (a template for your own)\n"
+    "\n"
+    "Options:\n"
+    "  -h, --help           this help (koopinv COMMAND --help for a command's options)\n"
+    "  --version            the version of koopinv and of its libraries\n"
+    "\n"
+    "Exit codes: 0 success, 1 differences found (commands that compare), 2 invalid input,\n"
+    "3 internal failure.\n");
+
+const QString kRunUsage = QStringLiteral(
+    "Usage: koopinv run [STUDY...] [--seed N | --seeds A-B] [--threads N] [--check] [--json]\n"
+    "\n"
+    "STUDY is a built-in study name (koopinv studies) or a study file path; default: paper\n"
+    "(paper-nominal, paper-disturbed and paper-monte-carlo). One run per study and seed.\n"
+    "\n"
+    "Options:\n"
+    "  --seed N       the seed of every run (default: the study's \"seed\")\n"
+    "  --seeds A-B    one run per seed A, A+1, ..., B\n"
+    "  --threads N    worker threads (default: the number of cores); results do not depend on it\n"
+    "  --check        validate and print the resolved studies without running them\n"
+    "  --json         machine-readable output on stdout\n"
+    "  -h, --help     this help\n");
+
+/// An invalid command line: exit code 2 with the message.
+struct UsageError {
+  QString message;
+};
+
+std::uint64_t parseSeed(const QString& text, const QString& option) {
+  bool ok = false;
+  const qulonglong value = text.toULongLong(&ok);
+  if (!ok || value > static_cast<qulonglong>(std::numeric_limits<qint64>::max()))
+    throw UsageError{QStringLiteral("%1: expected a non-negative integer, got '%2'").arg(option, text)};
+  return value;
+}
+
+int threadOption(const QCommandLineParser& parser) {
+  if (!parser.isSet(QStringLiteral("threads"))) {
+    const unsigned cores = std::thread::hardware_concurrency();
+    return cores > 0 ? static_cast<int>(cores) : 1;
+  }
+  const QString text = parser.value(QStringLiteral("threads"));
+  bool ok = false;
+  const int value = text.toInt(&ok);
+  if (!ok || value < 1 || value > 1024)
+    throw UsageError{QStringLiteral("--threads: expected an integer from 1 to 1024, got '%1'").arg(text)};
+  return value;
+}
+
+/// The seeds of --seed / --seeds, or nothing for "the study's own".
+std::optional<std::vector<std::uint64_t>> seedOption(const QCommandLineParser& parser) {
+  const bool one = parser.isSet(QStringLiteral("seed"));
+  const bool range = parser.isSet(QStringLiteral("seeds"));
+  if (one && range) throw UsageError{QStringLiteral("--seed and --seeds: expected one of them, got both")};
+  if (one) return std::vector<std::uint64_t>{parseSeed(parser.value(QStringLiteral("seed")), QStringLiteral("--seed"))};
+  if (!range) return std::nullopt;
+  const QString text = parser.value(QStringLiteral("seeds"));
+  const QRegularExpressionMatch match =
+      QRegularExpression(QStringLiteral("^(\\d+)-(\\d+)$")).match(text);
+  if (!match.hasMatch())
+    throw UsageError{QStringLiteral("--seeds: expected a range A-B of non-negative integers, got '%1'").arg(text)};
+  const std::uint64_t first = parseSeed(match.captured(1), QStringLiteral("--seeds"));
+  const std::uint64_t last = parseSeed(match.captured(2), QStringLiteral("--seeds"));
+  if (first > last || last - first >= 100000)
+    throw UsageError{QStringLiteral("--seeds: expected A <= B and at most 100000 seeds, got '%1'").arg(text)};
+  std::vector<std::uint64_t> seeds;
+  for (std::uint64_t s = first; s <= last; ++s) seeds.push_back(s);
+  return seeds;
+}
+
+/// Parses the options of a command; unknown options and missing values are usage errors
+/// (QCommandLineParser::process() would exit 1 on them).
+void parseOrThrow(QCommandLineParser& parser, const QStringList& arguments) {
+  parser.setOptionsAfterPositionalArgumentsMode(QCommandLineParser::ParseAsOptions);
+  if (!parser.parse(arguments)) throw UsageError{parser.errorText()};
+}
+
+int studiesCommand(const QStringList& arguments) {
+  QCommandLineParser parser;
+  parser.addOption({QStringLiteral("json"), QStringLiteral("machine-readable output")});
+  parser.addOption({{QStringLiteral("h"), QStringLiteral("help")}, QStringLiteral("help")});
+  parseOrThrow(parser, arguments);
+  const QStringList positional = parser.positionalArguments();
+  if (parser.isSet(QStringLiteral("help"))) {
+    writeOut(QStringLiteral("Usage: koopinv studies [--json]\n       koopinv studies show NAME\n"));
+    return kSuccess;
+  }
+  if (positional.isEmpty()) {
+    QJsonArray list;
+    QString text;
+    for (const QString& name : builtinStudyNames()) {
+      const LoadedStudy loaded = loadStudy(name);
+      const QString description = QString::fromStdString(loaded.study.description);
+      list.append(QJsonObject{{QStringLiteral("name"), name},
+                              {QStringLiteral("description"), description},
+                              {QStringLiteral("cases"), static_cast<int>(loaded.study.cases.size())}});
+      text += QStringLiteral("%1  %2\n").arg(name, -20).arg(description);
+    }
+    for (const QString& alias : builtinStudyAliases()) {
+      const QStringList members = expandStudyName(alias);
+      list.append(QJsonObject{{QStringLiteral("name"), alias},
+                              {QStringLiteral("studies"), QJsonArray::fromStringList(members)}});
+      text += QStringLiteral("%1  the studies %2\n").arg(alias, -20).arg(members.join(QStringLiteral(", ")));
+    }
+    if (parser.isSet(QStringLiteral("json"))) {
+      writeJson(QJsonObject{{QStringLiteral("studies"), list}});
+    } else {
+      writeOut(text);
+    }
+    return kSuccess;
+  }
+  if (positional.size() == 2 && positional[0] == QStringLiteral("show")) {
+    const QString& name = positional[1];
+    if (builtinStudyAliases().contains(name)) {
+      throw UsageError{QStringLiteral("studies show: '%1' names several studies (%2); expected one of them")
+                           .arg(name, expandStudyName(name).join(QStringLiteral(", ")))};
+    }
+    const std::optional<QByteArray> text = builtinStudyText(name);
+    if (!text) {
+      throw UsageError{QStringLiteral("studies show: no built-in study named '%1' (built-in studies: %2)")
+                           .arg(name, builtinStudyNames().join(QStringLiteral(", ")))};
+    }
+    writeOut(QString::fromUtf8(*text));
+    return kSuccess;
+  }
+  throw UsageError{QStringLiteral("studies: expected no argument or 'show NAME', got '%1'")
+                       .arg(positional.join(QLatin1Char(' ')))};
+}
+
+int runCommand(const QStringList& arguments) {
+  QCommandLineParser parser;
+  parser.addOption({QStringLiteral("seed"), QStringLiteral("seed"), QStringLiteral("N")});
+  parser.addOption({QStringLiteral("seeds"), QStringLiteral("seeds"), QStringLiteral("A-B")});
+  parser.addOption({QStringLiteral("threads"), QStringLiteral("threads"), QStringLiteral("N")});
+  parser.addOption({QStringLiteral("check"), QStringLiteral("validate only")});
+  parser.addOption({QStringLiteral("json"), QStringLiteral("machine-readable output")});
+  parser.addOption({{QStringLiteral("h"), QStringLiteral("help")}, QStringLiteral("help")});
+  parseOrThrow(parser, arguments);
+  if (parser.isSet(QStringLiteral("help"))) {
+    writeOut(kRunUsage);
+    return kSuccess;
+  }
+  const bool json = parser.isSet(QStringLiteral("json"));
+  const std::optional<std::vector<std::uint64_t>> seeds = seedOption(parser);
+  const int threads = threadOption(parser);
+
+  QStringList names = parser.positionalArguments();
+  if (names.isEmpty()) names << QStringLiteral("paper");
+  // Load and validate everything before computing anything.
+  std::vector<LoadedStudy> studies;
+  for (const QString& argument : names)
+    for (const QString& name : expandStudyName(argument)) studies.push_back(loadStudy(name));
+  for (const LoadedStudy& loaded : studies)
+    for (const std::string& warning : loaded.warnings)
+      writeErr(QStringLiteral("koopinv: warning: %1: %2\n")
+                   .arg(QString::fromStdString(loaded.study.name), QString::fromStdString(warning)));
+
+  if (parser.isSet(QStringLiteral("check"))) {
+    QJsonArray resolved;
+    QString text;
+    for (const LoadedStudy& loaded : studies) {
+      resolved.append(loaded.resolved);
+      text += QStringLiteral("%1 (%2): valid, %3 case(s)\n")
+                  .arg(QString::fromStdString(loaded.study.name), loaded.source)
+                  .arg(loaded.study.cases.size());
+      text += QString::fromUtf8(QJsonDocument(loaded.resolved).toJson(QJsonDocument::Indented));
+    }
+    if (json) {
+      writeJson(QJsonObject{{QStringLiteral("studies"), resolved}});
+    } else {
+      writeOut(text);
+    }
+    return kSuccess;
+  }
+
+  std::vector<RunRequest> requests;
+  for (const LoadedStudy& loaded : studies) {
+    const std::vector<std::uint64_t> runSeeds = seeds ? *seeds : std::vector<std::uint64_t>{loaded.study.seed};
+    for (const std::uint64_t seed : runSeeds) requests.push_back({&loaded, seed});
+  }
+  const std::vector<RunResult> runs = executeRuns(requests, threads);
+
+  if (json) {
+    QJsonArray array;
+    for (const RunResult& run : runs) array.append(runJson(run));
+    writeJson(QJsonObject{{QStringLiteral("runs"), array}});
+  } else {
+    double seconds = 0.0;
+    std::size_t cases = 0;
+    for (const RunResult& run : runs) {
+      writeOut(runSummary(run) + QLatin1Char('\n'));
+      seconds += run.computeSeconds;
+      cases += run.cases.size();
+    }
+    writeOut(QStringLiteral("%1 run(s), %2 case(s), %3 ms of compute on %4 thread(s)\n")
+                 .arg(runs.size())
+                 .arg(cases)
+                 .arg(seconds * 1e3, 0, 'f', 1)
+                 .arg(threads));
+  }
+  return kSuccess;
+}
+
+QString versionText() {
+  return QStringLiteral("koopinv %1 (%2)\nEigen %3.%4.%5, Qt %6 (built with %7), %8\n")
+      .arg(QStringLiteral(KOOPINV_VERSION), QStringLiteral(KOOPINV_GIT_DESCRIBE))
+      .arg(EIGEN_WORLD_VERSION)
+      .arg(EIGEN_MAJOR_VERSION)
+      .arg(EIGEN_MINOR_VERSION)
+      .arg(QString::fromLatin1(qVersion()), QStringLiteral(QT_VERSION_STR),
+           QStringLiteral("compiler " __VERSION__));
+}
+
+}  // namespace
+
+int runCli(const QStringList& arguments) {
+  try {
+    const QString command = arguments.size() > 1 ? arguments[1] : QString();
+    const QStringList rest = QStringList{arguments.value(0)} + arguments.mid(2);
+    if (command == QStringLiteral("--help") || command == QStringLiteral("-h") || command == QStringLiteral("help")) {
+      writeOut(kUsage);
+      return kSuccess;
+    }
+    if (command == QStringLiteral("--version")) {
+      writeOut(versionText());
+      return kSuccess;
+    }
+    if (command == QStringLiteral("run")) return runCommand(rest);
+    if (command == QStringLiteral("studies")) return studiesCommand(rest);
+    if (command.isEmpty()) throw UsageError{QStringLiteral("expected a command")};
+    throw UsageError{QStringLiteral("unknown command '%1' (expected run or studies)").arg(command)};
+  } catch (const UsageError& error) {
+    writeErr(QStringLiteral("koopinv: error: %1\nTry 'koopinv --help'.\n").arg(error.message));
+    return kInvalidInput;
+  } catch (const InputError& error) {
+    writeErr(QStringLiteral("koopinv: error: %1\n").arg(QString::fromUtf8(error.what())));
+    return kInvalidInput;
+  } catch (const std::exception& error) {
+    writeErr(QStringLiteral("koopinv: internal failure: %1\n").arg(QString::fromUtf8(error.what())));
+    return kInternalFailure;
+  }
+}
+
+}  // namespace koopinv::app

@@ -1,0 +1,59 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "app/run_executor.h"
+
+#include <atomic>
+#include <chrono>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+namespace koopinv::app {
+
+std::vector<RunResult> executeRuns(const std::vector<RunRequest>& requests, int threads) {
+  struct Unit {
+    std::size_t run, index;
+  };
+  std::vector<RunResult> results(requests.size());
+  std::vector<Unit> units;
+  std::vector<std::vector<double>> seconds(requests.size());
+  for (std::size_t r = 0; r < requests.size(); ++r) {
+    const std::size_t count = requests[r].study->study.cases.size();
+    results[r].study = requests[r].study;
+    results[r].seed = requests[r].seed;
+    results[r].cases.resize(count);
+    seconds[r].assign(count, 0.0);
+    for (std::size_t c = 0; c < count; ++c) units.push_back({r, c});
+  }
+
+  std::atomic<std::size_t> next{0};
+  std::exception_ptr failure;
+  std::mutex failureMutex;
+  const auto work = [&] {
+    for (std::size_t u = next++; u < units.size(); u = next++) {
+      const Unit unit = units[u];
+      try {
+        const auto start = std::chrono::steady_clock::now();
+        const CaseSpec& spec = requests[unit.run].study->study.cases[unit.index];
+        results[unit.run].cases[unit.index] = runCase(spec, requests[unit.run].seed);
+        seconds[unit.run][unit.index] =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(failureMutex);
+        if (!failure) failure = std::current_exception();
+      }
+    }
+  };
+  const std::size_t poolSize =
+      std::min<std::size_t>(static_cast<std::size_t>(threads > 1 ? threads : 1), units.size());
+  std::vector<std::thread> pool;
+  for (std::size_t i = 1; i < poolSize; ++i) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+
+  for (std::size_t r = 0; r < results.size(); ++r)
+    for (const double s : seconds[r]) results[r].computeSeconds += s;
+  return results;
+}
+
+}  // namespace koopinv::app

@@ -1,0 +1,32 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// Runs studies: one run per (study, seed), every case of every run as one unit of work on a
+/// pool of threads. Each case draws its random numbers from streams keyed by the seed (see
+/// core/random_stream.h) and is computed by the same code whichever thread takes it, so the
+/// results are bit-identical for every thread count.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "app/study_file.h"
+#include "core/study.h"
+
+namespace koopinv::app {
+
+struct RunRequest {
+  const LoadedStudy* study = nullptr;
+  std::uint64_t seed = 1;
+};
+
+struct RunResult {
+  const LoadedStudy* study = nullptr;
+  std::uint64_t seed = 1;
+  std::vector<CaseResult> cases;
+  double computeSeconds = 0.0;  ///< summed over the run's cases
+};
+
+/// Computes every run; `threads` >= 1. A failure inside core is rethrown (internal failure).
+std::vector<RunResult> executeRuns(const std::vector<RunRequest>& requests, int threads);
+
+}  // namespace koopinv::app

@@ -1,0 +1,135 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "app/run_output.h"
+
+#include <cmath>
+
+#include <QJsonArray>
+#include <QStringList>
+
+namespace koopinv::app {
+namespace {
+
+QJsonValue number(double value) { return std::isfinite(value) ? QJsonValue(value) : QJsonValue(); }
+
+QJsonArray numbers(const Eigen::VectorXd& values) {
+  QJsonArray array;
+  for (Eigen::Index i = 0; i < values.size(); ++i) array.append(number(values(i)));
+  return array;
+}
+
+QString complexText(std::complex<double> z) {
+  if (z.imag() == 0.0) return QString::number(z.real(), 'g', 6);
+  return QStringLiteral("%1 %2 %3j")
+      .arg(QString::number(z.real(), 'g', 6), z.imag() < 0 ? QStringLiteral("-") : QStringLiteral("+"),
+           QString::number(std::abs(z.imag()), 'g', 6));
+}
+
+QString listText(const std::vector<std::complex<double>>& values) {
+  QStringList parts;
+  for (const auto& z : values) parts << complexText(z);
+  return parts.isEmpty() ? QStringLiteral("none") : parts.join(QStringLiteral(", "));
+}
+
+QString metricText(double value) {
+  return std::isfinite(value) ? QString::number(value, 'g', 4) : QStringLiteral("n/a");
+}
+
+}  // namespace
+
+QJsonObject caseJson(const CaseResult& result) {
+  QJsonObject c;
+  c[QStringLiteral("label")] = QString::fromStdString(result.label);
+  c[QStringLiteral("method")] = QString::fromStdString(result.method);
+  c[QStringLiteral("status")] =
+      result.status == CaseStatus::ok ? QStringLiteral("ok") : QStringLiteral("diverged");
+  c[QStringLiteral("K")] = numbers(result.fit.K);
+  c[QStringLiteral("rank")] = result.fit.rank;
+  c[QStringLiteral("threshold")] = result.fit.threshold;
+  c[QStringLiteral("singular_values")] = numbers(result.fit.singularValues);
+  c[QStringLiteral("residual")] = number(result.fit.residual);
+  c[QStringLiteral("experiments")] = result.experiments;
+  c[QStringLiteral("diverged_at")] =
+      result.tracking.diverged ? QJsonValue(result.tracking.divergedAt) : QJsonValue();
+  if (result.tracking.metrics) {
+    const TrackingMetrics& m = *result.tracking.metrics;
+    QJsonObject metrics;
+    metrics[QStringLiteral("max_abs_error")] = number(m.max_abs_error);
+    metrics[QStringLiteral("rms_error")] = number(m.rms_error);
+    metrics[QStringLiteral("clean_max_abs_error")] = number(m.clean_max_abs_error);
+    metrics[QStringLiteral("clean_rms_error")] = number(m.clean_rms_error);
+    metrics[QStringLiteral("sample_max_abs_error")] = number(m.sample_max_abs_error);
+    c[QStringLiteral("metrics")] = metrics;
+  } else {
+    c[QStringLiteral("metrics")] = QJsonValue();
+  }
+  return c;
+}
+
+QJsonObject runJson(const RunResult& run) {
+  QJsonObject r;
+  r[QStringLiteral("study")] = QString::fromStdString(run.study->study.name);
+  r[QStringLiteral("seed")] = static_cast<qint64>(run.seed);
+  r[QStringLiteral("status")] = QStringLiteral("ok");
+  QJsonArray cases;
+  for (const CaseResult& c : run.cases) cases.append(caseJson(c));
+  r[QStringLiteral("cases")] = cases;
+  return r;
+}
+
+QString plantSummary(const PlantProperties& p) {
+  std::vector<std::complex<double>> unstableZeros;
+  for (const auto& z : p.zeros)
+    if (z.real() > 0.0) unstableZeros.push_back(z);
+  return QStringLiteral("order %1, relative degree %2; poles %3; zeros %4 (right half plane: %5); "
+                        "high-frequency gain %6, DC gain %7")
+      .arg(p.poles.size())
+      .arg(p.relative_degree)
+      .arg(listText(p.poles), listText(p.zeros), listText(unstableZeros),
+           QString::number(p.high_frequency_gain, 'g', 6), QString::number(p.dc_gain, 'g', 6));
+}
+
+QString runSummary(const RunResult& run) {
+  const Study& study = run.study->study;
+  QString out;
+  out += QStringLiteral("%1 (seed %2)").arg(QString::fromStdString(study.name)).arg(run.seed);
+  if (!study.description.empty()) out += QStringLiteral(": ") + QString::fromStdString(study.description);
+  out += QLatin1Char('\n');
+  const Plant* previous = nullptr;
+  for (std::size_t i = 0; i < run.cases.size(); ++i) {
+    const CaseSpec& spec = study.cases[i];
+    const CaseResult& result = run.cases[i];
+    const bool samePlant = previous && previous->A == spec.plant.A && previous->B == spec.plant.B &&
+                           previous->C == spec.plant.C;
+    if (!samePlant) out += QStringLiteral("  plant: ") + plantSummary(analysePlant(spec.plant)) + QLatin1Char('\n');
+    previous = &spec.plant;
+
+    const OperatorFit& fit = result.fit;
+    const Eigen::Index p = fit.singularValues.size();
+    out += QStringLiteral("  case %1: N %2, dt %3, %4 experiments; rank %5 of %6 (threshold %7), "
+                          "singular values %8 .. %9, residual %10\n")
+               .arg(QString::fromStdString(result.label))
+               .arg(spec.op.N)
+               .arg(spec.op.dt)
+               .arg(result.experiments)
+               .arg(fit.rank)
+               .arg(p)
+               .arg(fit.threshold)
+               .arg(p > 0 ? QString::number(fit.singularValues(0), 'g', 4) : QStringLiteral("-"),
+                    p > 0 ? QString::number(fit.singularValues(p - 1), 'g', 4) : QStringLiteral("-"),
+                    QString::number(fit.residual, 'g', 4));
+    if (result.tracking.metrics) {
+      const TrackingMetrics& m = *result.tracking.metrics;
+      out += QStringLiteral("    max_abs_error %1, rms_error %2, clean_max_abs_error %3, "
+                            "clean_rms_error %4, sample_max_abs_error %5\n")
+                 .arg(metricText(m.max_abs_error), metricText(m.rms_error),
+                      metricText(m.clean_max_abs_error), metricText(m.clean_rms_error),
+                      metricText(m.sample_max_abs_error));
+    } else {
+      out += QStringLiteral("    diverged at t = %1 (|u| or |y| beyond tracking.divergence_bound, or not finite)\n")
+                 .arg(result.tracking.divergedAt);
+    }
+  }
+  return out;
+}
+
+}  // namespace koopinv::app

@@ -1,0 +1,663 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "app/study_file.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <stdexcept>
+
+#include <QFile>
+#include <QFileInfo>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonParseError>
+#include <QJsonValue>
+#include <QRegularExpression>
+
+#include "app/builtin_studies.h"
+
+namespace koopinv::app {
+
+InputError::InputError(const QString& path, const QString& reason)
+    : std::runtime_error((path.isEmpty() ? reason : path + QStringLiteral(": ") + reason)
+                             .toStdString()),
+      path_(path),
+      reason_(reason) {}
+
+namespace {
+
+const QStringList kCaseKeys = {"plant",     "relative_degree", "reference",
+                               "operator",  "simulation",      "identification",
+                               "tracking"};
+const QStringList kStudyKeys = QStringList{"name", "description", "seed"} + kCaseKeys +
+                               QStringList{"cases"};
+/// The label of the one case of a study without "cases".
+const QString kDefaultLabel = QStringLiteral("default");
+
+// ---- Reading JSON values at a path
+
+/// A JSON value and the path it was read from; `value` is undefined for a missing field.
+struct Node {
+  QJsonValue value;
+  QString path;
+
+  bool missing() const { return value.isUndefined(); }
+  Node field(const QString& key) const {
+    return {value.toObject().value(key), path.isEmpty() ? key : path + '.' + key};
+  }
+  Node element(qsizetype i) const {
+    return {value.toArray().at(i), path + '[' + QString::number(i) + ']'};
+  }
+};
+
+/// The value as compact JSON, shortened when long.
+QString compact(const QJsonValue& value) {
+  const QByteArray text = QJsonDocument(QJsonArray{value}).toJson(QJsonDocument::Compact);
+  QString inner = QString::fromUtf8(text.mid(1, text.size() - 2));
+  constexpr qsizetype kLongest = 60;
+  if (inner.size() > kLongest) inner = inner.left(kLongest - 3) + QStringLiteral("...");
+  return inner;
+}
+
+[[noreturn]] void reject(const Node& node, const QString& expected) {
+  if (node.missing())
+    throw InputError(node.path, "required field is missing (expected " + expected + ")");
+  throw InputError(node.path, "expected " + expected + ", got " + compact(node.value));
+}
+
+/// The object at `node`, whose keys must be among `keys`.
+QJsonObject object(const Node& node, const QStringList& keys) {
+  if (!node.value.isObject()) reject(node, QStringLiteral("an object"));
+  const QJsonObject json = node.value.toObject();
+  for (const QString& key : json.keys())
+    if (!keys.contains(key))
+      throw InputError(node.field(key).path,
+                       "unknown key (expected one of " + keys.join(QStringLiteral(", ")) + ")");
+  return json;
+}
+
+enum class Range { any, positive, nonNegative, unitInterval };
+
+QString expectedNumber(Range range) {
+  switch (range) {
+    case Range::any: return QStringLiteral("a number");
+    case Range::positive: return QStringLiteral("a positive number");
+    case Range::nonNegative: return QStringLiteral("a non-negative number");
+    case Range::unitInterval: return QStringLiteral("a number in (0, 1)");
+  }
+  return {};
+}
+
+bool inRange(double x, Range range) {
+  switch (range) {
+    case Range::any: return true;
+    case Range::positive: return x > 0.0;
+    case Range::nonNegative: return x >= 0.0;
+    case Range::unitInterval: return x > 0.0 && x < 1.0;
+  }
+  return false;
+}
+
+double number(const Node& node, Range range = Range::any) {
+  const double x = node.value.toDouble();
+  if (!node.value.isDouble() || !std::isfinite(x) || !inRange(x, range))
+    reject(node, expectedNumber(range));
+  return x;
+}
+
+double number(const Node& node, Range range, double fallback) {
+  return node.missing() ? fallback : number(node, range);
+}
+
+/// The value when it is a whole number representable as qint64.
+std::optional<qint64> integral(const QJsonValue& value) {
+  if (!value.isDouble()) return std::nullopt;
+  const double x = value.toDouble();
+  if (!(std::abs(x) < 0x1p63) || std::trunc(x) != x) return std::nullopt;
+  return value.toInteger(static_cast<qint64>(x));
+}
+
+int positiveInteger(const Node& node) {
+  const std::optional<qint64> n = integral(node.value);
+  if (!n || *n < 1 || *n > std::numeric_limits<int>::max())
+    reject(node, QStringLiteral("a positive integer"));
+  return static_cast<int>(*n);
+}
+
+int positiveInteger(const Node& node, int fallback) {
+  return node.missing() ? fallback : positiveInteger(node);
+}
+
+QString nonEmptyString(const Node& node) {
+  if (!node.value.isString() || node.value.toString().isEmpty())
+    reject(node, QStringLiteral("a non-empty string"));
+  return node.value.toString();
+}
+
+/// The index of the string at `node` in `names`.
+qsizetype choice(const Node& node, const QStringList& names) {
+  const qsizetype i = names.indexOf(node.value.toString());
+  if (!node.value.isString() || i < 0) reject(node, "one of " + names.join(QStringLiteral(", ")));
+  return i;
+}
+
+QString arrayOf(Eigen::Index size) { return QStringLiteral("an array of %1 numbers").arg(size); }
+
+Eigen::VectorXd vector(const Node& node, Eigen::Index size, const QString& expected) {
+  if (!node.value.isArray() || node.value.toArray().size() != size) reject(node, expected);
+  Eigen::VectorXd v(size);
+  for (Eigen::Index i = 0; i < size; ++i) v(i) = number(node.element(i));
+  return v;
+}
+
+Eigen::VectorXd vector(const Node& node, Eigen::Index size) {
+  return vector(node, size, arrayOf(size));
+}
+
+/// An optional array: zeros when missing.
+Eigen::VectorXd vectorOrZeros(const Node& node, Eigen::Index size, const QString& expected) {
+  if (node.missing()) return Eigen::VectorXd::Zero(size);
+  return vector(node, size, expected);
+}
+
+Eigen::MatrixXd squareMatrix(const Node& node) {
+  if (!node.value.isArray() || node.value.toArray().isEmpty())
+    reject(node, QStringLiteral("a non-empty square array of arrays of numbers"));
+  const Eigen::Index n = node.value.toArray().size();
+  Eigen::MatrixXd A(n, n);
+  for (Eigen::Index i = 0; i < n; ++i) A.row(i) = vector(node.element(i), n).transpose();
+  return A;
+}
+
+/// Polynomial coefficients, highest power first, with a non-zero leading coefficient.
+std::vector<double> coefficients(const Node& node) {
+  if (!node.value.isArray() || node.value.toArray().isEmpty())
+    reject(node, QStringLiteral("a non-empty array of numbers"));
+  std::vector<double> c;
+  for (qsizetype i = 0; i < node.value.toArray().size(); ++i) c.push_back(number(node.element(i)));
+  if (c.front() == 0.0) reject(node.element(0), QStringLiteral("a non-zero leading coefficient"));
+  return c;
+}
+
+// ---- Writing the explicit form
+
+template <typename Derived>
+QJsonArray numbers(const Eigen::MatrixBase<Derived>& v) {
+  QJsonArray json;
+  for (Eigen::Index i = 0; i < v.size(); ++i) json.append(v(i));
+  return json;
+}
+
+QJsonArray rows(const Eigen::MatrixXd& A) {
+  QJsonArray json;
+  for (Eigen::Index i = 0; i < A.rows(); ++i) json.append(numbers(A.row(i)));
+  return json;
+}
+
+QJsonObject toJson(const SineComponent& c) {
+  return {{"amplitude", c.amplitude}, {"frequency", c.frequency}, {"phase", c.phase}};
+}
+
+QJsonObject toJson(const Reference& reference) {
+  QJsonObject json{{"kind", QString::fromStdString(referenceKindName(reference.kind))}};
+  switch (reference.kind) {
+    case ReferenceKind::sine:
+      json = toJson(reference.components.front());
+      json.insert("kind", QString::fromStdString(referenceKindName(reference.kind)));
+      break;
+    case ReferenceKind::multisine: {
+      QJsonArray components;
+      for (const SineComponent& c : reference.components) components.append(toJson(c));
+      json.insert("components", components);
+      break;
+    }
+    case ReferenceKind::smooth_step:
+      json.insert("from", reference.from);
+      json.insert("to", reference.to);
+      json.insert("start", reference.start);
+      json.insert("end", reference.end);
+      break;
+  }
+  return json;
+}
+
+QJsonObject toJson(const Disturbance& d) { return {{"w", d.w}, {"h", d.h}, {"hold", d.hold}}; }
+
+QJsonObject toJson(const SimulationSpec& s) {
+  return {{"step", s.step},
+          {"identify_with", holdName(s.identify_with)},
+          {"track_with", holdName(s.track_with)}};
+}
+
+QJsonObject toJson(const IdentificationSpec& id) {
+  const QJsonObject samples{{"first", id.samples.first},
+                            {"step", id.samples.step},
+                            {"count", id.samples.count}};
+  return {{"samples", samples},
+          {"repetitions", id.repetitions},
+          {"disturbance", toJson(id.disturbance)},
+          {"rank_threshold", id.rank_threshold}};
+}
+
+QJsonObject toJson(const TrackingSpec& t) {
+  return {{"horizon", t.horizon},
+          {"divergence_bound", t.divergence_bound},
+          {"disturbance", toJson(t.disturbance)},
+          {"window", QJsonArray{t.window_begin, t.window_end}}};
+}
+
+// ---- The sections of a case
+
+struct PlantReading {
+  Plant plant;
+  QJsonObject json;  ///< explicit, in the form given
+};
+
+PlantReading readPlant(const Node& node) {
+  const QJsonObject given =
+      object(node, {"A", "B", "C", "numerator", "denominator", "G", "x0"});
+  const bool stateSpace = given.contains("A") || given.contains("B") || given.contains("C");
+  const bool transfer = given.contains("numerator") || given.contains("denominator");
+  if (stateSpace && transfer)
+    throw InputError(node.path, QStringLiteral("expected either A, B, C or numerator, "
+                                               "denominator, got both forms"));
+  if (!stateSpace && !transfer) reject(node, QStringLiteral("A, B, C or numerator, denominator"));
+
+  PlantReading reading;
+  Plant& plant = reading.plant;
+  QJsonObject& json = reading.json;
+  if (stateSpace) {
+    plant.A = squareMatrix(node.field("A"));
+    const Eigen::Index n = plant.order();
+    plant.B = vector(node.field("B"), n);
+    plant.C = vector(node.field("C"), n).transpose();
+    plant.G = vectorOrZeros(node.field("G"), n, arrayOf(n));
+    json = {{"A", rows(plant.A)}, {"B", numbers(plant.B)}, {"C", numbers(plant.C)},
+            {"G", numbers(plant.G)}};
+  } else {
+    const Node numeratorNode = node.field("numerator");
+    const Node denominatorNode = node.field("denominator");
+    const std::vector<double> numerator = coefficients(numeratorNode);
+    const std::vector<double> denominator = coefficients(denominatorNode);
+    if (numerator.size() >= denominator.size())
+      throw InputError(node.path,
+                       QStringLiteral("expected a strictly proper transfer function (degree of "
+                                      "numerator < degree of denominator), got degrees %1 and %2")
+                           .arg(numerator.size() - 1)
+                           .arg(denominator.size() - 1));
+    try {
+      plant = plantFromTransferFunction(numerator, denominator);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(node.path, QString::fromUtf8(e.what()));
+    }
+    json = {{"numerator", numeratorNode.value}, {"denominator", denominatorNode.value}};
+    const Node G = node.field("G");
+    if (G.value == QJsonValue(QStringLiteral("input"))) {
+      plant.G = plant.B;
+      json.insert("G", G.value);
+    } else {
+      plant.G = vectorOrZeros(G, plant.order(), "\"input\" or " + arrayOf(plant.order()));
+      json.insert("G", numbers(plant.G));
+    }
+  }
+  plant.x0 = vectorOrZeros(node.field("x0"), plant.order(), arrayOf(plant.order()));
+  json.insert("x0", numbers(plant.x0));
+  return reading;
+}
+
+/// Assumptions 2-3. Errors about the plant itself name `plant`, a relative degree that does
+/// not match names `relative_degree`. Returns the warnings.
+std::vector<std::string> checkPlant(const Plant& plant, const Node& plantNode, int relativeDegree,
+                                    const Node& relativeDegreeNode) {
+  PlantProperties properties;
+  try {
+    properties = analysePlant(plant);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(plantNode.path, QString::fromUtf8(e.what()));
+  }
+  const AssumptionCheck intrinsic = checkAssumptions(properties, properties.relative_degree);
+  if (!intrinsic.errors.empty())
+    throw InputError(plantNode.path, QString::fromStdString(intrinsic.errors.front()));
+  const AssumptionCheck check = checkAssumptions(properties, relativeDegree);
+  if (!check.errors.empty())
+    throw InputError(relativeDegreeNode.path, QString::fromStdString(check.errors.front()));
+  return check.warnings;
+}
+
+SineComponent sineComponent(const Node& node) {
+  return {number(node.field("amplitude")), number(node.field("frequency")),
+          number(node.field("phase"), Range::any, 0.0)};
+}
+
+Reference readReference(const Node& node, int relativeDegree) {
+  if (!node.value.isObject()) reject(node, QStringLiteral("an object"));
+  const std::vector<ReferenceKind> kinds = {ReferenceKind::sine, ReferenceKind::multisine,
+                                            ReferenceKind::smooth_step};
+  QStringList names;
+  for (ReferenceKind kind : kinds) names.append(QString::fromStdString(referenceKindName(kind)));
+  switch (kinds[choice(node.field("kind"), names)]) {
+    case ReferenceKind::sine: {
+      object(node, {"kind", "amplitude", "frequency", "phase"});
+      const SineComponent c = sineComponent(node);
+      return Reference::sine(c.amplitude, c.frequency, c.phase);
+    }
+    case ReferenceKind::multisine: {
+      object(node, {"kind", "components"});
+      const Node componentsNode = node.field("components");
+      if (!componentsNode.value.isArray() || componentsNode.value.toArray().isEmpty())
+        reject(componentsNode, QStringLiteral("a non-empty array of objects"));
+      std::vector<SineComponent> components;
+      for (qsizetype i = 0; i < componentsNode.value.toArray().size(); ++i) {
+        const Node component = componentsNode.element(i);
+        object(component, {"amplitude", "frequency", "phase"});
+        components.push_back(sineComponent(component));
+      }
+      return Reference::multisine(std::move(components));
+    }
+    case ReferenceKind::smooth_step: {
+      object(node, {"kind", "from", "to", "start", "end"});
+      const double from = number(node.field("from"));
+      const double to = number(node.field("to"));
+      const Node startNode = node.field("start");
+      const double start = number(startNode);
+      const Node endNode = node.field("end");
+      const double end = number(endNode);
+      if (end <= start)
+        reject(endNode, "a number greater than " + startNode.path + " (" + compact(start) + ")");
+      return Reference::smoothStep(from, to, start, end, relativeDegree);
+    }
+  }
+  throw std::logic_error("unhandled reference kind");
+}
+
+OperatorSpec readOperator(const Node& node) {
+  object(node, {"N", "dt"});
+  return {positiveInteger(node.field("N")), number(node.field("dt"), Range::positive)};
+}
+
+Hold readHold(const Node& node, Hold fallback) {
+  if (node.missing()) return fallback;
+  const std::vector<Hold> holds = {Hold::foh, Hold::zoh, Hold::partition};
+  QStringList names;
+  for (Hold hold : holds) names.append(QString::fromUtf8(holdName(hold)));
+  return holds[choice(node, names)];
+}
+
+SimulationSpec readSimulation(const Node& node) {
+  const SimulationSpec defaults;
+  if (node.missing()) return defaults;
+  object(node, {"step", "identify_with", "track_with"});
+  return {number(node.field("step"), Range::positive, defaults.step),
+          readHold(node.field("identify_with"), defaults.identify_with),
+          readHold(node.field("track_with"), defaults.track_with)};
+}
+
+Disturbance readDisturbance(const Node& node) {
+  const Disturbance defaults;
+  if (node.missing()) return defaults;
+  object(node, {"w", "h", "hold"});
+  return {number(node.field("w"), Range::nonNegative, defaults.w),
+          number(node.field("h"), Range::nonNegative, defaults.h),
+          number(node.field("hold"), Range::positive, defaults.hold)};
+}
+
+IdentificationSpec readIdentification(const Node& node) {
+  const IdentificationSpec defaults;
+  object(node, {"samples", "repetitions", "disturbance", "rank_threshold"});
+  const Node samplesNode = node.field("samples");
+  object(samplesNode, {"first", "step", "count"});
+  IdentificationSpec id;
+  id.samples = {number(samplesNode.field("first"), Range::nonNegative),
+                number(samplesNode.field("step"), Range::positive),
+                positiveInteger(samplesNode.field("count"))};
+  id.repetitions = positiveInteger(node.field("repetitions"), defaults.repetitions);
+  id.disturbance = readDisturbance(node.field("disturbance"));
+  id.rank_threshold =
+      number(node.field("rank_threshold"), Range::unitInterval, defaults.rank_threshold);
+  return id;
+}
+
+TrackingSpec readTracking(const Node& node, const SampleSpec& samples) {
+  const TrackingSpec defaults;
+  object(node, {"horizon", "divergence_bound", "disturbance", "window"});
+  TrackingSpec tracking;
+  const Node horizonNode = node.field("horizon");
+  tracking.horizon = number(horizonNode, Range::positive);
+  tracking.divergence_bound =
+      number(node.field("divergence_bound"), Range::positive, defaults.divergence_bound);
+  tracking.disturbance = readDisturbance(node.field("disturbance"));
+  const Node windowNode = node.field("window");
+  if (windowNode.missing()) {
+    if (samples.first >= tracking.horizon)
+      reject(horizonNode, "a number greater than identification.samples.first (" +
+                              compact(samples.first) + "), where the default window begins");
+    tracking.window_begin = samples.first;
+    tracking.window_end = tracking.horizon;
+  } else {
+    const Eigen::VectorXd window = vector(windowNode, 2);
+    if (!(0.0 <= window(0) && window(0) < window(1) && window(1) <= tracking.horizon))
+      reject(windowNode, "[begin, end] with 0 <= begin < end <= horizon (" +
+                             compact(tracking.horizon) + ")");
+    tracking.window_begin = window(0);
+    tracking.window_end = window(1);
+  }
+  return tracking;
+}
+
+/// A grid problem "field: reason" from gridProblems as an input error on that field.
+InputError gridError(const std::string& problem) {
+  const QString text = QString::fromStdString(problem);
+  const qsizetype colon = text.indexOf(QStringLiteral(": "));
+  if (colon < 0) return InputError(QString(), text);
+  return InputError(text.left(colon), text.mid(colon + 2));
+}
+
+struct CaseReading {
+  CaseSpec spec;
+  QJsonObject json;  ///< the case's fields, explicit
+  std::vector<std::string> warnings;
+};
+
+/// The case fields of `document` (a study, or a study with a case merged in).
+CaseReading readCase(const QJsonObject& document, const QString& label) {
+  const Node root{document, QString()};
+  CaseReading reading;
+  CaseSpec& spec = reading.spec;
+  spec.label = label.toStdString();
+  const Node plantNode = root.field("plant");
+  const PlantReading plant = readPlant(plantNode);
+  spec.plant = plant.plant;
+  const Node relativeDegreeNode = root.field("relative_degree");
+  spec.relative_degree = positiveInteger(relativeDegreeNode);
+  spec.reference = readReference(root.field("reference"), spec.relative_degree);
+  spec.op = readOperator(root.field("operator"));
+  spec.simulation = readSimulation(root.field("simulation"));
+  spec.identification = readIdentification(root.field("identification"));
+  spec.tracking = readTracking(root.field("tracking"), spec.identification.samples);
+
+  reading.warnings = checkPlant(spec.plant, plantNode, spec.relative_degree, relativeDegreeNode);
+  if (const std::vector<std::string> problems = gridProblems(spec); !problems.empty())
+    throw gridError(problems.front());
+
+  reading.json = {{"plant", plant.json},
+                  {"relative_degree", spec.relative_degree},
+                  {"reference", toJson(spec.reference)},
+                  {"operator", QJsonObject{{"N", spec.op.N}, {"dt", spec.op.dt}}},
+                  {"simulation", toJson(spec.simulation)},
+                  {"identification", toJson(spec.identification)},
+                  {"tracking", toJson(spec.tracking)}};
+  return reading;
+}
+
+// ---- Cases
+
+/// Whether `override` selects another variant of an object than `base` does: another
+/// reference `kind`, or the other plant form (A, B, C against numerator, denominator).
+bool switchesVariant(const QJsonObject& base, const QJsonObject& override) {
+  const QString kind = QStringLiteral("kind");
+  if (override.contains(kind) && override.value(kind) != base.value(kind)) return true;
+  const auto form = [](const QJsonObject& o) {
+    if (o.contains(QStringLiteral("A"))) return 1;
+    if (o.contains(QStringLiteral("numerator")) || o.contains(QStringLiteral("denominator"))) return 2;
+    return 0;
+  };
+  return form(override) != 0 && form(base) != 0 && form(override) != form(base);
+}
+
+/// `base` with `override` merged in: objects merge key by key, arrays and scalars replace, and
+/// an object that switches variant (switchesVariant) replaces the study's whole object.
+QJsonObject merged(QJsonObject base, const QJsonObject& override) {
+  for (auto it = override.constBegin(); it != override.constEnd(); ++it) {
+    const QJsonValue current = base.value(it.key());
+    if (current.isObject() && it.value().isObject() &&
+        !switchesVariant(current.toObject(), it.value().toObject()))
+      base.insert(it.key(), merged(current.toObject(), it.value().toObject()));
+    else
+      base.insert(it.key(), it.value());
+  }
+  return base;
+}
+
+/// The fields of `a` that differ from `b`, recursively into objects.
+QJsonObject difference(const QJsonObject& a, const QJsonObject& b) {
+  QJsonObject result;
+  for (auto it = a.constBegin(); it != a.constEnd(); ++it) {
+    const QJsonValue other = b.value(it.key());
+    if (it.value().isObject() && other.isObject()) {
+      const QJsonObject inner = difference(it.value().toObject(), other.toObject());
+      if (!inner.isEmpty()) result.insert(it.key(), inner);
+    } else if (it.value() != other) {
+      result.insert(it.key(), it.value());
+    }
+  }
+  return result;
+}
+
+/// Whether the value at `path` of a merged case came from the case's `override`: the override
+/// holds the path, or replaced a value that contains it. Only the path up to the first space
+/// counts ("identification.samples (last sample time)").
+bool fromOverride(const QJsonObject& override, const QString& path) {
+  static const QRegularExpression step(QStringLiteral(R"([^.\[\]]+|\[\d+\])"));
+  QJsonValue current = override;
+  bool entered = false;
+  for (auto it = step.globalMatch(path.section(' ', 0, 0)); it.hasNext();) {
+    const QString token = it.next().captured();
+    if (!current.isObject()) return true;
+    if (token.startsWith('[')) return false;
+    current = current.toObject().value(token);
+    if (current.isUndefined()) return false;
+    entered = true;
+  }
+  return entered;
+}
+
+void addUnique(std::vector<std::string>& list, const std::string& item) {
+  if (std::find(list.begin(), list.end(), item) == list.end()) list.push_back(item);
+}
+
+}  // namespace
+
+LoadedStudy parseStudy(const QByteArray& json, const QString& source) {
+  QJsonParseError parseError;
+  const QJsonDocument document = QJsonDocument::fromJson(json, &parseError);
+  if (parseError.error != QJsonParseError::NoError)
+    throw InputError(source, QStringLiteral("not valid JSON at offset %1: %2")
+                                 .arg(parseError.offset)
+                                 .arg(parseError.errorString()));
+  if (!document.isObject())
+    throw InputError(source,
+                     QStringLiteral("expected a JSON object at the top level, got an array"));
+
+  const QJsonObject top = document.object();
+  const Node root{top, QString()};
+  object(root, kStudyKeys);
+
+  LoadedStudy loaded;
+  loaded.source = source;
+  Study& study = loaded.study;
+  const QString name = nonEmptyString(root.field("name"));
+  study.name = name.toStdString();
+  const Node descriptionNode = root.field("description");
+  if (!descriptionNode.missing() && !descriptionNode.value.isString())
+    reject(descriptionNode, QStringLiteral("a string"));
+  const QString description = descriptionNode.value.toString();
+  study.description = description.toStdString();
+  const Node seedNode = root.field("seed");
+  if (!seedNode.missing()) {
+    const std::optional<qint64> seed = integral(seedNode.value);
+    if (!seed || *seed < 0) reject(seedNode, QStringLiteral("a non-negative integer"));
+    study.seed = static_cast<std::uint64_t>(*seed);
+  }
+
+  const CaseReading base = readCase(top, kDefaultLabel);
+
+  Node casesNode = root.field("cases");
+  if (casesNode.missing())
+    casesNode.value = QJsonArray{QJsonObject{{"label", kDefaultLabel}}};
+  else if (!casesNode.value.isArray() || casesNode.value.toArray().isEmpty())
+    reject(casesNode, QStringLiteral("a non-empty array of objects"));
+
+  QJsonArray resolvedCases;
+  QStringList labels;
+  for (qsizetype i = 0; i < casesNode.value.toArray().size(); ++i) {
+    const Node entry = casesNode.element(i);
+    QJsonObject override = object(entry, QStringList{"label"} + kCaseKeys);
+    const Node labelNode = entry.field("label");
+    const QString label = nonEmptyString(labelNode);
+    if (const qsizetype j = labels.indexOf(label); j >= 0)
+      reject(labelNode, QStringLiteral("a unique label (cases[%1] has it too)").arg(j));
+    labels.append(label);
+    override.remove("label");
+
+    CaseReading reading;
+    try {
+      reading = readCase(merged(top, override), label);
+    } catch (const InputError& e) {
+      if (fromOverride(override, e.path()))
+        throw InputError(entry.path + '.' + e.path(), e.reason());
+      throw InputError(e.path(), e.reason() + " (in " + entry.path + ")");
+    }
+    const QString warningPath = override.contains("plant") ? entry.path + ".plant" : "plant";
+    for (const std::string& warning : reading.warnings)
+      addUnique(loaded.warnings, warningPath.toStdString() + ": " + warning);
+
+    QJsonObject resolvedCase = merged(override, difference(reading.json, base.json));
+    resolvedCase.insert("label", label);
+    resolvedCases.append(resolvedCase);
+    study.cases.push_back(std::move(reading.spec));
+  }
+
+  loaded.resolved = base.json;
+  loaded.resolved.insert("name", name);
+  loaded.resolved.insert("description", description);
+  loaded.resolved.insert("seed", static_cast<qint64>(study.seed));
+  loaded.resolved.insert("cases", resolvedCases);
+  return loaded;
+}
+
+LoadedStudy loadStudy(const QString& nameOrPath) {
+  if (const std::optional<QByteArray> text = builtinStudyText(nameOrPath))
+    return parseStudy(*text, QStringLiteral("built-in"));
+  if (const QStringList studies = expandStudyName(nameOrPath); studies.size() > 1)
+    throw InputError(QStringLiteral("study"),
+                     QStringLiteral("'%1' names several built-in studies (%2); load them one "
+                                    "at a time")
+                         .arg(nameOrPath, studies.join(QStringLiteral(", "))));
+  if (!QFileInfo::exists(nameOrPath)) {
+    QStringList known = builtinStudyAliases() + builtinStudyNames();
+    known.sort();
+    throw InputError(QStringLiteral("study"),
+                     QStringLiteral("no built-in study or file named '%1' (built-in studies: %2)")
+                         .arg(nameOrPath, known.join(QStringLiteral(", "))));
+  }
+  QFile file(nameOrPath);
+  if (!file.open(QIODevice::ReadOnly))
+    throw InputError(nameOrPath, "cannot read the file: " + file.errorString());
+  const QByteArray text = file.readAll();
+  if (file.error() != QFileDevice::NoError)
+    throw InputError(nameOrPath, "cannot read the file: " + file.errorString());
+  return parseStudy(text, nameOrPath);
+}
+
+}  // namespace koopinv::app

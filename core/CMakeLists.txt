@@ -1,0 +1,13 @@
+# core: the mathematics. Links Eigen only, so a stray Qt or SQLite include fails to compile.
+add_library(koopinv_core STATIC
+  plant.cpp
+  reference.cpp
+  random_stream.cpp
+  simulation.cpp
+  koopman_operator.cpp
+  identification.cpp
+  tracking.cpp
+  study.cpp
+)
+target_include_directories(koopinv_core PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(koopinv_core PUBLIC Eigen3::Eigen)

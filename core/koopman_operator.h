@@ -1,0 +1,45 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// @file koopman_operator.h
+/// The Koopman-type operator, Definition 1 (Eq. (8)) and Eq. (9):
+///
+///     Phi(t) = ( y_d(t - d dt) for d = -N+1, ..., N ;  y_d^(i)(t) for i = 1, ..., r )
+///     u(t)   = <K, Phi(t)>
+///
+/// | symbol | size       | meaning                                          |
+/// |--------|------------|--------------------------------------------------|
+/// | N      | scalar     | number of shifts each way (2N shifted copies)    |
+/// | dt     | scalar     | shift between copies, a whole multiple of the step |
+/// | r      | scalar     | relative degree                                  |
+/// | Phi(t) | (2N+r) x 1 | the basis functions phi_i(t), advances first     |
+/// | K      | (2N+r) x 1 | the operator's coefficients, same order          |
+///
+/// Entry i (0-based) of Phi: i < 2N is the shift d = i - N + 1 (i = 0 is the largest advance,
+/// y_d(t + (N-1) dt)); i >= 2N is the derivative of order i - 2N + 1.
+/// On the grid t_k = k h with dt = s h, the shifted copy is evaluated at (k - d s) h.
+
+#include <Eigen/Dense>
+
+#include "core/reference.h"
+
+namespace koopinv {
+
+struct OperatorShape {
+  int N = 0;
+  double dt = 0.0;
+  int r = 0;
+
+  int size() const { return 2 * N + r; }
+  /// The shift d of entry i (0-based), for i < 2N.
+  int shiftOf(int i) const { return i - N + 1; }
+};
+
+/// The basis functions phi_i at the grid points t_k = k step, k = 0..K:
+/// a (2N+r) x (K+1) matrix, one row per basis function. dt must be `dtSteps` steps.
+Eigen::MatrixXd basisOnGrid(const Reference& reference, const OperatorShape& shape, double step,
+                            Eigen::Index dtSteps, Eigen::Index K);
+
+/// Eq. (9) on the grid: u_k = <K, Phi(t_k)>, a 1 x (K+1) row.
+Eigen::RowVectorXd operatorInput(const Eigen::VectorXd& K, const Eigen::Ref<const Eigen::MatrixXd>& basis);
+
+}  // namespace koopinv

@@ -1,0 +1,101 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// @file simulation.h
+/// Simulation of the plant (2) on a uniform grid t_k = k h, k = 0..K (h the `step`).
+///
+/// Data convention (used throughout core): a time series is one row per signal and one column
+/// per grid point; a batch of m experiments is simulated at once as the m columns of the state.
+///
+/// Discretisations, all from the exponential of an augmented matrix (A may be singular, A^-1 is
+/// never formed). With u linear between grid points (first-order hold, `foh`):
+///
+///     exp( [A h  B h  0  G h]     [Phi  Gz  Gr  Gw]
+///          [0    0    1  0  ]  =  [ 0    1   1   0]
+///          [0    0    0  0  ]     [ 0    0   1   0]
+///          [0    0    0  0  ] )   [ 0    0   0   1]
+///
+///     x_(k+1) = Phi x_k + (Gz - Gr) u_k + Gr u_(k+1) + Gw w_k
+///
+/// where Gz = int_0^h e^(A s) ds B and Gr = int_0^h e^(A (h - s)) (s / h) ds B.
+/// Zero-order hold (`zoh`, u held at u_k): x_(k+1) = Phi x_k + Gz u_k + Gw w_k.
+/// The paper's partition method (`partition`, Section V.A, a left Riemann sum of Eq. (34)):
+///
+///     x_(k+1) = e^(A h) (x_k + h (B u_k + G w_k))
+///
+/// The process disturbance w is piecewise constant over each step under every method.
+///
+/// Disturbances (Section V.B; ERRATA: h is scaled by the noise-free output):
+///
+///     w_k = a_w |u_k| xi_w,      h_k = a_h |C x_k| xi_h,       xi ~ U[-1, 1]
+///
+/// with the variates drawn anew every `hold` seconds (a whole number of steps) and held in
+/// between: at grid point k the draw index is floor(k / holdSteps). Each experiment has its
+/// own stream (random_stream.h).
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "core/plant.h"
+
+namespace koopinv {
+
+enum class Hold { foh, zoh, partition };
+
+/// The study-file name: "foh", "zoh", "partition".
+const char* holdName(Hold hold);
+
+/// The step-invariant matrices for one (plant, step, method). Plain value.
+struct Discretisation {
+  Hold method = Hold::foh;
+  double step = 0.0;
+  Eigen::MatrixXd Phi;         ///< n x n, e^(A h)
+  Eigen::VectorXd inputNow;    ///< n x 1, coefficient of u_k
+  Eigen::VectorXd inputNext;   ///< n x 1, coefficient of u_(k+1) (zero unless foh)
+  Eigen::VectorXd disturbance; ///< n x 1, coefficient of w_k
+};
+
+Discretisation discretise(const Plant& plant, double step, Hold method);
+
+/// Disturbance levels a_w, a_h and the hold time of the variates.
+struct Disturbance {
+  double w = 0.0;
+  double h = 0.0;
+  double hold = 0.01;  ///< seconds, a whole multiple of the step
+
+  bool active() const { return w != 0.0 || h != 0.0; }
+};
+
+/// What to simulate: m experiments from x0 on the grid 0..K.
+struct BatchRequest {
+  /// m x (at least K + 1) input samples u_k (one row per experiment).
+  const Eigen::MatrixXd* inputs = nullptr;
+  /// K: the last grid index simulated.
+  Eigen::Index steps = 0;
+  /// Grid indices at which the output is recorded (increasing, each <= K).
+  std::vector<Eigen::Index> recordAt;
+  Disturbance disturbance;
+  /// One stream key per experiment (used only when the disturbance is active).
+  std::vector<std::uint64_t> streams;
+  /// Stop when |u| or |y| exceeds this bound or a value is not finite (infinity: never).
+  double divergenceBound = 0.0;
+};
+
+struct BatchResult {
+  Eigen::MatrixXd measured;  ///< m x R outputs y = C x + h at the recorded grid points
+  Eigen::MatrixXd clean;     ///< m x R noise-free outputs C x
+  bool diverged = false;
+  Eigen::Index divergedAt = -1;  ///< grid index of the first bad value, or -1
+};
+
+/// Simulates the batch. The step loop does not allocate. Throws std::invalid_argument for an
+/// inconsistent request (sizes, hold not a multiple of the step).
+BatchResult simulateBatch(const Plant& plant, const Discretisation& discretisation,
+                          const BatchRequest& request);
+
+/// Number of steps of `span` seconds when it lies on the grid of `step`, within 1e-9 relative
+/// of a whole number; -1 otherwise.
+Eigen::Index wholeSteps(double span, double step);
+
+}  // namespace koopinv

@@ -1,0 +1,79 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "core/tracking.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "core/random_stream.h"
+
+namespace koopinv {
+
+Tracking trackReference(const Plant& plant, const Discretisation& disc,
+                        const Reference& reference, const Eigen::MatrixXd& basis,
+                        const Eigen::VectorXd& K, const TrackingPlan& plan, std::uint64_t seed) {
+  const Eigen::Index steps = plan.horizonSteps;
+  if (basis.cols() <= steps) throw std::invalid_argument("trackReference: the basis is shorter than the horizon");
+  if (disc.method != plan.method || disc.step != plan.step)
+    throw std::invalid_argument("trackReference: the discretisation does not match the plan");
+  const Eigen::MatrixXd u = operatorInput(K, basis.leftCols(steps + 1));  // 1 x (K+1), Eq. (9)
+
+  Eigen::RowVectorXd t(steps + 1);
+  for (Eigen::Index k = 0; k <= steps; ++k) t(k) = static_cast<double>(k) * plan.step;
+  const Eigen::RowVectorXd yd = referenceOnGrid(reference, plan.step, 0, steps, 0);
+  const double scale = yd.cwiseAbs().maxCoeff();
+
+  BatchRequest request;
+  request.inputs = &u;
+  request.steps = steps;
+  request.recordAt.resize(static_cast<std::size_t>(steps + 1));
+  for (Eigen::Index k = 0; k <= steps; ++k) request.recordAt[static_cast<std::size_t>(k)] = k;
+  request.disturbance = plan.disturbance;
+  request.streams = {streamKey(seed, Phase::tracking, 0, 0)};
+  request.divergenceBound = plan.divergenceBound * (scale > 0.0 ? scale : 1.0);
+  const BatchResult sim = simulateBatch(plant, disc, request);
+
+  Tracking tracking;
+  const Eigen::Index length = sim.diverged ? sim.divergedAt : steps + 1;
+  tracking.t = t.head(length);
+  tracking.yd = yd.head(length);
+  tracking.u = u.row(0).head(length);
+  tracking.y = sim.measured.row(0).head(length);
+  tracking.yClean = sim.clean.row(0).head(length);
+  tracking.diverged = sim.diverged;
+  if (sim.diverged) {
+    tracking.divergedAt = t(sim.divergedAt);
+  } else {
+    tracking.metrics = trackingMetrics(tracking, plan.windowBegin, plan.windowEnd, plan.sampleSteps);
+  }
+  return tracking;
+}
+
+TrackingMetrics trackingMetrics(const Tracking& tracking, Eigen::Index windowBegin,
+                                Eigen::Index windowEnd,
+                                const std::vector<Eigen::Index>& sampleSteps) {
+  const Eigen::Index last = std::min<Eigen::Index>(windowEnd, tracking.y.size() - 1);
+  if (windowBegin < 0 || windowBegin > last)
+    throw std::invalid_argument("trackingMetrics: the window holds no grid point");
+  const Eigen::Index count = last - windowBegin + 1;
+  const Eigen::RowVectorXd e =
+      tracking.y.segment(windowBegin, count) - tracking.yd.segment(windowBegin, count);
+  const Eigen::RowVectorXd c =
+      tracking.yClean.segment(windowBegin, count) - tracking.yd.segment(windowBegin, count);
+  TrackingMetrics m;
+  m.max_abs_error = e.cwiseAbs().maxCoeff();
+  m.rms_error = std::sqrt(e.squaredNorm() / static_cast<double>(count));
+  m.clean_max_abs_error = c.cwiseAbs().maxCoeff();
+  m.clean_rms_error = std::sqrt(c.squaredNorm() / static_cast<double>(count));
+  // NaN when no sample time lies in the window: the metric does not apply.
+  m.sample_max_abs_error = std::numeric_limits<double>::quiet_NaN();
+  for (const Eigen::Index k : sampleSteps) {
+    if (k < windowBegin || k > last) continue;
+    const double error = std::abs(tracking.y(k) - tracking.yd(k));
+    if (!(m.sample_max_abs_error >= error)) m.sample_max_abs_error = error;
+  }
+  return m;
+}
+
+}  // namespace koopinv

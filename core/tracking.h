@@ -1,0 +1,74 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// @file tracking.h
+/// Output tracking with the identified operator (Eq. (9)) and its error metrics.
+///
+///     u_k = <K, Phi(t_k)>     on the grid, applied from x0 over the horizon
+///     e_k = y_k - y_d(t_k)    measured error (y carries the output noise h)
+///     c_k = C x_k - y_d(t_k)  noise-free error
+///
+/// Metrics over the evaluation window [t_a, t_b] on the simulation grid:
+///
+/// | name                  | definition                                              |
+/// |-----------------------|---------------------------------------------------------|
+/// | max_abs_error         | max |e_k|                                               |
+/// | rms_error             | sqrt(mean e_k^2)                                        |
+/// | clean_max_abs_error   | max |c_k|                                               |
+/// | clean_rms_error       | sqrt(mean c_k^2)                                        |
+/// | sample_max_abs_error  | max |e_k| over the identification sample times in the window (the paper's points; NaN when none lies in it) |
+///
+/// Divergence is an outcome: when a value turns non-finite, or |u| or |y| exceeds the bound,
+/// the simulation stops there and the result carries the time; it has no metrics.
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "core/koopman_operator.h"
+#include "core/plant.h"
+#include "core/simulation.h"
+
+namespace koopinv {
+
+struct TrackingMetrics {
+  double max_abs_error = 0.0;
+  double rms_error = 0.0;
+  double clean_max_abs_error = 0.0;
+  double clean_rms_error = 0.0;
+  double sample_max_abs_error = 0.0;
+};
+
+struct TrackingPlan {
+  double step = 0.0;
+  Eigen::Index horizonSteps = 0;            ///< K: grid 0..K
+  Eigen::Index dtSteps = 0;                 ///< dt / step
+  Eigen::Index windowBegin = 0, windowEnd = 0;  ///< grid indices, inclusive
+  std::vector<Eigen::Index> sampleSteps;    ///< identification sample times (grid indices)
+  Disturbance disturbance;
+  double divergenceBound = 1e6;             ///< relative to max |y_d| over the horizon
+  Hold method = Hold::foh;
+};
+
+/// The simulated tracking run. Series are 1 x (number of grid points simulated): when the
+/// run diverged they end at the last good point.
+struct Tracking {
+  Eigen::RowVectorXd t, yd, u, y, yClean;
+  bool diverged = false;
+  double divergedAt = 0.0;                  ///< time of the first bad value
+  std::optional<TrackingMetrics> metrics;   ///< absent when diverged
+};
+
+/// Applies u = <K, Phi> to the plant (stream (seed, tracking, 0, 0)). `basis` is
+/// basisOnGrid(reference, shape, ...) over at least 0..horizonSteps.
+Tracking trackReference(const Plant& plant, const Discretisation& discretisation,
+                        const Reference& reference, const Eigen::MatrixXd& basis,
+                        const Eigen::VectorXd& K, const TrackingPlan& plan, std::uint64_t seed);
+
+/// The metrics of the table above from series on the grid.
+TrackingMetrics trackingMetrics(const Tracking& tracking, Eigen::Index windowBegin,
+                                Eigen::Index windowEnd,
+                                const std::vector<Eigen::Index>& sampleSteps);
+
+}  // namespace koopinv

@@ -1,0 +1,1 @@
+# reports: figures and report documents, drawn from stored runs (added with the report work).

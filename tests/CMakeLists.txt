@@ -1,0 +1,32 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Unit tests of core link core only: they prove the mathematics needs nothing else.
+add_executable(koopinv_core_tests
+  core/test_plant.cpp
+  core/test_reference.cpp
+  core/test_random_stream.cpp
+  core/test_simulation.cpp
+  core/test_identification.cpp
+  core/test_tracking.cpp
+  core/test_paper_numbers.cpp
+)
+target_link_libraries(koopinv_core_tests PRIVATE koopinv_core GTest::gtest_main)
+gtest_discover_tests(koopinv_core_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(koopinv_app_tests
+  app/test_study_file.cpp
+)
+target_link_libraries(koopinv_app_tests PRIVATE koopinv_app GTest::gtest_main)
+gtest_discover_tests(koopinv_app_tests DISCOVERY_TIMEOUT 60)
+
+# End-to-end tests run the real binary.
+add_executable(koopinv_cli_tests
+  cli/test_cli.cpp
+)
+target_link_libraries(koopinv_cli_tests PRIVATE Qt6::Core GTest::gtest_main)
+target_compile_definitions(koopinv_cli_tests PRIVATE
+  KOOPINV_BINARY="$<TARGET_FILE:koopinv>"
+  KOOPINV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(koopinv_cli_tests koopinv)
+gtest_discover_tests(koopinv_cli_tests DISCOVERY_TIMEOUT 60)

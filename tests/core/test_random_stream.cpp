@@ -1,0 +1,111 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Reproducible addressed variates (random_stream.h).
+#include <cmath>
+#include <cstdint>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "core/random_stream.h"
+
+namespace koopinv {
+namespace {
+
+TEST(RandomStream, VariatesLieInHalfOpenUnitInterval) {
+  const std::uint64_t key = streamKey(3, Phase::identification, 0, 7);
+  for (std::uint64_t j = 0; j < 100000; ++j) {
+    for (Channel c : {Channel::process, Channel::measurement}) {
+      const double xi = uniformVariate(key, c, j);
+      ASSERT_GE(xi, -1.0);
+      ASSERT_LT(xi, 1.0);
+    }
+  }
+  // The extremes of the documented mapping: top 53 bits all zero gives exactly -1, all one
+  // gives the largest double below 1.
+  EXPECT_EQ(2.0 * static_cast<double>(0ULL >> 11) * 0x1.0p-53 - 1.0, -1.0);
+  EXPECT_LT(2.0 * static_cast<double>(~0ULL >> 11) * 0x1.0p-53 - 1.0, 1.0);
+}
+
+TEST(RandomStream, MeanAndVarianceOfUniform) {
+  // U[-1, 1): mean 0, variance 1/3; the variance of xi^2 is 1/5 - 1/9 = 4/45.
+  const int n = 100000;
+  for (std::uint64_t seed : {1ULL, 2ULL, 12345ULL}) {
+    const std::uint64_t key = streamKey(seed, Phase::tracking, 0, 0);
+    double sum = 0.0, sumSquares = 0.0;
+    for (int j = 0; j < n; ++j) {
+      const double xi = uniformVariate(key, Channel::measurement, static_cast<std::uint64_t>(j));
+      sum += xi;
+      sumSquares += xi * xi;
+    }
+    const double mean = sum / n, meanSquare = sumSquares / n;
+    // Five standard errors (a false alarm with probability ~6e-7 per check): the standard error
+    // of the mean is sqrt(1/3 / n) = 1.8e-3, that of the mean square sqrt(4/45 / n) = 9.4e-4.
+    EXPECT_NEAR(mean, 0.0, 5.0 * std::sqrt(1.0 / 3.0 / n)) << "seed " << seed;
+    EXPECT_NEAR(meanSquare - mean * mean, 1.0 / 3.0, 5.0 * std::sqrt(4.0 / 45.0 / n)) << "seed " << seed;
+  }
+}
+
+TEST(RandomStream, SameArgumentsGiveSameValue) {
+  const std::uint64_t a = streamKey(9, Phase::identification, 4, 41);
+  const std::uint64_t b = streamKey(9, Phase::identification, 4, 41);
+  EXPECT_EQ(a, b);
+  for (std::uint64_t j : {0ULL, 1ULL, 999ULL, 1ULL << 40})
+    EXPECT_EQ(uniformVariate(a, Channel::process, j), uniformVariate(b, Channel::process, j));
+}
+
+TEST(RandomStream, DifferentKeysChannelsAndDrawsDiffer) {
+  // Every coordinate of the stream name changes the key.
+  std::set<std::uint64_t> keys;
+  for (std::uint64_t seed : {1ULL, 2ULL})
+    for (Phase phase : {Phase::identification, Phase::tracking})
+      for (std::uint64_t repetition : {0ULL, 1ULL, 9ULL})
+        for (std::uint64_t experiment : {0ULL, 1ULL, 41ULL})
+          keys.insert(streamKey(seed, phase, repetition, experiment));
+  EXPECT_EQ(keys.size(), 2u * 2u * 3u * 3u);
+  // Repetition and experiment are not interchangeable.
+  EXPECT_NE(streamKey(1, Phase::identification, 2, 3), streamKey(1, Phase::identification, 3, 2));
+
+  // Channels and draws of one key are distinct numbers (53-bit variates: a collision among a
+  // few thousand would be a ~1e-10 event, so any collision means the addressing is wrong).
+  const std::uint64_t key = streamKey(1, Phase::identification, 0, 0);
+  std::set<double> values;
+  for (std::uint64_t j = 0; j < 2000; ++j) {
+    values.insert(uniformVariate(key, Channel::process, j));
+    values.insert(uniformVariate(key, Channel::measurement, j));
+  }
+  EXPECT_EQ(values.size(), 4000u);
+  EXPECT_NE(uniformVariate(key, Channel::process, 0),
+            uniformVariate(streamKey(2, Phase::identification, 0, 0), Channel::process, 0));
+}
+
+TEST(RandomStream, AddressingFollowsSplitMix64Sequence) {
+  // Draw j of channel c is SplitMix64 output 2 j + c + 1 of the key: the channels interleave.
+  // With key 0 this is the published SplitMix64 sequence for seed 0 (its reference outputs
+  // 0xe220a8397b1dcdaf, 0x6e789e6aa1b965f4, 0x06c45d188009454f).
+  const auto toUniform = [](std::uint64_t bits) {
+    return 2.0 * static_cast<double>(bits >> 11) * 0x1.0p-53 - 1.0;
+  };
+  EXPECT_EQ(uniformVariate(0, Channel::process, 0), toUniform(0xe220a8397b1dcdafULL));
+  EXPECT_EQ(uniformVariate(0, Channel::measurement, 0), toUniform(0x6e789e6aa1b965f4ULL));
+  EXPECT_EQ(uniformVariate(0, Channel::process, 1), toUniform(0x06c45d188009454fULL));
+}
+
+TEST(RandomStream, GoldenValues) {
+  // Computed once from this implementation and pinned: they fix the documented SplitMix64
+  // mapping and the key derivation, so any change of the stream (and hence of every stored
+  // disturbed result) is caught. Exact equality: the mapping is integer arithmetic and one
+  // exact scaling.
+  EXPECT_EQ(streamKey(1, Phase::identification, 0, 0), 8040910147163918950ULL);
+  EXPECT_EQ(streamKey(2, Phase::identification, 0, 0), 17280895016415733663ULL);
+  EXPECT_EQ(streamKey(1, Phase::tracking, 0, 0), 0x0bd45e243d68048eULL);
+  EXPECT_EQ(streamKey(7, Phase::identification, 3, 41), 0xaf17fdeb1ee8ab6aULL);
+  const std::uint64_t key = streamKey(1, Phase::identification, 0, 0);
+  EXPECT_EQ(uniformVariate(key, Channel::process, 0), -0.34407236239231143);
+  EXPECT_EQ(uniformVariate(key, Channel::process, 1), 0.010056097041886813);
+  EXPECT_EQ(uniformVariate(key, Channel::process, 1000), -0.68966455867425225);
+  EXPECT_EQ(uniformVariate(key, Channel::measurement, 0), 0.31494488311589763);
+  EXPECT_EQ(uniformVariate(key, Channel::measurement, 1000), -0.25073156755278014);
+}
+
+}  // namespace
+}  // namespace koopinv
