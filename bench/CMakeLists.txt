@@ -1,4 +1,5 @@
-# Benchmarks (Google Benchmark): `make bench`.
+# Benchmarks (Google Benchmark): `make bench`. They load the built-in studies through the app
+# library, so they time exactly what `koopinv run paper` computes.
 find_package(benchmark REQUIRED)
 add_executable(koopinv-bench bench_identification.cpp)
-target_link_libraries(koopinv-bench PRIVATE koopinv_core benchmark::benchmark)
+target_link_libraries(koopinv-bench PRIVATE koopinv_app benchmark::benchmark)

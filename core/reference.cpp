@@ -44,7 +44,12 @@ double smoothStepValue(const Reference& ref, const std::vector<double>& c, doubl
   if (t <= ref.start) return order == 0 ? ref.from : 0.0;
   if (t >= ref.end) return order == 0 ? ref.to : 0.0;
   const double length = ref.end - ref.start;
-  const double tau = (t - ref.start) / length;
+  // s is symmetric, s(tau) = 1 - s(1 - tau), so s^(i)(tau) = (-1)^(i+1) s^(i)(1 - tau) for
+  // i >= 1. The upper half is evaluated by this mirror: the power basis then only works where
+  // tau <= 1/2, without the cancellation it suffers near tau = 1.
+  double tau = (t - ref.start) / length;
+  const bool mirrored = tau > 0.5;
+  if (mirrored) tau = (ref.end - t) / length;
   // Horner on the order-th derivative of the polynomial.
   double value = 0.0;
   for (int m = static_cast<int>(c.size()) - 1; m >= order; --m) {
@@ -52,6 +57,7 @@ double smoothStepValue(const Reference& ref, const std::vector<double>& c, doubl
     for (int i = 0; i < order; ++i) falling *= (m - i);
     value = value * tau + c[m] * falling;
   }
+  if (mirrored) value = order == 0 ? 1.0 - value : ((order % 2) ? value : -value);
   const double scaled = (ref.to - ref.from) * value / std::pow(length, order);
   return order == 0 ? ref.from + scaled : scaled;
 }

@@ -2,6 +2,7 @@
 // The operator's basis (koopman_operator.h), Eq. (29) (fitOperator), the experiments and their
 // Monte Carlo averaging (identification.h), and noise-free identification of the paper's study
 // against the analytic minimum-norm K.
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <cstdint>

@@ -1,10 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Discretisation and batch simulation (simulation.h): closed forms, the properties of a linear
 // time-invariant simulator, disturbance semantics, divergence and grid checks.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
