@@ -20,6 +20,7 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Qt6 REQUIRED COMPONENTS Core)
+find_package(SQLite3 REQUIRED)
 
 # The code version (git describe, dirty flag) is regenerated at every build.
 add_custom_target(koopinv_version_header

@@ -7,10 +7,14 @@ add_library(koopinv_app STATIC
   run_executor.cpp
   run_output.cpp
   cli.cpp
+  cli_support.cpp
+  sqlite.cpp
+  run_database.cpp
+  runs_command.cpp
 )
 set_target_properties(koopinv_app PROPERTIES AUTOMOC OFF)
 target_include_directories(koopinv_app PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(koopinv_app PUBLIC koopinv_core Qt6::Core)
+target_link_libraries(koopinv_app PUBLIC koopinv_core Qt6::Core SQLite::SQLite3)
 add_dependencies(koopinv_app koopinv_version_header)
 qt_add_resources(koopinv_app koopinv_studies
   PREFIX /studies

@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "app/cli.h"
 
-#include <cstdio>
 #include <exception>
 #include <optional>
 #include <thread>
 
 #include <QCommandLineParser>
+#include <QDateTime>
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QRegularExpression>
@@ -15,29 +15,17 @@
 #include <Eigen/Core>
 
 #include "app/builtin_studies.h"
+#include "app/cli_support.h"
 #include "app/exit_codes.h"
+#include "app/run_database.h"
 #include "app/run_executor.h"
+#include "app/runs_command.h"
 #include "app/run_output.h"
 #include "app/study_file.h"
 #include "koopinv_version.h"
 
 namespace koopinv::app {
 namespace {
-
-void writeOut(const QString& text) {
-  const QByteArray bytes = text.toUtf8();
-  std::fwrite(bytes.constData(), 1, static_cast<std::size_t>(bytes.size()), stdout);
-  std::fflush(stdout);
-}
-
-void writeErr(const QString& text) {
-  const QByteArray bytes = text.toUtf8();
-  std::fwrite(bytes.constData(), 1, static_cast<std::size_t>(bytes.size()), stderr);
-}
-
-void writeJson(const QJsonObject& object) {
-  writeOut(QString::fromUtf8(QJsonDocument(object).toJson(QJsonDocument::Indented)));
-}
 
 const QString kUsage = QStringLiteral(
     "Usage: koopinv COMMAND [OPTIONS]\n"
@@ -46,7 +34,11 @@ const QString kUsage = QStringLiteral(
     "inverse operator u(t) = <K, Phi(t)>, K identified from plant experiments (K^T = O_d O^+).\n"
     "\n"
     "Commands:\n"
-    "  run [STUDY...]       identify K and track the reference for each study (default: paper)\n"
+    "  run [STUDY...]       identify K and track the reference for each study (default: paper),\n"
+    "                       storing each run in the run database\n"
+    "  runs list|show|diff|export|delete\n"
+    "                       browse the run database (koopinv runs --help)\n"
+    "  db check             check the run database's integrity and schema version\n"
     "  studies              list the built-in studies\n"
     "  studies show NAME    print a built-in study file (a template for your own)\n"
     "\n"
@@ -59,6 +51,7 @@ const QString kUsage = QStringLiteral(
 
 const QString kRunUsage = QStringLiteral(
     "Usage: koopinv run [STUDY...] [--seed N | --seeds A-B] [--threads N] [--check] [--json]\n"
+    "                   [--db PATH | --no-store]\n"
     "\n"
     "STUDY is a built-in study name (koopinv studies) or a study file path; default: paper\n"
     "(paper-nominal, paper-disturbed and paper-monte-carlo). One run per study and seed.\n"
@@ -69,12 +62,9 @@ const QString kRunUsage = QStringLiteral(
     "  --threads N    worker threads (default: the number of cores); results do not depend on it\n"
     "  --check        validate and print the resolved studies without running them\n"
     "  --json         machine-readable output on stdout\n"
+    "  --db PATH      the run database (default: $KOOPINV_DB, else koopinv.sqlite here)\n"
+    "  --no-store     do not store the runs\n"
     "  -h, --help     this help\n");
-
-/// An invalid command line: exit code 2 with the message.
-struct UsageError {
-  QString message;
-};
 
 std::uint64_t parseSeed(const QString& text, const QString& option) {
   bool ok = false;
@@ -116,13 +106,6 @@ std::optional<std::vector<std::uint64_t>> seedOption(const QCommandLineParser& p
   std::vector<std::uint64_t> seeds;
   for (std::uint64_t s = first; s <= last; ++s) seeds.push_back(s);
   return seeds;
-}
-
-/// Parses the options of a command; unknown options and missing values are usage errors
-/// (QCommandLineParser::process() would exit 1 on them).
-void parseOrThrow(QCommandLineParser& parser, const QStringList& arguments) {
-  parser.setOptionsAfterPositionalArgumentsMode(QCommandLineParser::ParseAsOptions);
-  if (!parser.parse(arguments)) throw UsageError{parser.errorText()};
 }
 
 int studiesCommand(const QStringList& arguments) {
@@ -177,6 +160,33 @@ int studiesCommand(const QStringList& arguments) {
                        .arg(positional.join(QLatin1Char(' ')))};
 }
 
+/// The stored form of a computed run: its results with the study document, the case
+/// overrides as written, the times and the environment.
+StoredRun storedRun(const RunResult& run, const RunProvenance& environment) {
+  StoredRun stored;
+  const LoadedStudy& loaded = *run.study;
+  stored.study = QString::fromStdString(loaded.study.name);
+  stored.document = loaded.resolved;
+  stored.source = loaded.source;
+  stored.seed = run.seed;
+  stored.provenance = environment;
+  const auto utc = [](std::chrono::system_clock::time_point time) {
+    const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(time.time_since_epoch());
+    return QDateTime::fromMSecsSinceEpoch(ms.count(), Qt::UTC);
+  };
+  stored.provenance.started = utc(run.started);
+  stored.provenance.finished = utc(run.finished);
+  stored.provenance.wallSeconds = std::chrono::duration<double>(run.finished - run.started).count();
+  stored.provenance.computeSeconds = run.computeSeconds;
+  const QJsonArray cases = loaded.resolved[QStringLiteral("cases")].toArray();
+  for (std::size_t i = 0; i < run.cases.size(); ++i) {
+    QJsonObject overrides = cases[static_cast<qsizetype>(i)].toObject();
+    overrides.remove(QStringLiteral("label"));
+    stored.cases.push_back({overrides, run.cases[i]});
+  }
+  return stored;
+}
+
 int runCommand(const QStringList& arguments) {
   QCommandLineParser parser;
   parser.addOption({QStringLiteral("seed"), QStringLiteral("seed"), QStringLiteral("N")});
@@ -184,6 +194,8 @@ int runCommand(const QStringList& arguments) {
   parser.addOption({QStringLiteral("threads"), QStringLiteral("threads"), QStringLiteral("N")});
   parser.addOption({QStringLiteral("check"), QStringLiteral("validate only")});
   parser.addOption({QStringLiteral("json"), QStringLiteral("machine-readable output")});
+  parser.addOption({QStringLiteral("no-store"), QStringLiteral("do not store the runs")});
+  addDatabaseOption(parser);
   parser.addOption({{QStringLiteral("h"), QStringLiteral("help")}, QStringLiteral("help")});
   parseOrThrow(parser, arguments);
   if (parser.isSet(QStringLiteral("help"))) {
@@ -193,6 +205,9 @@ int runCommand(const QStringList& arguments) {
   const bool json = parser.isSet(QStringLiteral("json"));
   const std::optional<std::vector<std::uint64_t>> seeds = seedOption(parser);
   const int threads = threadOption(parser);
+  const bool store = !parser.isSet(QStringLiteral("no-store"));
+  if (!store && parser.isSet(QStringLiteral("db")))
+    throw UsageError{QStringLiteral("--db and --no-store: expected one of them, got both")};
 
   QStringList names = parser.positionalArguments();
   if (names.isEmpty()) names << QStringLiteral("paper");
@@ -223,6 +238,11 @@ int runCommand(const QStringList& arguments) {
     return kSuccess;
   }
 
+  // The database is opened (and created) before anything is computed, so a bad location
+  // fails at once.
+  std::optional<RunDatabase> database;
+  if (store) database.emplace(databasePath(parser), RunDatabase::Access::create);
+
   std::vector<RunRequest> requests;
   for (const LoadedStudy& loaded : studies) {
     const std::vector<std::uint64_t> runSeeds = seeds ? *seeds : std::vector<std::uint64_t>{loaded.study.seed};
@@ -230,15 +250,30 @@ int runCommand(const QStringList& arguments) {
   }
   const std::vector<RunResult> runs = executeRuns(requests, threads);
 
+  // Each run is one transaction: stored whole, or (failed, interrupted) not at all.
+  std::vector<std::int64_t> ids;
+  if (database) {
+    RunProvenance environment = currentProvenance();
+    environment.threads = threads;
+    environment.command = (QStringList{QStringLiteral("koopinv"), QStringLiteral("run")} + arguments.mid(1)).join(QLatin1Char(' '));
+    for (const RunResult& run : runs) ids.push_back(database->storeRun(storedRun(run, environment)));
+  }
+
   if (json) {
     QJsonArray array;
-    for (const RunResult& run : runs) array.append(runJson(run));
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      QJsonObject run = runJson(runs[i]);
+      run[QStringLiteral("run_id")] = database ? QJsonValue(static_cast<qint64>(ids[i])) : QJsonValue();
+      array.append(run);
+    }
     writeJson(QJsonObject{{QStringLiteral("runs"), array}});
   } else {
     double seconds = 0.0;
     std::size_t cases = 0;
-    for (const RunResult& run : runs) {
-      writeOut(runSummary(run) + QLatin1Char('\n'));
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      const RunResult& run = runs[i];
+      QString stored = database ? QStringLiteral("  stored as run %1 in %2\n").arg(ids[i]).arg(database->path()) : QString();
+      writeOut(runSummary(run) + stored + QLatin1Char('\n'));
       seconds += run.computeSeconds;
       cases += run.cases.size();
     }
@@ -277,8 +312,10 @@ int runCli(const QStringList& arguments) {
     }
     if (command == QStringLiteral("run")) return runCommand(rest);
     if (command == QStringLiteral("studies")) return studiesCommand(rest);
+    if (command == QStringLiteral("runs")) return runsCommand(QStringList{arguments.value(0)} + arguments.mid(2));
+    if (command == QStringLiteral("db")) return dbCommand(QStringList{arguments.value(0)} + arguments.mid(2));
     if (command.isEmpty()) throw UsageError{QStringLiteral("expected a command")};
-    throw UsageError{QStringLiteral("unknown command '%1' (expected run or studies)").arg(command)};
+    throw UsageError{QStringLiteral("unknown command '%1' (expected run, runs, db or studies)").arg(command)};
   } catch (const UsageError& error) {
     writeErr(QStringLiteral("koopinv: error: %1\nTry 'koopinv --help'.\n").arg(error.message));
     return kInvalidInput;

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "app/run_executor.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <exception>
@@ -15,13 +16,17 @@ std::vector<RunResult> executeRuns(const std::vector<RunRequest>& requests, int 
   };
   std::vector<RunResult> results(requests.size());
   std::vector<Unit> units;
-  std::vector<std::vector<double>> seconds(requests.size());
+  struct Timing {
+    double seconds = 0.0;
+    std::chrono::system_clock::time_point started, finished;
+  };
+  std::vector<std::vector<Timing>> timings(requests.size());
   for (std::size_t r = 0; r < requests.size(); ++r) {
     const std::size_t count = requests[r].study->study.cases.size();
     results[r].study = requests[r].study;
     results[r].seed = requests[r].seed;
     results[r].cases.resize(count);
-    seconds[r].assign(count, 0.0);
+    timings[r].assign(count, Timing{});
     for (std::size_t c = 0; c < count; ++c) units.push_back({r, c});
   }
 
@@ -32,11 +37,13 @@ std::vector<RunResult> executeRuns(const std::vector<RunRequest>& requests, int 
     for (std::size_t u = next++; u < units.size(); u = next++) {
       const Unit unit = units[u];
       try {
+        Timing& timing = timings[unit.run][unit.index];
+        timing.started = std::chrono::system_clock::now();
         const auto start = std::chrono::steady_clock::now();
         const CaseSpec& spec = requests[unit.run].study->study.cases[unit.index];
         results[unit.run].cases[unit.index] = runCase(spec, requests[unit.run].seed);
-        seconds[unit.run][unit.index] =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        timing.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        timing.finished = std::chrono::system_clock::now();
       } catch (...) {
         const std::lock_guard<std::mutex> lock(failureMutex);
         if (!failure) failure = std::current_exception();
@@ -51,8 +58,16 @@ std::vector<RunResult> executeRuns(const std::vector<RunRequest>& requests, int 
   for (std::thread& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
 
-  for (std::size_t r = 0; r < results.size(); ++r)
-    for (const double s : seconds[r]) results[r].computeSeconds += s;
+  for (std::size_t r = 0; r < results.size(); ++r) {
+    if (timings[r].empty()) continue;
+    results[r].started = timings[r].front().started;
+    results[r].finished = timings[r].front().finished;
+    for (const Timing& t : timings[r]) {
+      results[r].computeSeconds += t.seconds;
+      results[r].started = std::min(results[r].started, t.started);
+      results[r].finished = std::max(results[r].finished, t.finished);
+    }
+  }
   return results;
 }
 

@@ -5,6 +5,7 @@
 /// core/random_stream.h) and is computed by the same code whichever thread takes it, so the
 /// results are bit-identical for every thread count.
 
+#include <chrono>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -24,6 +25,8 @@ struct RunResult {
   std::uint64_t seed = 1;
   std::vector<CaseResult> cases;
   double computeSeconds = 0.0;  ///< summed over the run's cases
+  /// From the start of the run's first case to the end of its last.
+  std::chrono::system_clock::time_point started, finished;
 };
 
 /// Computes every run; `threads` >= 1. A failure inside core is rethrown (internal failure).

@@ -53,11 +53,7 @@ QJsonObject caseJson(const CaseResult& result) {
   if (result.tracking.metrics) {
     const TrackingMetrics& m = *result.tracking.metrics;
     QJsonObject metrics;
-    metrics[QStringLiteral("max_abs_error")] = number(m.max_abs_error);
-    metrics[QStringLiteral("rms_error")] = number(m.rms_error);
-    metrics[QStringLiteral("clean_max_abs_error")] = number(m.clean_max_abs_error);
-    metrics[QStringLiteral("clean_rms_error")] = number(m.clean_rms_error);
-    metrics[QStringLiteral("sample_max_abs_error")] = number(m.sample_max_abs_error);
+    for (const MetricField& field : kTrackingMetrics) metrics[QLatin1String(field.name)] = number(m.*field.value);
     c[QStringLiteral("metrics")] = metrics;
   } else {
     c[QStringLiteral("metrics")] = QJsonValue();

@@ -20,6 +20,7 @@
 /// Divergence is an outcome: when a value turns non-finite, or |u| or |y| exceeds the bound,
 /// the simulation stops there and the result carries the time; it has no metrics.
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -40,6 +41,20 @@ struct TrackingMetrics {
   double sample_max_abs_error = 0.0;
 };
 
+/// The metrics by name, in the order of the table above: the names used in the JSON output,
+/// the run database and the reports.
+struct MetricField {
+  const char* name;
+  double TrackingMetrics::*value;
+};
+inline constexpr std::array<MetricField, 5> kTrackingMetrics{{
+    {"max_abs_error", &TrackingMetrics::max_abs_error},
+    {"rms_error", &TrackingMetrics::rms_error},
+    {"clean_max_abs_error", &TrackingMetrics::clean_max_abs_error},
+    {"clean_rms_error", &TrackingMetrics::clean_rms_error},
+    {"sample_max_abs_error", &TrackingMetrics::sample_max_abs_error},
+}};
+
 struct TrackingPlan {
   double step = 0.0;
   Eigen::Index horizonSteps = 0;            ///< K: grid 0..K
@@ -59,6 +74,19 @@ struct Tracking {
   double divergedAt = 0.0;                  ///< time of the first bad value
   std::optional<TrackingMetrics> metrics;   ///< absent when diverged
 };
+
+/// The series of a Tracking by name: t, y_d (desired), u, y (measured), y_clean (C x).
+struct SeriesField {
+  const char* name;
+  Eigen::RowVectorXd Tracking::*values;
+};
+inline constexpr std::array<SeriesField, 5> kTrackingSeries{{
+    {"t", &Tracking::t},
+    {"y_d", &Tracking::yd},
+    {"u", &Tracking::u},
+    {"y", &Tracking::y},
+    {"y_clean", &Tracking::yClean},
+}};
 
 /// Applies u = <K, Phi> to the plant (stream (seed, tracking, 0, 0)). `basis` is
 /// basisOnGrid(reference, shape, ...) over at least 0..horizonSteps.

@@ -18,8 +18,18 @@ struct Outcome {
   QByteArray out, err;
 };
 
+/// Every run of this test process stores into its own database, never into the working
+/// directory's.
+QString testDatabase() {
+  static const QTemporaryDir dir;
+  return dir.filePath(QStringLiteral("koopinv.sqlite"));
+}
+
 Outcome koopinv(const QStringList& arguments) {
   QProcess process;
+  QProcessEnvironment environment = QProcessEnvironment::systemEnvironment();
+  environment.insert(QStringLiteral("KOOPINV_DB"), testDatabase());
+  process.setProcessEnvironment(environment);
   process.start(QStringLiteral(KOOPINV_BINARY), arguments);
   EXPECT_TRUE(process.waitForFinished(120000)) << arguments.join(' ').toStdString();
   return {process.exitStatus() == QProcess::NormalExit ? process.exitCode() : -1,
@@ -133,7 +143,7 @@ TEST(Cli, TextSummaryNamesPlantRankAndMetrics) {
 
 TEST(Cli, ResultsAreBitIdenticalOnOneAndTwoThreads) {
   const QStringList base{QStringLiteral("run"), QStringLiteral("paper"), QStringLiteral("--seeds"),
-                         QStringLiteral("1-3"), QStringLiteral("--json")};
+                         QStringLiteral("1-3"), QStringLiteral("--json"), QStringLiteral("--no-store")};
   const Outcome one = koopinv(base + QStringList{QStringLiteral("--threads"), QStringLiteral("1")});
   const Outcome two = koopinv(base + QStringList{QStringLiteral("--threads"), QStringLiteral("2")});
   ASSERT_EQ(one.exitCode, 0) << one.err.toStdString();
@@ -161,8 +171,8 @@ TEST(Cli, CheckPrintsTheResolvedStudyWithoutRunning) {
   // The resolved study is itself a valid study file that runs to the same numbers.
   QTemporaryDir dir;
   const QString path = writeStudy(dir, study);
-  const Outcome fromResolved = koopinv({QStringLiteral("run"), path, QStringLiteral("--json")});
-  const Outcome fromBuiltin = koopinv({QStringLiteral("run"), QStringLiteral("paper-monte-carlo"), QStringLiteral("--json")});
+  const Outcome fromResolved = koopinv({QStringLiteral("run"), path, QStringLiteral("--json"), QStringLiteral("--no-store")});
+  const Outcome fromBuiltin = koopinv({QStringLiteral("run"), QStringLiteral("paper-monte-carlo"), QStringLiteral("--json"), QStringLiteral("--no-store")});
   ASSERT_EQ(fromResolved.exitCode, 0) << fromResolved.err.toStdString();
   EXPECT_EQ(fromResolved.out, fromBuiltin.out);
 }
@@ -209,7 +219,7 @@ QStringList withStudy(const QTemporaryDir& dir, const std::function<void(QJsonOb
 const std::vector<BadInput>& badInputs() {
   static const std::vector<BadInput> rows = {
       {"unknown command", [](const QTemporaryDir&) { return QStringList{QStringLiteral("fly")}; },
-       "unknown command 'fly' (expected run or studies)"},
+       "unknown command 'fly' (expected run, runs, db or studies)"},
       {"no command", [](const QTemporaryDir&) { return QStringList{}; }, "expected a command"},
       {"seeds not a range", [](const QTemporaryDir&) { return QStringList{QStringLiteral("run"), QStringLiteral("--seeds"), QStringLiteral("1..3")}; },
        "--seeds: expected a range A-B of non-negative integers, got '1..3'"},

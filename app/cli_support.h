@@ -1,0 +1,36 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// What every command of the command line shares: output, usage errors, option parsing and the
+/// choice of the run database.
+
+#include <cstdint>
+
+#include <QCommandLineParser>
+#include <QJsonObject>
+#include <QString>
+#include <QStringList>
+
+namespace koopinv::app {
+
+void writeOut(const QString& text);
+void writeErr(const QString& text);
+void writeJson(const QJsonObject& object);
+
+/// An invalid command line: exit code 2 with the message.
+struct UsageError {
+  QString message;
+};
+
+/// Parses the options of a command; unknown options and missing values are usage errors
+/// (QCommandLineParser::process() would exit 1 on them).
+void parseOrThrow(QCommandLineParser& parser, const QStringList& arguments);
+
+/// Adds --db PATH.
+void addDatabaseOption(QCommandLineParser& parser);
+/// --db PATH, else the environment variable KOOPINV_DB, else koopinv.sqlite here.
+QString databasePath(const QCommandLineParser& parser);
+
+/// A positive integer argument such as a run id; `what` names it in the message.
+std::int64_t positiveInteger(const QString& text, const QString& what);
+
+}  // namespace koopinv::app
