@@ -19,7 +19,11 @@ option(KOOPINV_BUILD_BENCH "Build the benchmarks" ON)
 add_compile_options(-Wall -Wextra -Wpedantic)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(Qt6 REQUIRED COMPONENTS Core)
+# QCustomPlot must be found after Qt6 with PrintSupport (DEPENDENCIES.md).
+find_package(Qt6 REQUIRED COMPONENTS Core Gui Widgets PrintSupport)
+find_package(QCustomPlotQt6 CONFIG REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMesa REQUIRED IMPORTED_TARGET GLOBAL osmesa)
 find_package(SQLite3 REQUIRED)
 
 # The code version (git describe, dirty flag) is regenerated at every build.
@@ -33,8 +37,8 @@ add_custom_target(koopinv_version_header
   COMMENT "Recording the code version")
 
 add_subdirectory(core)
-add_subdirectory(app)
 add_subdirectory(reports)
+add_subdirectory(app)
 
 if(KOOPINV_BUILD_TESTS)
   enable_testing()

@@ -11,10 +11,11 @@ add_library(koopinv_app STATIC
   sqlite.cpp
   run_database.cpp
   runs_command.cpp
+  report_builder.cpp
 )
 set_target_properties(koopinv_app PROPERTIES AUTOMOC OFF)
 target_include_directories(koopinv_app PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(koopinv_app PUBLIC koopinv_core Qt6::Core SQLite::SQLite3)
+target_link_libraries(koopinv_app PUBLIC koopinv_reports koopinv_core Qt6::Core SQLite::SQLite3)
 add_dependencies(koopinv_app koopinv_version_header)
 qt_add_resources(koopinv_app koopinv_studies
   PREFIX /studies
@@ -22,4 +23,4 @@ qt_add_resources(koopinv_app koopinv_studies
   FILES ${KOOPINV_BUILTIN_STUDIES})
 
 add_executable(koopinv main.cpp)
-target_link_libraries(koopinv PRIVATE koopinv_app)
+target_link_libraries(koopinv PRIVATE koopinv_app Qt6::Widgets)

@@ -3,7 +3,10 @@
 
 #include <exception>
 #include <optional>
+#include <memory>
 #include <thread>
+
+#include <unistd.h>
 
 #include <QCommandLineParser>
 #include <QDateTime>
@@ -17,6 +20,7 @@
 #include "app/builtin_studies.h"
 #include "app/cli_support.h"
 #include "app/exit_codes.h"
+#include "app/report_builder.h"
 #include "app/run_database.h"
 #include "app/run_executor.h"
 #include "app/runs_command.h"
@@ -38,6 +42,7 @@ const QString kUsage = QStringLiteral(
     "                       storing each run in the run database\n"
     "  runs list|show|diff|export|delete\n"
     "                       browse the run database (koopinv runs --help)\n"
+    "  report ID...         render one report for stored runs (koopinv report --help)\n"
     "  db check             check the run database's integrity and schema version\n"
     "  studies              list the built-in studies\n"
     "  studies show NAME    print a built-in study file (a template for your own)\n"
@@ -51,7 +56,7 @@ const QString kUsage = QStringLiteral(
 
 const QString kRunUsage = QStringLiteral(
     "Usage: koopinv run [STUDY...] [--seed N | --seeds A-B] [--threads N] [--check] [--json]\n"
-    "                   [--db PATH | --no-store]\n"
+    "                   [--db PATH | --no-store] [--out DIR | --no-report]\n"
     "\n"
     "STUDY is a built-in study name (koopinv studies) or a study file path; default: paper\n"
     "(paper-nominal, paper-disturbed and paper-monte-carlo). One run per study and seed.\n"
@@ -63,7 +68,9 @@ const QString kRunUsage = QStringLiteral(
     "  --check        validate and print the resolved studies without running them\n"
     "  --json         machine-readable output on stdout\n"
     "  --db PATH      the run database (default: $KOOPINV_DB, else koopinv.sqlite here)\n"
-    "  --no-store     do not store the runs\n"
+    "  --no-store     do not store the runs (and so make no report)\n"
+    "  --out DIR      render the report into DIR/<name>-<first run id>/ (default: koopinv-out)\n"
+    "  --no-report    store the runs but render no report\n"
     "  -h, --help     this help\n");
 
 std::uint64_t parseSeed(const QString& text, const QString& option) {
@@ -160,6 +167,35 @@ int studiesCommand(const QStringList& arguments) {
                        .arg(positional.join(QLatin1Char(' ')))};
 }
 
+/// A progress bar on stderr for runs that take more than a moment, when stderr is a terminal.
+ProgressCallback progressBar() {
+  if (!isatty(fileno(stderr))) return {};
+  const auto start = std::chrono::steady_clock::now();
+  auto last = std::make_shared<std::chrono::steady_clock::time_point>(start);
+  return [start, last](std::size_t done, std::size_t total) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - start < std::chrono::seconds(1) || (done < total && now - *last < std::chrono::milliseconds(100))) return;
+    *last = now;
+    constexpr int width = 40;
+    const int filled = static_cast<int>(width * done / std::max<std::size_t>(total, 1));
+    writeErr(QStringLiteral("\r[%1%2] %3/%4 cases%5")
+                 .arg(QString(filled, QLatin1Char('=')), QString(width - filled, QLatin1Char(' ')))
+                 .arg(done)
+                 .arg(total)
+                 .arg(done == total ? QStringLiteral("\n") : QString()));
+  };
+}
+
+/// Renders the stored runs `ids` into out/<name>-<first id>/ and returns the path of the main
+/// file (report.pdf, or the folder when only PNGs are asked for).
+QString renderStoredReport(RunDatabase& database, const std::vector<std::int64_t>& ids, const QString& out,
+                           reports::FigureFormats formats) {
+  const reports::Report report = reportFromDatabase(database, ids);
+  const QString directory = reportDirectory(out, report);
+  const QStringList files = reports::renderReport(report, directory, formats);
+  return formats == reports::FigureFormats::png ? directory : files.front();
+}
+
 /// The stored form of a computed run: its results with the study document, the case
 /// overrides as written, the times and the environment.
 StoredRun storedRun(const RunResult& run, const RunProvenance& environment) {
@@ -180,9 +216,15 @@ StoredRun storedRun(const RunResult& run, const RunProvenance& environment) {
   stored.provenance.computeSeconds = run.computeSeconds;
   const QJsonArray cases = loaded.resolved[QStringLiteral("cases")].toArray();
   for (std::size_t i = 0; i < run.cases.size(); ++i) {
-    QJsonObject overrides = cases[static_cast<qsizetype>(i)].toObject();
+    // The overrides as written; the points of a sweep are derived from the stored study.
+    QJsonObject overrides = i < static_cast<std::size_t>(cases.size()) && !loaded.resolved.contains(QStringLiteral("sweep"))
+                                ? cases[static_cast<qsizetype>(i)].toObject()
+                                : QJsonObject{};
     overrides.remove(QStringLiteral("label"));
-    stored.cases.push_back({overrides, run.cases[i]});
+    StoredCase c{overrides, run.cases[i]};
+    if (!loaded.storeSeries[i])
+      for (const SeriesField& field : kTrackingSeries) (c.result.tracking.*field.values).resize(0);
+    stored.cases.push_back(std::move(c));
   }
   return stored;
 }
@@ -195,6 +237,8 @@ int runCommand(const QStringList& arguments) {
   parser.addOption({QStringLiteral("check"), QStringLiteral("validate only")});
   parser.addOption({QStringLiteral("json"), QStringLiteral("machine-readable output")});
   parser.addOption({QStringLiteral("no-store"), QStringLiteral("do not store the runs")});
+  parser.addOption({QStringLiteral("no-report"), QStringLiteral("render no report")});
+  parser.addOption({QStringLiteral("out"), QStringLiteral("the report folder"), QStringLiteral("DIR")});
   addDatabaseOption(parser);
   parser.addOption({{QStringLiteral("h"), QStringLiteral("help")}, QStringLiteral("help")});
   parseOrThrow(parser, arguments);
@@ -208,6 +252,11 @@ int runCommand(const QStringList& arguments) {
   const bool store = !parser.isSet(QStringLiteral("no-store"));
   if (!store && parser.isSet(QStringLiteral("db")))
     throw UsageError{QStringLiteral("--db and --no-store: expected one of them, got both")};
+  // A report draws stored runs only: --no-store implies --no-report.
+  const bool report = store && !parser.isSet(QStringLiteral("no-report"));
+  if (parser.isSet(QStringLiteral("out")) && !report)
+    throw UsageError{QStringLiteral("--out: no report is rendered with --no-report or --no-store")};
+  const QString out = parser.isSet(QStringLiteral("out")) ? parser.value(QStringLiteral("out")) : QStringLiteral("koopinv-out");
 
   QStringList names = parser.positionalArguments();
   if (names.isEmpty()) names << QStringLiteral("paper");
@@ -248,7 +297,7 @@ int runCommand(const QStringList& arguments) {
     const std::vector<std::uint64_t> runSeeds = seeds ? *seeds : std::vector<std::uint64_t>{loaded.study.seed};
     for (const std::uint64_t seed : runSeeds) requests.push_back({&loaded, seed});
   }
-  const std::vector<RunResult> runs = executeRuns(requests, threads);
+  const std::vector<RunResult> runs = executeRuns(requests, threads, progressBar());
 
   // Each run is one transaction: stored whole, or (failed, interrupted) not at all.
   std::vector<std::int64_t> ids;
@@ -283,6 +332,46 @@ int runCommand(const QStringList& arguments) {
                  .arg(seconds * 1e3, 0, 'f', 1)
                  .arg(threads));
   }
+  if (report) {
+    const QString path = renderStoredReport(*database, ids, out, reports::FigureFormats::all);
+    writeErr(QStringLiteral("koopinv: report: %1\n").arg(path));
+  }
+  return kSuccess;
+}
+
+const QString kReportUsage = QStringLiteral(
+    "Usage: koopinv report ID... [--out DIR] [--format pdf|png|all] [--db PATH]\n"
+    "\n"
+    "Renders one report of the stored runs ID... from the database alone into\n"
+    "DIR/<name>-<first id>/ (default DIR: koopinv-out): report.pdf and every figure as PDF\n"
+    "(pdf), every figure as PNG (png), or all of them (all, the default).\n");
+
+int reportCommand(const QStringList& arguments) {
+  QCommandLineParser parser;
+  parser.addOption({QStringLiteral("out"), QStringLiteral("the report folder"), QStringLiteral("DIR"), QStringLiteral("koopinv-out")});
+  parser.addOption({QStringLiteral("format"), QStringLiteral("pdf, png or all"), QStringLiteral("FORMAT"), QStringLiteral("all")});
+  addDatabaseOption(parser);
+  parser.addOption({{QStringLiteral("h"), QStringLiteral("help")}, QStringLiteral("help")});
+  parseOrThrow(parser, arguments);
+  if (parser.isSet(QStringLiteral("help"))) {
+    writeOut(kReportUsage);
+    return kSuccess;
+  }
+  const QString format = parser.value(QStringLiteral("format"));
+  reports::FigureFormats formats = reports::FigureFormats::all;
+  if (format == QStringLiteral("pdf")) {
+    formats = reports::FigureFormats::pdf;
+  } else if (format == QStringLiteral("png")) {
+    formats = reports::FigureFormats::png;
+  } else if (format != QStringLiteral("all")) {
+    throw UsageError{QStringLiteral("--format: expected pdf, png or all, got '%1'").arg(format)};
+  }
+  const QStringList words = parser.positionalArguments();
+  if (words.isEmpty()) throw UsageError{QStringLiteral("report: expected one or more run ids, got none")};
+  std::vector<std::int64_t> ids;
+  for (const QString& word : words) ids.push_back(positiveInteger(word, QStringLiteral("report")));
+  RunDatabase database(databasePath(parser), RunDatabase::Access::existing);
+  writeOut(renderStoredReport(database, ids, parser.value(QStringLiteral("out")), formats) + QLatin1Char('\n'));
   return kSuccess;
 }
 
@@ -314,8 +403,9 @@ int runCli(const QStringList& arguments) {
     if (command == QStringLiteral("studies")) return studiesCommand(rest);
     if (command == QStringLiteral("runs")) return runsCommand(QStringList{arguments.value(0)} + arguments.mid(2));
     if (command == QStringLiteral("db")) return dbCommand(QStringList{arguments.value(0)} + arguments.mid(2));
+    if (command == QStringLiteral("report")) return reportCommand(rest);
     if (command.isEmpty()) throw UsageError{QStringLiteral("expected a command")};
-    throw UsageError{QStringLiteral("unknown command '%1' (expected run, runs, db or studies)").arg(command)};
+    throw UsageError{QStringLiteral("unknown command '%1' (expected run, runs, report, db or studies)").arg(command)};
   } catch (const UsageError& error) {
     writeErr(QStringLiteral("koopinv: error: %1\nTry 'koopinv --help'.\n").arg(error.message));
     return kInvalidInput;

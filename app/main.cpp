@@ -1,10 +1,52 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
+#include <cstdlib>
+#include <ctime>
+#include <memory>
+
+#include <QApplication>
 #include <QCoreApplication>
+#include <QDir>
+#include <QFile>
+#include <QHashFunctions>
+
+#include <unistd.h>
 
 #include "app/cli.h"
 
+namespace {
+
+/// Whether the command draws (and so needs QApplication: QCustomPlot is a QWidget).
+bool draws(int argc, char** argv) {
+  if (argc < 2) return false;
+  const QByteArray command(argv[1]);
+  return command == "run" || command == "report";
+}
+
+/// Headless by default, and deterministic: offscreen unless the user chose a platform, a
+/// fixed hash seed and UTC (both change the bytes of Qt's PDFs otherwise).
+void prepareEnvironment() {
+  if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
+  if (qEnvironmentVariableIsEmpty("XDG_RUNTIME_DIR")) {
+    const QString dir = QDir::temp().filePath(QStringLiteral("koopinv-runtime-%1").arg(QString::number(getuid())));
+    QDir().mkpath(dir);
+    QFile::setPermissions(dir, QFileDevice::ReadOwner | QFileDevice::WriteOwner | QFileDevice::ExeOwner);
+    qputenv("XDG_RUNTIME_DIR", dir.toLocal8Bit());
+  }
+  qputenv("TZ", "UTC");
+  tzset();
+  QHashSeed::setDeterministicGlobalSeed();
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
-  QCoreApplication application(argc, argv);
+  prepareEnvironment();
+  std::unique_ptr<QCoreApplication> application;
+  if (draws(argc, argv)) {
+    application = std::make_unique<QApplication>(argc, argv);
+  } else {
+    application = std::make_unique<QCoreApplication>(argc, argv);
+  }
   QCoreApplication::setApplicationName(QStringLiteral("koopinv"));
   return koopinv::app::runCli(QCoreApplication::arguments());
 }

@@ -7,7 +7,6 @@
 #include <tuple>
 
 #include <QFileInfo>
-#include <QJsonArray>
 #include <QJsonDocument>
 #include <QStringList>
 #include <QSysInfo>
@@ -58,8 +57,8 @@ CREATE TABLE cases (
   rank            INTEGER,
   threshold       REAL,
   residual        REAL,
-  K               TEXT,               -- JSON array, shortest round-trip digits
-  singular_values TEXT,               -- JSON array
+  K               BLOB,               -- little-endian IEEE 754 float64, like series.data
+  singular_values BLOB,               -- little-endian IEEE 754 float64
   diverged_at     REAL,
   UNIQUE (run_id, position),
   UNIQUE (run_id, label)
@@ -91,11 +90,13 @@ QDateTime fromIso(const QString& text) {
   return time;
 }
 
-QByteArray encode(const Eigen::RowVectorXd& values) {
+/// Doubles as little-endian IEEE 754 float64: lossless for every value (-0, NaN, infinities).
+QByteArray encode(const Eigen::Ref<const Eigen::RowVectorXd>& values) {
   QByteArray bytes(static_cast<qsizetype>(values.size()) * 8, Qt::Uninitialized);
   for (Eigen::Index i = 0; i < values.size(); ++i) {
+    const double value = values(i);
     std::uint64_t bits;
-    std::memcpy(&bits, &values(i), 8);
+    std::memcpy(&bits, &value, 8);
     qToLittleEndian(bits, bytes.data() + i * 8);
   }
   return bytes;
@@ -108,19 +109,6 @@ Eigen::RowVectorXd decode(const QByteArray& bytes, std::int64_t count) {
     const std::uint64_t bits = qFromLittleEndian<std::uint64_t>(bytes.constData() + i * 8);
     std::memcpy(&values(i), &bits, 8);
   }
-  return values;
-}
-
-QString jsonText(const Eigen::VectorXd& values) {
-  QJsonArray array;
-  for (Eigen::Index i = 0; i < values.size(); ++i) array.append(values(i));
-  return QString::fromUtf8(QJsonDocument(array).toJson(QJsonDocument::Compact));
-}
-
-Eigen::VectorXd fromJsonText(const QString& text) {
-  const QJsonArray array = QJsonDocument::fromJson(text.toUtf8()).array();
-  Eigen::VectorXd values(array.size());
-  for (qsizetype i = 0; i < array.size(); ++i) values(i) = array[i].toDouble();
   return values;
 }
 
@@ -262,8 +250,8 @@ std::int64_t RunDatabase::storeRun(const StoredRun& run) {
         .bind(8, static_cast<std::int64_t>(c.fit.rank))
         .bind(9, c.fit.threshold)
         .bind(10, c.fit.residual)
-        .bind(11, jsonText(c.fit.K))
-        .bind(12, jsonText(c.fit.singularValues));
+        .bind(11, encode(c.fit.K.transpose()))
+        .bind(12, encode(c.fit.singularValues.transpose()));
     if (c.tracking.diverged) {
       insertCase.bind(13, c.tracking.divergedAt);
     } else {
@@ -283,6 +271,7 @@ std::int64_t RunDatabase::storeRun(const StoredRun& run) {
     }
     for (const SeriesField& field : kTrackingSeries) {
       const Eigen::RowVectorXd& values = c.tracking.*field.values;
+      if (values.size() == 0) continue;  // not kept (store_series), or diverged at once
       insertSeries.reset();
       insertSeries.bind(1, caseId)
           .bind(2, QLatin1String(field.name))
@@ -382,8 +371,9 @@ StoredRun RunDatabase::loadRun(std::int64_t id, bool withSeries) {
     c.fit.rank = static_cast<int>(cases.integer(6));
     c.fit.threshold = cases.real(7);
     c.fit.residual = cases.real(8);
-    c.fit.K = fromJsonText(cases.text(9));
-    c.fit.singularValues = fromJsonText(cases.text(10));
+    const QByteArray K = cases.blob(9), singularValues = cases.blob(10);
+    c.fit.K = decode(K, K.size() / 8).transpose();
+    c.fit.singularValues = decode(singularValues, singularValues.size() / 8).transpose();
     c.tracking.diverged = c.status == CaseStatus::diverged;
     if (c.tracking.diverged) c.tracking.divergedAt = cases.real(11);
 

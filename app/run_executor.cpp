@@ -10,7 +10,8 @@
 
 namespace koopinv::app {
 
-std::vector<RunResult> executeRuns(const std::vector<RunRequest>& requests, int threads) {
+std::vector<RunResult> executeRuns(const std::vector<RunRequest>& requests, int threads,
+                                   const ProgressCallback& progress) {
   struct Unit {
     std::size_t run, index;
   };
@@ -33,6 +34,8 @@ std::vector<RunResult> executeRuns(const std::vector<RunRequest>& requests, int 
   std::atomic<std::size_t> next{0};
   std::exception_ptr failure;
   std::mutex failureMutex;
+  std::mutex progressMutex;
+  std::size_t done = 0;
   const auto work = [&] {
     for (std::size_t u = next++; u < units.size(); u = next++) {
       const Unit unit = units[u];
@@ -44,6 +47,10 @@ std::vector<RunResult> executeRuns(const std::vector<RunRequest>& requests, int 
         results[unit.run].cases[unit.index] = runCase(spec, requests[unit.run].seed);
         timing.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         timing.finished = std::chrono::system_clock::now();
+        if (progress) {
+          const std::lock_guard<std::mutex> lock(progressMutex);
+          progress(++done, units.size());
+        }
       } catch (...) {
         const std::lock_guard<std::mutex> lock(failureMutex);
         if (!failure) failure = std::current_exception();

@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -29,7 +30,12 @@ struct RunResult {
   std::chrono::system_clock::time_point started, finished;
 };
 
+/// Called after each case with the number of cases done and the total, from the worker
+/// threads, one call at a time.
+using ProgressCallback = std::function<void(std::size_t done, std::size_t total)>;
+
 /// Computes every run; `threads` >= 1. A failure inside core is rethrown (internal failure).
-std::vector<RunResult> executeRuns(const std::vector<RunRequest>& requests, int threads);
+std::vector<RunResult> executeRuns(const std::vector<RunRequest>& requests, int threads,
+                                   const ProgressCallback& progress = {});
 
 }  // namespace koopinv::app

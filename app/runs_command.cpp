@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "app/runs_command.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 
 #include <QJsonArray>
@@ -103,8 +105,11 @@ int listCommand(const QStringList& arguments) {
   RunFilter filter;
   if (parser.isSet(QStringLiteral("study"))) filter.study = parser.value(QStringLiteral("study"));
   if (parser.isSet(QStringLiteral("since"))) filter.since = sinceOption(parser.value(QStringLiteral("since")));
-  if (parser.isSet(QStringLiteral("limit")))
-    filter.limit = static_cast<int>(positiveInteger(parser.value(QStringLiteral("limit")), QStringLiteral("--limit")));
+  if (parser.isSet(QStringLiteral("limit"))) {
+    const std::int64_t limit = positiveInteger(parser.value(QStringLiteral("limit")), QStringLiteral("--limit"));
+    // Larger limits than there can be runs mean "all of them".
+    filter.limit = static_cast<int>(std::min<std::int64_t>(limit, std::numeric_limits<int>::max()));
+  }
   RunDatabase db(databasePath(parser), RunDatabase::Access::existing);
   const std::vector<RunListing> runs = db.listRuns(filter);
   if (parser.isSet(QStringLiteral("json"))) {

@@ -31,7 +31,11 @@ const QStringList kCaseKeys = {"plant",     "relative_degree", "reference",
                                "operator",  "simulation",      "identification",
                                "tracking"};
 const QStringList kStudyKeys = QStringList{"name", "description", "seed"} + kCaseKeys +
-                               QStringList{"cases"};
+                               QStringList{"cases", "sweep", "store_series"};
+/// Sweeps larger than this are refused: they are almost certainly a mistake.
+constexpr qsizetype kMostSweepPoints = 100000;
+/// Cases that keep their series when a sweep study does not say (store_series).
+constexpr qsizetype kDefaultStoredSweepPoints = 5;
 /// The label of the one case of a study without "cases".
 const QString kDefaultLabel = QStringLiteral("default");
 
@@ -558,6 +562,99 @@ void addUnique(std::vector<std::string>& list, const std::string& item) {
 
 }  // namespace
 
+
+// ---- Sweeps
+
+/// One axis of a sweep: the case field (a dotted path) and its values.
+struct SweepAxis {
+  QString path;
+  QJsonArray values;
+};
+
+/// The axes of "sweep": {"operator.N": [2, 4], "operator.dt": [0.25, 0.5]}.
+std::vector<SweepAxis> sweepAxes(const Node& node) {
+  std::vector<SweepAxis> axes;
+  if (node.missing()) return axes;
+  if (!node.value.isObject() || node.value.toObject().isEmpty())
+    reject(node, QStringLiteral("an object of case fields and their values, e.g. {\"operator.N\": [10, 20]}"));
+  qsizetype points = 1;
+  const QJsonObject sweep = node.value.toObject();
+  for (auto it = sweep.begin(); it != sweep.end(); ++it) {
+    const Node axis{it.value(), QStringLiteral("sweep[\"%1\"]").arg(it.key())};
+    const QString head = it.key().section(QLatin1Char('.'), 0, 0);
+    if (!kCaseKeys.contains(head) || it.key().split(QLatin1Char('.')).contains(QString()))
+      throw InputError(axis.path, QStringLiteral("expected a case field such as operator.N (one of %1, then its keys), got \"%2\"")
+                                      .arg(kCaseKeys.join(QStringLiteral(", ")), it.key()));
+    if (!it.value().isArray() || it.value().toArray().isEmpty())
+      reject(axis, QStringLiteral("a non-empty array of values"));
+    for (const QJsonValue& v : it.value().toArray())
+      if (!v.isDouble() && !v.isString() && !v.isBool()) reject(axis, QStringLiteral("an array of numbers or strings"));
+    points *= it.value().toArray().size();
+    if (points > kMostSweepPoints)
+      throw InputError(node.path, QStringLiteral("expected at most %1 points, got more").arg(kMostSweepPoints));
+    axes.push_back({it.key(), it.value().toArray()});
+  }
+  return axes;
+}
+
+/// `object` with the value at the dotted `path` set.
+QJsonObject withPath(QJsonObject object, const QStringList& path, const QJsonValue& value) {
+  if (path.size() == 1) {
+    object.insert(path.front(), value);
+    return object;
+  }
+  object.insert(path.front(), withPath(object.value(path.front()).toObject(), path.mid(1), value));
+  return object;
+}
+
+/// One point of a sweep: its override and its label ("N=20 dt=0.5").
+struct SweepPoint {
+  QJsonObject override;
+  QString label;
+};
+
+std::vector<SweepPoint> sweepPoints(const std::vector<SweepAxis>& axes) {
+  std::vector<SweepPoint> points{SweepPoint{}};
+  for (const SweepAxis& axis : axes) {
+    std::vector<SweepPoint> next;
+    for (const SweepPoint& point : points) {
+      for (const QJsonValue& value : axis.values) {
+        const QString name = axis.path.section(QLatin1Char('.'), -1);
+        const QString text = value.isString() ? value.toString() : compact(value);
+        next.push_back({withPath(point.override, axis.path.split(QLatin1Char('.')), value),
+                        point.label.isEmpty() ? name + '=' + text : point.label + ' ' + name + '=' + text});
+      }
+    }
+    points = std::move(next);
+  }
+  return points;
+}
+
+/// Which cases keep their series: "all", "none", a list of labels, or by default all cases, or
+/// for a sweep a handful spread over it (the first and last among them).
+std::vector<bool> storedSeries(const Node& node, const QStringList& labels, bool swept) {
+  const auto all = [&](bool keep) { return std::vector<bool>(static_cast<std::size_t>(labels.size()), keep); };
+  if (node.missing()) {
+    if (!swept || labels.size() <= kDefaultStoredSweepPoints) return all(true);
+    std::vector<bool> keep = all(false);
+    for (qsizetype i = 0; i < kDefaultStoredSweepPoints; ++i)
+      keep[static_cast<std::size_t>(i * (labels.size() - 1) / (kDefaultStoredSweepPoints - 1))] = true;
+    return keep;
+  }
+  if (node.value == QJsonValue(QStringLiteral("all"))) return all(true);
+  if (node.value == QJsonValue(QStringLiteral("none"))) return all(false);
+  if (!node.value.isArray()) reject(node, QStringLiteral("\"all\", \"none\" or an array of case labels"));
+  std::vector<bool> keep = all(false);
+  for (qsizetype i = 0; i < node.value.toArray().size(); ++i) {
+    const Node entry = node.element(i);
+    const qsizetype at = labels.indexOf(entry.value.toString());
+    if (!entry.value.isString() || at < 0)
+      reject(entry, QStringLiteral("the label of a case (such as \"%1\")").arg(labels.front()));
+    keep[static_cast<std::size_t>(at)] = true;
+  }
+  return keep;
+}
+
 LoadedStudy parseStudy(const QByteArray& json, const QString& source) {
   QJsonParseError parseError;
   const QJsonDocument document = QJsonDocument::fromJson(json, &parseError);
@@ -598,41 +695,66 @@ LoadedStudy parseStudy(const QByteArray& json, const QString& source) {
   else if (!casesNode.value.isArray() || casesNode.value.toArray().isEmpty())
     reject(casesNode, QStringLiteral("a non-empty array of objects"));
 
+  const Node sweepNode = root.field("sweep");
+  const std::vector<SweepPoint> points = sweepNode.missing() ? std::vector<SweepPoint>{SweepPoint{}}
+                                                             : sweepPoints(sweepAxes(sweepNode));
+  const bool swept = !sweepNode.missing();
+  const bool namedCases = !root.field("cases").missing();
+
   QJsonArray resolvedCases;
-  QStringList labels;
+  QStringList caseLabels;  // as written
+  QStringList labels;      // of every case run, sweep points included
   for (qsizetype i = 0; i < casesNode.value.toArray().size(); ++i) {
     const Node entry = casesNode.element(i);
-    QJsonObject override = object(entry, QStringList{"label"} + kCaseKeys);
+    QJsonObject written = object(entry, QStringList{"label"} + kCaseKeys);
     const Node labelNode = entry.field("label");
-    const QString label = nonEmptyString(labelNode);
-    if (const qsizetype j = labels.indexOf(label); j >= 0)
+    const QString caseLabel = nonEmptyString(labelNode);
+    if (const qsizetype j = caseLabels.indexOf(caseLabel); j >= 0)
       reject(labelNode, QStringLiteral("a unique label (cases[%1] has it too)").arg(j));
-    labels.append(label);
-    override.remove("label");
+    caseLabels.append(caseLabel);
+    written.remove("label");
 
-    CaseReading reading;
-    try {
-      reading = readCase(merged(top, override), label);
-    } catch (const InputError& e) {
-      if (fromOverride(override, e.path()))
-        throw InputError(entry.path + '.' + e.path(), e.reason());
-      throw InputError(e.path(), e.reason() + " (in " + entry.path + ")");
+    for (const SweepPoint& point : points) {
+      // A sweep point overrides the case as the case overrides the study.
+      const QJsonObject override = merged(written, point.override);
+      const QString label = !swept ? caseLabel : namedCases ? caseLabel + ' ' + point.label : point.label;
+      CaseReading reading;
+      try {
+        reading = readCase(merged(top, override), label);
+      } catch (const InputError& e) {
+        if (swept && fromOverride(point.override, e.path()))
+          throw InputError(QStringLiteral("sweep[\"%1\"]").arg(e.path()), e.reason() + " (at the point " + point.label + ")");
+        if (fromOverride(written, e.path()))
+          throw InputError(entry.path + '.' + e.path(), e.reason() + (swept ? " (at the sweep point " + point.label + ")" : QString()));
+        throw InputError(e.path(), e.reason() + " (in " + (swept ? "the sweep point " + point.label : entry.path) + ")");
+      }
+      const QString warningPath = override.contains("plant") ? entry.path + ".plant" : "plant";
+      for (const std::string& warning : reading.warnings)
+        addUnique(loaded.warnings, warningPath.toStdString() + ": " + warning);
+      if (!swept) {
+        QJsonObject resolvedCase = merged(written, difference(reading.json, base.json));
+        resolvedCase.insert("label", caseLabel);
+        resolvedCases.append(resolvedCase);
+      }
+      labels.append(label);
+      study.cases.push_back(std::move(reading.spec));
     }
-    const QString warningPath = override.contains("plant") ? entry.path + ".plant" : "plant";
-    for (const std::string& warning : reading.warnings)
-      addUnique(loaded.warnings, warningPath.toStdString() + ": " + warning);
-
-    QJsonObject resolvedCase = merged(override, difference(reading.json, base.json));
-    resolvedCase.insert("label", label);
-    resolvedCases.append(resolvedCase);
-    study.cases.push_back(std::move(reading.spec));
   }
+  loaded.storeSeries = storedSeries(root.field("store_series"), labels, swept);
 
+  if (swept) {
+    // A sweep study is stored as written (with its seed): its hundreds of cases are derived
+    // from it, and parsing it again gives the same cases.
+    loaded.resolved = top;
+    loaded.resolved.insert("seed", static_cast<qint64>(study.seed));
+    return loaded;
+  }
   loaded.resolved = base.json;
   loaded.resolved.insert("name", name);
   loaded.resolved.insert("description", description);
   loaded.resolved.insert("seed", static_cast<qint64>(study.seed));
   loaded.resolved.insert("cases", resolvedCases);
+  if (!root.field("store_series").missing()) loaded.resolved.insert("store_series", root.field("store_series").value);
   return loaded;
 }
 

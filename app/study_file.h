@@ -10,6 +10,10 @@
 ///         for each case i:  merged = base document <- case i's overrides (objects merge key
 ///                           by key, arrays and scalars replace); parse merged as the base
 ///
+/// A "sweep" ({"operator.N": [2, 4], "operator.dt": [0.25, 0.5]}) turns every case into one
+/// case per combination of the values, labelled by them ("N=2 dt=0.25"; "<case> N=2 dt=0.25"
+/// when the study names its cases); the values override the case as a case overrides the study.
+///
 /// Every rejection is an InputError whose message starts with the JSON path of the field
 /// (`identification.samples.count: expected a positive integer, got -3`); an error that comes
 /// from a case's override has the path prefixed by `cases[i].`.
@@ -44,6 +48,8 @@ struct LoadedStudy {
   QJsonObject resolved; ///< the study with every default filled in; parses to the same Study
   QString source;       ///< "built-in" or the file path
   std::vector<std::string> warnings;  ///< e.g. a minimum-phase plant, as `plant: ...`
+  /// Per case of `study`: whether its time series are stored ("store_series").
+  std::vector<bool> storeSeries;
 };
 
 /// Parses and validates a study document. `source` names it in messages and in the result.

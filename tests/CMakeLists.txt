@@ -16,6 +16,7 @@ gtest_discover_tests(koopinv_core_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(koopinv_app_tests
   app/test_study_file.cpp
+  app/test_run_database.cpp
 )
 target_link_libraries(koopinv_app_tests PRIVATE koopinv_app GTest::gtest_main)
 gtest_discover_tests(koopinv_app_tests DISCOVERY_TIMEOUT 60)
@@ -30,3 +31,17 @@ target_compile_definitions(koopinv_cli_tests PRIVATE
   KOOPINV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(koopinv_cli_tests koopinv)
 gtest_discover_tests(koopinv_cli_tests DISCOVERY_TIMEOUT 60)
+
+# Rendering tests (reports/): real offscreen Qt, real OSMesa.
+add_subdirectory(reports)
+
+# The run database through the real binary; opens the files with SQLite itself to look inside.
+add_executable(koopinv_runs_cli_tests
+  cli/test_runs_cli.cpp
+)
+target_link_libraries(koopinv_runs_cli_tests PRIVATE Qt6::Core SQLite::SQLite3 GTest::gtest_main)
+target_compile_definitions(koopinv_runs_cli_tests PRIVATE
+  KOOPINV_BINARY="$<TARGET_FILE:koopinv>"
+  KOOPINV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(koopinv_runs_cli_tests koopinv)
+gtest_discover_tests(koopinv_runs_cli_tests DISCOVERY_TIMEOUT 60)

@@ -150,7 +150,7 @@ QJsonObject minimalStudy() {
 
 TEST(BuiltinStudies, NamesAreSortedAndTheAliasExpands) {
   EXPECT_EQ(builtinStudyNames(),
-            QStringList({"paper-disturbed", "paper-monte-carlo", "paper-nominal"}));
+            QStringList({"paper-disturbed", "paper-monte-carlo", "paper-nominal", "paper-sweep"}));
   EXPECT_EQ(expandStudyName("paper"),
             QStringList({"paper-nominal", "paper-disturbed", "paper-monte-carlo"}));
   EXPECT_EQ(expandStudyName("paper-nominal"), QStringList({"paper-nominal"}));
@@ -373,7 +373,7 @@ const BadInput kBadInputs[] = {
   {"DescriptionNotString", "description", "3", "description: expected a string, got 3"},
   {"NegativeSeed", "seed", "-1", "seed: expected a non-negative integer, got -1"},
   {"FractionalSeed", "seed", "1.5", "seed: expected a non-negative integer, got 1.5"},
-  {"UnknownTopLevelKey", "nme", R"("x")", "nme: unknown key (expected one of name, description, seed, plant, relative_degree, reference, operator, simulation, identification, tracking, cases)"},
+  {"UnknownTopLevelKey", "nme", R"("x")", "nme: unknown key (expected one of name, description, seed, plant, relative_degree, reference, operator, simulation, identification, tracking, cases, sweep, store_series)"},
 
   {"MissingPlant", "plant", nullptr, "plant: required field is missing (expected an object)"},
   {"PlantNotObject", "plant", "[1, 2]", "plant: expected an object, got [1,2]"},
@@ -500,7 +500,7 @@ TEST(BadStudyFile, TopLevelNotAnObject) {
 TEST(BadStudyFile, UnknownStudyName) {
   EXPECT_EQ(loadErrorOf("no-such-study"),
             "study: no built-in study or file named 'no-such-study' (built-in studies: paper, "
-            "paper-disturbed, paper-monte-carlo, paper-nominal)");
+            "paper-disturbed, paper-monte-carlo, paper-nominal, paper-sweep)");
 }
 
 TEST(BadStudyFile, AliasIsNotOneStudy) {

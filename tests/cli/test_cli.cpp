@@ -18,18 +18,19 @@ struct Outcome {
   QByteArray out, err;
 };
 
-/// Every run of this test process stores into its own database, never into the working
-/// directory's.
-QString testDatabase() {
+/// Every run of this test process stores into its own database and renders its reports into
+/// its own folder, never into the source or build tree.
+const QTemporaryDir& testDirectory() {
   static const QTemporaryDir dir;
-  return dir.filePath(QStringLiteral("koopinv.sqlite"));
+  return dir;
 }
 
 Outcome koopinv(const QStringList& arguments) {
   QProcess process;
   QProcessEnvironment environment = QProcessEnvironment::systemEnvironment();
-  environment.insert(QStringLiteral("KOOPINV_DB"), testDatabase());
+  environment.insert(QStringLiteral("KOOPINV_DB"), testDirectory().filePath(QStringLiteral("koopinv.sqlite")));
   process.setProcessEnvironment(environment);
+  process.setWorkingDirectory(testDirectory().path());
   process.start(QStringLiteral(KOOPINV_BINARY), arguments);
   EXPECT_TRUE(process.waitForFinished(120000)) << arguments.join(' ').toStdString();
   return {process.exitStatus() == QProcess::NormalExit ? process.exitCode() : -1,
@@ -219,12 +220,12 @@ QStringList withStudy(const QTemporaryDir& dir, const std::function<void(QJsonOb
 const std::vector<BadInput>& badInputs() {
   static const std::vector<BadInput> rows = {
       {"unknown command", [](const QTemporaryDir&) { return QStringList{QStringLiteral("fly")}; },
-       "unknown command 'fly' (expected run, runs, db or studies)"},
+       "unknown command 'fly' (expected run, runs, report, db or studies)"},
       {"no command", [](const QTemporaryDir&) { return QStringList{}; }, "expected a command"},
       {"seeds not a range", [](const QTemporaryDir&) { return QStringList{QStringLiteral("run"), QStringLiteral("--seeds"), QStringLiteral("1..3")}; },
        "--seeds: expected a range A-B of non-negative integers, got '1..3'"},
       {"studies show unknown", [](const QTemporaryDir&) { return QStringList{QStringLiteral("studies"), QStringLiteral("show"), QStringLiteral("x")}; },
-       "studies show: no built-in study named 'x' (built-in studies: paper-disturbed, paper-monte-carlo, paper-nominal)"},
+       "studies show: no built-in study named 'x' (built-in studies: paper-disturbed, paper-monte-carlo, paper-nominal, paper-sweep)"},
       {"unknown option", [](const QTemporaryDir&) { return QStringList{QStringLiteral("run"), QStringLiteral("--fast")}; },
        "Unknown option 'fast'."},
       {"missing option value", [](const QTemporaryDir&) { return QStringList{QStringLiteral("run"), QStringLiteral("--seed")}; },
@@ -238,7 +239,7 @@ const std::vector<BadInput>& badInputs() {
       {"zero threads", [](const QTemporaryDir&) { return QStringList{QStringLiteral("run"), QStringLiteral("--threads"), QStringLiteral("0")}; },
        "--threads: expected an integer from 1 to 1024, got '0'"},
       {"unknown study", [](const QTemporaryDir&) { return QStringList{QStringLiteral("run"), QStringLiteral("no-such-study")}; },
-       "study: no built-in study or file named 'no-such-study' (built-in studies: paper, paper-disturbed, paper-monte-carlo, paper-nominal)"},
+       "study: no built-in study or file named 'no-such-study' (built-in studies: paper, paper-disturbed, paper-monte-carlo, paper-nominal, paper-sweep)"},
       {"invalid JSON", [](const QTemporaryDir& dir) {
          const QString path = dir.filePath(QStringLiteral("broken.json"));
          QFile file(path);

@@ -1,0 +1,81 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "app/report_builder.h"
+
+#include <set>
+
+#include <QDir>
+#include <QJsonArray>
+#include <QJsonDocument>
+
+#include "app/builtin_studies.h"
+#include "app/study_file.h"
+
+namespace koopinv::app {
+namespace {
+
+void flatten(const QJsonValue& value, const QString& path, std::vector<std::pair<QString, QString>>& rows) {
+  if (value.isObject()) {
+    const QJsonObject object = value.toObject();
+    for (auto it = object.begin(); it != object.end(); ++it)
+      flatten(it.value(), path.isEmpty() ? it.key() : path + QLatin1Char('.') + it.key(), rows);
+    return;
+  }
+  const QString text = QString::fromUtf8(QJsonDocument(QJsonArray{value}).toJson(QJsonDocument::Compact));
+  rows.emplace_back(path, text.mid(1).chopped(1));
+}
+
+reports::ReportRun reportRun(const StoredRun& stored) {
+  reports::ReportRun run;
+  run.id = stored.id;
+  run.study = stored.study;
+  run.source = stored.source;
+  run.seed = stored.seed;
+  const RunProvenance& p = stored.provenance;
+  run.command = p.command;
+  const QString study = stored.source == QStringLiteral("built-in") ? stored.study : stored.source;
+  run.replay = QStringLiteral("koopinv run %1 --seed %2").arg(study).arg(stored.seed);
+  run.started = p.started;
+  run.finished = p.finished;
+  run.wallSeconds = p.wallSeconds;
+  run.computeSeconds = p.computeSeconds;
+  run.threads = p.threads;
+  run.codeVersion = p.codeVersion;
+  run.codeDirty = p.codeDirty;
+  run.eigenVersion = p.eigenVersion;
+  run.qtVersion = p.qtVersion;
+  run.sqliteVersion = p.sqliteVersion;
+  run.compiler = p.compiler;
+  run.host = p.host;
+  // The stored study, read back: the cases exactly as they were run.
+  const LoadedStudy loaded = parseStudy(QJsonDocument(stored.document).toJson(), QStringLiteral("run %1").arg(stored.id));
+  run.description = QString::fromStdString(loaded.study.description);
+  run.specs = loaded.study.cases;
+  QJsonObject settings = stored.document;
+  settings.remove(QStringLiteral("name"));
+  settings.remove(QStringLiteral("description"));
+  flatten(settings, QString(), run.settings);
+  for (const StoredCase& c : stored.cases) run.results.push_back(c.result);
+  return run;
+}
+
+}  // namespace
+
+reports::Report reportFromDatabase(RunDatabase& database, const std::vector<std::int64_t>& ids) {
+  reports::Report report;
+  report.databasePath = database.path();
+  std::set<QString> studies;
+  for (const std::int64_t id : ids) {
+    report.runs.push_back(reportRun(database.loadRun(id, true)));
+    studies.insert(report.runs.back().study);
+  }
+  const QStringList paper = expandStudyName(QStringLiteral("paper"));
+  const bool allPaper = std::all_of(studies.begin(), studies.end(), [&](const QString& s) { return paper.contains(s); });
+  report.name = studies.size() > 1 && allPaper ? QStringLiteral("paper") : report.runs.front().study;
+  return report;
+}
+
+QString reportDirectory(const QString& out, const reports::Report& report) {
+  return QDir(out).filePath(QStringLiteral("%1-%2").arg(report.name).arg(report.runs.front().id));
+}
+
+}  // namespace koopinv::app

@@ -1,0 +1,90 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "reports/figure_export.h"
+
+#include <functional>
+#include <stdexcept>
+
+#include <QBuffer>
+#include <QImage>
+#include <QPdfWriter>
+#include <QSaveFile>
+
+#include <qcustomplot.h>
+
+namespace koopinv::reports {
+
+void writeFileAtomically(const QString& path, const QByteArray& bytes) {
+  QSaveFile file(path);
+  if (!file.open(QIODevice::WriteOnly) || file.write(bytes) != bytes.size() || !file.commit())
+    throw std::runtime_error("cannot write " + path.toStdString() + ": " + file.errorString().toStdString());
+}
+
+void savePng(QCustomPlot& plot, const QString& path, QSize pixels) {
+  const QPixmap image = plot.toPixmap(pixels.width() / 2, pixels.height() / 2, 2.0);
+  if (image.width() != pixels.width() || image.height() != pixels.height())
+    throw std::runtime_error("the figure rendered at the wrong size for " + path.toStdString());
+  saveImagePng(image.toImage(), path);
+}
+
+void pinPdfCreationDate(QByteArray& pdf, const QDateTime& created) {
+  const QByteArray key("/CreationDate (D:");
+  const qsizetype at = pdf.indexOf(key);
+  if (at < 0) throw std::runtime_error("the PDF has no /CreationDate");
+  const QByteArray digits = created.toUTC().toString(QStringLiteral("yyyyMMddHHmmss")).toLatin1();
+  const qsizetype start = at + key.size();
+  for (qsizetype i = 0; i < digits.size(); ++i) {
+    if (start + i >= pdf.size() || !std::isdigit(static_cast<unsigned char>(pdf[start + i])))
+      throw std::runtime_error("the PDF's /CreationDate is not in the expected form");
+    pdf[start + i] = digits[i];
+  }
+}
+
+namespace {
+
+/// A one-page PDF of `logical` pixels at 96 dpi, its page painted by `paint`.
+void writeOnePagePdf(const QString& path, QSize logical, const QString& title, const QDateTime& created,
+                     const std::function<void(QCPPainter&)>& paint) {
+  QByteArray bytes;
+  {
+    QBuffer buffer(&bytes);
+    buffer.open(QIODevice::WriteOnly);
+    QPdfWriter writer(&buffer);
+    writer.setResolution(96);
+    writer.setCreator(QStringLiteral("koopinv"));
+    writer.setTitle(title);
+    writer.setPageMargins(QMarginsF(0, 0, 0, 0));
+    writer.setPageSize(QPageSize(QSizeF(logical.width() * 72.0 / 96.0, logical.height() * 72.0 / 96.0), QPageSize::Point,
+                                 QString(), QPageSize::ExactMatch));
+    QCPPainter painter;
+    if (!painter.begin(&writer)) throw std::runtime_error("cannot start the PDF for " + path.toStdString());
+    painter.setMode(QCPPainter::pmVectorized);
+    painter.setMode(QCPPainter::pmNoCaching);
+    paint(painter);
+    painter.end();
+  }
+  pinPdfCreationDate(bytes, created);
+  writeFileAtomically(path, bytes);
+}
+
+}  // namespace
+
+void savePdf(QCustomPlot& plot, const QString& path, QSize logical, const QString& title, const QDateTime& created) {
+  writeOnePagePdf(path, logical, title, created,
+                  [&](QCPPainter& painter) { plot.toPainter(&painter, logical.width(), logical.height()); });
+}
+
+void saveImagePng(const QImage& image, const QString& path) {
+  QByteArray bytes;
+  QBuffer buffer(&bytes);
+  buffer.open(QIODevice::WriteOnly);
+  if (!image.save(&buffer, "PNG")) throw std::runtime_error("cannot encode the PNG for " + path.toStdString());
+  writeFileAtomically(path, bytes);
+}
+
+void saveImagePdf(const QImage& image, const QString& path, QSize logical, const QString& title, const QDateTime& created) {
+  writeOnePagePdf(path, logical, title, created, [&](QCPPainter& painter) {
+    painter.drawImage(QRectF(0, 0, logical.width(), logical.height()), image);
+  });
+}
+
+}  // namespace koopinv::reports

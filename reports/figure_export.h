@@ -1,0 +1,42 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// @file figure_export.h
+/// Writing figures to files: PNG at a given pixel size, and vector PDF. Every write is checked
+/// (a failure throws), and files are written whole or not at all.
+///
+/// Determinism: the same figure gives byte-identical files. PNG is; Qt's PDF is made so by a
+/// deterministic hash seed (set by the application before Qt starts), TZ=UTC, and the creation
+/// date set in place to the run's own time (pinPdfCreationDate), so the date in the file is true
+/// and the bytes depend on the stored run alone.
+
+#include <QByteArray>
+#include <QDateTime>
+#include <QSize>
+#include <QString>
+
+class QCustomPlot;
+class QImage;
+
+namespace koopinv::reports {
+
+/// Writes `plot` as a PNG of exactly `pixels`.
+void savePng(QCustomPlot& plot, const QString& path, QSize pixels);
+
+/// Writes `plot` as a one-page vector PDF of `logical` pixels at 96 dpi.
+void savePdf(QCustomPlot& plot, const QString& path, QSize logical, const QString& title,
+             const QDateTime& created);
+
+/// A raster figure (the OSMesa surface) as PNG, and as a one-page PDF of `logical` pixels at
+/// 96 dpi holding the image.
+void saveImagePng(const QImage& image, const QString& path);
+void saveImagePdf(const QImage& image, const QString& path, QSize logical, const QString& title,
+                  const QDateTime& created);
+
+/// Overwrites the digits of the /CreationDate of a PDF written by Qt with `created` (UTC), in
+/// place, so no byte offset moves. Throws std::runtime_error when the field is not found.
+void pinPdfCreationDate(QByteArray& pdf, const QDateTime& created);
+
+/// Writes `bytes` to `path` whole or not at all; throws std::runtime_error naming the file.
+void writeFileAtomically(const QString& path, const QByteArray& bytes);
+
+}  // namespace koopinv::reports

@@ -1,0 +1,489 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "reports/report.h"
+
+#include <cmath>
+#include <algorithm>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <set>
+#include <stdexcept>
+
+#include <QBuffer>
+#include <QDir>
+#include <QPdfWriter>
+#include <QTextDocument>
+
+#include <qcustomplot.h>
+
+#include "reports/figure_export.h"
+#include "reports/figures.h"
+#include "reports/style.h"
+#include "reports/surface_renderer.h"
+
+namespace koopinv::reports {
+namespace {
+
+/// One figure: a plot (draw), or a raster image (image, such as the OSMesa surface).
+struct FigureJob {
+  QString stem;
+  QString caption;
+  std::function<void(QCustomPlot&)> draw;
+  std::function<QImage(QSize)> image = {};
+};
+
+CaseView caseView(const ReportRun& run, std::size_t i) {
+  const CaseSpec& spec = run.specs[i];
+  return {run.study, run.id, run.seed, QString::fromStdString(run.results[i].label), &run.results[i],
+          spec.tracking.window_begin, spec.tracking.window_end, spec.op.N, spec.op.dt,
+          spec.identification.repetitions};
+}
+
+double maxAbsDesired(const CaseResult& r) { return r.tracking.yd.size() ? r.tracking.yd.cwiseAbs().maxCoeff() : 1.0; }
+
+/// A study whose cases differ in the number of Monte Carlo repetitions M.
+bool isMonteCarlo(const ReportRun& run) {
+  std::set<int> repetitions;
+  for (const CaseSpec& spec : run.specs) repetitions.insert(spec.identification.repetitions);
+  return run.specs.size() > 1 && repetitions.size() == run.specs.size();
+}
+
+bool hasSeries(const CaseResult& r) { return r.tracking.t.size() > 0; }
+
+/// Runs with this many cases (sweeps) list only the cases whose series were kept.
+constexpr std::size_t kMostListedCases = 40;
+bool listedCases(const ReportRun& run) { return run.results.size() > kMostListedCases; }
+
+std::vector<FigureJob> figureJobs(const Report& report) {
+  std::vector<FigureJob> jobs;
+  int number = 0;
+  const auto stem = [&](const QString& kind) { return QStringLiteral("fig%1-%2").arg(++number).arg(kind); };
+  // The first run of each study is the one whose series are drawn; the others give spreads.
+  std::vector<const ReportRun*> shown;
+  std::set<QString> studies;
+  for (const ReportRun& run : report.runs)
+    if (studies.insert(run.study).second) shown.push_back(&run);
+  std::set<const ReportRun*> done;
+
+  const auto addTracking = [&](const ReportRun& run, const QString& paperFigure) {
+    for (std::size_t i = 0; i < run.results.size(); ++i) {
+      if (!hasSeries(run.results[i])) continue;  // not kept (store_series)
+      const CaseView view = caseView(run, i);
+      const double bound = 0.05 * maxAbsDesired(run.results[i]);
+      const QString prefix = paperFigure.isEmpty() ? QString() : paperFigure + QStringLiteral(": ");
+      jobs.push_back({stem(QStringLiteral("tracking")),
+                      prefix + QStringLiteral("y, its noise-free part C x and y_d (%1, case %2).").arg(runCaption(view), view.label),
+                      [view](QCustomPlot& p) { trackingFigure(p, view); }});
+      jobs.push_back({stem(QStringLiteral("error")),
+                      QStringLiteral("%1the tracking error, measured and noise-free, with the bound 0.05 max |y_d| (%2, case %3).")
+                          .arg(paperFigure.isEmpty() ? QString() : QStringLiteral("After the paper's Figure 2: "), runCaption(view), view.label),
+                      [view, bound](QCustomPlot& p) { errorFigure(p, view, bound); }});
+    }
+    done.insert(&run);
+  };
+  const auto addMonteCarlo = [&](const ReportRun& run, const QString& prefix) {
+    MonteCarloView view;
+    for (std::size_t i = 0; i < run.results.size(); ++i) view.curves.push_back(caseView(run, i));
+    int runs = 0;
+    for (const ReportRun& other : report.runs) {
+      if (other.study != run.study) continue;
+      ++runs;
+      for (std::size_t i = 0; i < other.results.size(); ++i) view.spread.push_back(caseView(other, i));
+    }
+    if (runs < 2) view.spread.clear();
+    jobs.push_back({stem(QStringLiteral("monte-carlo")),
+                    prefix + QStringLiteral("the noise-free tracking error with K from disturbed data averaged over M repetitions (%1)%2.")
+                                 .arg(runCaption(view.curves.front()))
+                                 .arg(runs > 1 ? QStringLiteral("; right, max |C x - y_d| over the %1 runs of the study").arg(runs) : QString()),
+                    [view](QCustomPlot& p) { monteCarloFigure(p, view); }});
+    done.insert(&run);
+  };
+
+  // The paper's Figures 1-3 first.
+  for (const ReportRun* run : shown)
+    if (run->study == QStringLiteral("paper-disturbed")) addTracking(*run, QStringLiteral("After the paper's Figure 1"));
+  for (const ReportRun* run : shown)
+    if (run->study == QStringLiteral("paper-monte-carlo")) addMonteCarlo(*run, QStringLiteral("After the paper's Figure 3: "));
+  for (const ReportRun* run : shown) {
+    std::vector<CaseView> views;
+    for (std::size_t i = 0; i < run->results.size(); ++i) views.push_back(caseView(*run, i));
+    if (const std::optional<SweepView> sweep = sweepOf(views)) {
+      jobs.push_back({stem(QStringLiteral("sweep")),
+                      QStringLiteral("The error of every (N, dt) of the sweep (%1 points, %2), and against the preview N dt: "
+                                     "it falls like e^(-N dt) (the right-half-plane zero at +1) down to a floor.")
+                          .arg(views.size())
+                          .arg(runCaption(views.front())),
+                      [view = *sweep](QCustomPlot& p) { sweepFigure(p, view); }});
+      SurfaceData surface;
+      surface.x.assign(sweep->N.begin(), sweep->N.end());
+      surface.y = sweep->dt;
+      surface.z = sweep->error;
+      surface.xLabel = QStringLiteral("N");
+      surface.yLabel = QStringLiteral("dt (s)");
+      surface.zLabel = sweep->metric;
+      surface.title = QStringLiteral("Theorem 1 as a surface: %1").arg(runCaption(sweep->first));
+      jobs.push_back({stem(QStringLiteral("surface")),
+                      QStringLiteral("The same error as a lit surface over (N, dt), log scale (rendered with OSMesa)."), {},
+                      [surface](QSize size) { return renderSurface(surface, size); }});
+    }
+  }
+  for (const ReportRun* run : shown) {
+    if (done.count(run)) continue;
+    if (isMonteCarlo(*run)) {
+      addMonteCarlo(*run, QString());
+    } else {
+      addTracking(*run, QString());
+    }
+  }
+  for (const ReportRun* run : shown) {
+    for (std::size_t i = 0; i < run->results.size(); ++i) {
+      if (listedCases(*run) && !hasSeries(run->results[i])) continue;
+      const CaseView view = caseView(*run, i);
+      jobs.push_back({stem(QStringLiteral("identification")),
+                      QStringLiteral("Identification of %1, case %2: singular values of O with the rank threshold, and the entries of K by shift.")
+                          .arg(runCaption(view), view.label),
+                      [view](QCustomPlot& p) { diagnosticsFigure(p, view); }});
+    }
+  }
+  return jobs;
+}
+
+QString esc(const QString& text) { return text.toHtmlEscaped(); }
+
+QString number(double value, int digits = 4) {
+  return std::isfinite(value) ? QString::number(value, 'g', digits) : QStringLiteral("n/a");
+}
+
+QString complexText(std::complex<double> z) {
+  const auto clean = [](double x) { return std::abs(x) < 1e-12 ? 0.0 : x; };
+  const double re = clean(z.real()), im = clean(z.imag());
+  if (im == 0.0) return QString::number(re, 'g', 6);
+  return QStringLiteral("%1 %2 %3j").arg(QString::number(re, 'g', 6), im < 0 ? QStringLiteral("-") : QStringLiteral("+"),
+                                          QString::number(std::abs(im), 'g', 6));
+}
+
+QString matrixText(const Eigen::MatrixXd& M) {
+  QStringList rows;
+  for (Eigen::Index i = 0; i < M.rows(); ++i) {
+    QStringList row;
+    for (Eigen::Index j = 0; j < M.cols(); ++j) row << QStringLiteral("%1").arg(QString::number(M(i, j), 'g', 6), 9);
+    rows << QStringLiteral("[") + row.join(QLatin1Char(' ')) + QStringLiteral(" ]");
+  }
+  return rows.join(QLatin1Char('\n'));
+}
+
+const char* kTableStyle = "border-collapse: collapse;";
+
+QString plantSection(const ReportRun& run) {
+  const Plant& plant = run.specs.front().plant;
+  const PlantProperties p = analysePlant(plant);
+  QStringList zeros;
+  for (const auto& z : p.zeros) {
+    zeros << (z.real() > 0.0 ? QStringLiteral("<b style=\"color:#b03a2e\">%1 (right half plane)</b>").arg(esc(complexText(z)))
+                             : esc(complexText(z)));
+  }
+  QStringList poles;
+  for (const auto& z : p.poles) poles << esc(complexText(z));
+  QString html = QStringLiteral("<h2>The plant of %1</h2>").arg(esc(run.study));
+  html += QStringLiteral("<p>dx/dt = A x + B u + G w,&nbsp;&nbsp; y = C x + h,&nbsp;&nbsp; x(0) = x0 (Eq. 2); the method "
+                         "sees only the relative degree r.</p>");
+  html += QStringLiteral("<table cellpadding=\"3\" style=\"%1\"><tr><td valign=\"top\"><pre>A =\n%2</pre></td>"
+                         "<td valign=\"top\"><pre>B^T = %3\nC   = %4\nG^T = %5\nx0^T = %6</pre></td></tr></table>")
+              .arg(QLatin1String(kTableStyle), esc(matrixText(plant.A)), esc(matrixText(plant.B.transpose())),
+                   esc(matrixText(plant.C)), esc(matrixText(plant.G.transpose())), esc(matrixText(plant.x0.transpose())));
+  html += QStringLiteral("<p>Poles: %1.<br>Zeros: %2.<br>Relative degree %3 (given: %4); high-frequency gain %5; DC gain %6.</p>")
+              .arg(poles.join(QStringLiteral(", ")), zeros.isEmpty() ? QStringLiteral("none") : zeros.join(QStringLiteral(", ")))
+              .arg(p.relative_degree)
+              .arg(run.specs.front().relative_degree)
+              .arg(number(p.high_frequency_gain, 6), number(p.dc_gain, 6));
+  return html;
+}
+
+QString settingsSection(const ReportRun& run) {
+  QString html = QStringLiteral("<h3>Settings of %1</h3><table border=\"1\" cellpadding=\"2\" style=\"%2\">")
+                     .arg(esc(run.study), QLatin1String(kTableStyle));
+  for (const auto& [path, value] : run.settings) {
+    if (path.startsWith(QStringLiteral("plant."))) continue;  // shown with the plant
+    html += QStringLiteral("<tr><td><tt>%1</tt></td><td><tt>%2</tt></td></tr>").arg(esc(path), esc(value));
+  }
+  return html + QStringLiteral("</table>");
+}
+
+/// The paper's claim for a case, and whether the run meets it.
+std::pair<QString, QString> paperClaim(const ReportRun& run, std::size_t i) {
+  const CaseResult& r = run.results[i];
+  if (!r.tracking.metrics) return {QStringLiteral("-"), QStringLiteral("diverged")};
+  const TrackingMetrics& m = *r.tracking.metrics;
+  if (run.study == QStringLiteral("paper-nominal"))
+    return {QStringLiteral("max error at most 1e-8 (exact data)"), m.max_abs_error <= 1e-8 ? QStringLiteral("holds") : QStringLiteral("fails")};
+  if (run.study == QStringLiteral("paper-disturbed")) {
+    const double bound = 0.05 * maxAbsDesired(r);
+    return {QStringLiteral("error &lt; 0.05 max |y_d| (Section V.B)"),
+            QStringLiteral("at the sample points: %1; noise-free: %2; measured on the grid: %3")
+                .arg(m.sample_max_abs_error < bound ? QStringLiteral("holds") : QStringLiteral("fails"),
+                     m.clean_max_abs_error < bound ? QStringLiteral("holds") : QStringLiteral("fails"),
+                     m.max_abs_error < bound ? QStringLiteral("holds") : QStringLiteral("fails (the output noise alone reaches 0.05 |y|)"))};
+  }
+  if (run.study == QStringLiteral("paper-monte-carlo") && i > 0 && run.results[i - 1].tracking.metrics) {
+    const double before = run.results[i - 1].tracking.metrics->max_abs_error;
+    return {QStringLiteral("error falls as M grows (Theorem 2)"),
+            m.max_abs_error < before ? QStringLiteral("holds against the previous M") : QStringLiteral("not for this seed")};
+  }
+  if (run.study == QStringLiteral("paper-monte-carlo")) return {QStringLiteral("error falls as M grows (Theorem 2)"), QStringLiteral("-")};
+  return {QStringLiteral("-"), QStringLiteral("-")};
+}
+
+QString resultsSection(const Report& report) {
+  QString html = QStringLiteral("<h2>Identification</h2><table border=\"1\" cellpadding=\"2\" style=\"%1\">"
+                                "<tr><th>run</th><th>study</th><th>seed</th><th>case</th><th>experiments</th><th>rank</th>"
+                                "<th>threshold</th><th>s1</th><th>smallest s</th><th>residual</th></tr>")
+                     .arg(QLatin1String(kTableStyle));
+  QStringList omitted;
+  for (const ReportRun& run : report.runs) {
+    if (listedCases(run)) omitted << QStringLiteral("run %1 has %2 cases; the tables list those whose series were kept "
+                                                    "(all are in the database: koopinv runs show %1)").arg(run.id).arg(run.results.size());
+    for (const CaseResult& r : run.results) {
+      if (listedCases(run) && !hasSeries(r)) continue;
+      const Eigen::VectorXd& s = r.fit.singularValues;
+      html += QStringLiteral("<tr><td>%1</td><td>%2</td><td>%3</td><td>%4</td><td>%5</td><td>%6 of %7</td><td>%8</td>"
+                             "<td>%9</td><td>%10</td><td>%11</td></tr>")
+                  .arg(run.id)
+                  .arg(esc(run.study))
+                  .arg(run.seed)
+                  .arg(esc(QString::fromStdString(r.label)))
+                  .arg(r.experiments)
+                  .arg(r.fit.rank)
+                  .arg(s.size())
+                  .arg(number(r.fit.threshold, 3), s.size() ? number(s(0)) : QStringLiteral("-"),
+                       s.size() ? number(s(s.size() - 1)) : QStringLiteral("-"), number(r.fit.residual));
+    }
+  }
+  html += QStringLiteral("</table><h2>Tracking metrics</h2><p>On the simulation grid inside each case's evaluation window; "
+                         "y is the measured output (with the output noise h), C x the noise-free output.</p>"
+                         "<table border=\"1\" cellpadding=\"2\" style=\"%1\"><tr><th>run</th><th>case</th><th>max |y - y_d|</th>"
+                         "<th>rms</th><th>max |C x - y_d|</th><th>at sample times</th><th>the paper's claim</th><th>here</th></tr>")
+              .arg(QLatin1String(kTableStyle));
+  for (const ReportRun& run : report.runs) {
+    for (std::size_t i = 0; i < run.results.size(); ++i) {
+      const CaseResult& r = run.results[i];
+      if (listedCases(run) && !hasSeries(r)) continue;
+      const auto [claim, verdict] = paperClaim(run, i);
+      if (r.tracking.metrics) {
+        const TrackingMetrics& m = *r.tracking.metrics;
+        html += QStringLiteral("<tr><td>%1</td><td>%2 / %3</td><td>%4</td><td>%5</td><td>%6</td><td>%7</td><td>%8</td><td>%9</td></tr>")
+                    .arg(run.id)
+                    .arg(esc(run.study), esc(QString::fromStdString(r.label)), number(m.max_abs_error), number(m.rms_error),
+                         number(m.clean_max_abs_error), number(m.sample_max_abs_error), claim, verdict);
+      } else {
+        html += QStringLiteral("<tr><td>%1</td><td>%2 / %3</td><td colspan=\"4\">diverged at t = %4 s</td><td>%5</td><td>%6</td></tr>")
+                    .arg(run.id)
+                    .arg(esc(run.study), esc(QString::fromStdString(r.label)), number(r.tracking.divergedAt), claim, verdict);
+      }
+    }
+  }
+  html += QStringLiteral("</table>");
+  for (const QString& note : omitted) html += QStringLiteral("<p><i>%1.</i></p>").arg(esc(note));
+  return html;
+}
+
+QString titleSection(const Report& report) {
+  QString html = QStringLiteral("<h1>koopinv report: %1</h1>").arg(esc(report.name));
+  html += QStringLiteral("<p>Data-driven output tracking of a linear non-minimum-phase plant with the Koopman-type inverse "
+                         "operator u(t) = &lt;K, &Phi;(t)&gt;, K identified from plant experiments as K<sup>T</sup> = O<sub>d</sub> "
+                         "O<sup>+</sup> (Li and Ji, Eq. 29), with Monte Carlo averaging of O (Theorem 2).</p>");
+  html += QStringLiteral("<table border=\"1\" cellpadding=\"3\" style=\"%1\"><tr><th>run id</th><th>study</th><th>seed</th>"
+                         "<th>date (UTC)</th><th>code version</th><th>status</th></tr>")
+              .arg(QLatin1String(kTableStyle));
+  for (const ReportRun& run : report.runs) {
+    html += QStringLiteral("<tr><td>%1</td><td>%2</td><td>%3</td><td>%4</td><td>%5</td><td>ok</td></tr>")
+                .arg(run.id)
+                .arg(esc(run.study))
+                .arg(run.seed)
+                .arg(run.started.toUTC().toString(QStringLiteral("yyyy-MM-dd HH:mm:ss")),
+                     esc(run.codeVersion + (run.codeDirty ? QStringLiteral(" (uncommitted changes)") : QString())));
+  }
+  html += QStringLiteral("</table><p>Every number and figure of this report is drawn from the runs stored in <tt>%1</tt>; "
+                         "nothing is recomputed.</p>")
+              .arg(esc(report.databasePath));
+  for (const ReportRun& run : report.runs)
+    if (!run.description.isEmpty() && &run == &*std::find_if(report.runs.begin(), report.runs.end(), [&](const ReportRun& r) { return r.study == run.study; }))
+      html += QStringLiteral("<p><b>%1</b>: %2</p>").arg(esc(run.study), esc(run.description));
+  return html + QStringLiteral("<p style=\"page-break-after: always\"></p>");
+}
+
+QString reproducibilitySection(const Report& report) {
+  QString html = QStringLiteral("<h2>Reproducibility</h2><p>The same study and seed give the same numbers, bit for bit, on any "
+                                "thread count. To replay a run:</p><table border=\"1\" cellpadding=\"2\" style=\"%1\">"
+                                "<tr><th>run</th><th>replay</th><th>made by</th></tr>")
+                     .arg(QLatin1String(kTableStyle));
+  for (const ReportRun& run : report.runs)
+    html += QStringLiteral("<tr><td>%1</td><td><tt>%2</tt></td><td><tt>%3</tt></td></tr>").arg(run.id).arg(esc(run.replay), esc(run.command));
+  html += QStringLiteral("</table><table border=\"1\" cellpadding=\"2\" style=\"%1\"><tr><th>run</th><th>code</th><th>Eigen</th>"
+                         "<th>Qt</th><th>SQLite</th><th>compiler</th><th>host</th><th>wall / compute (s)</th><th>threads</th></tr>")
+              .arg(QLatin1String(kTableStyle));
+  for (const ReportRun& run : report.runs) {
+    html += QStringLiteral("<tr><td>%1</td><td>%2</td><td>%3</td><td>%4</td><td>%5</td><td>%6</td><td>%7</td><td>%8 / %9</td><td>%10</td></tr>")
+                .arg(run.id)
+                .arg(esc(run.codeVersion + (run.codeDirty ? QStringLiteral(" (dirty)") : QString())), esc(run.eigenVersion),
+                     esc(run.qtVersion), esc(run.sqliteVersion), esc(run.compiler), esc(run.host), number(run.wallSeconds, 3),
+                     number(run.computeSeconds, 3))
+                .arg(run.threads);
+  }
+  return html + QStringLiteral("</table>");
+}
+
+QString bodyHtml(const Report& report) {
+  QString html = titleSection(report);
+  std::set<QString> studies;
+  for (const ReportRun& run : report.runs) {
+    if (!studies.insert(run.study).second) continue;
+    html += plantSection(run) + settingsSection(run);
+  }
+  return html + resultsSection(report);
+}
+
+/// The A4 page at 96 dpi, in pixels, and its margins.
+constexpr double kPageWidth = 793.7, kPageHeight = 1122.5, kMargin = 56.0, kFooter = 28.0;
+
+void footer(QPainter& painter, int page, int pages, const QString& name) {
+  painter.save();
+  painter.setFont(styleFont(8.0));
+  painter.setPen(style().axis);
+  const QRectF area(kMargin, kPageHeight - kMargin + 8.0, kPageWidth - 2 * kMargin, kFooter);
+  painter.drawText(area, Qt::AlignLeft | Qt::AlignTop, QStringLiteral("koopinv report: %1").arg(name));
+  painter.drawText(area, Qt::AlignRight | Qt::AlignTop, QStringLiteral("page %1 of %2").arg(page).arg(pages));
+  painter.restore();
+}
+
+std::unique_ptr<QTextDocument> textDocument(const QString& html) {
+  auto document = std::make_unique<QTextDocument>();
+  document->setDefaultFont(styleFont(9.0));
+  document->setDefaultStyleSheet(QStringLiteral("h1 { font-size: 20pt; } h2 { font-size: 14pt; } h3 { font-size: 11pt; } "
+                                                "th { background-color: #eeeeee; } pre, tt { font-family: '%1'; font-size: 8pt; }")
+                                     .arg(style().monoFamily));
+  document->setDocumentMargin(0);
+  document->setPageSize(QSizeF(kPageWidth - 2 * kMargin, kPageHeight - 2 * kMargin));
+  document->setHtml(html);
+  return document;
+}
+
+QByteArray reportPdf(const Report& report, const std::vector<FigureJob>& jobs) {
+  const std::unique_ptr<QTextDocument> body = textDocument(bodyHtml(report));
+  const std::unique_ptr<QTextDocument> closing = textDocument(reproducibilitySection(report));
+  const int figurePages = static_cast<int>((jobs.size() + 1) / 2);
+  const int pages = body->pageCount() + figurePages + closing->pageCount();
+
+  QByteArray bytes;
+  QBuffer buffer(&bytes);
+  buffer.open(QIODevice::WriteOnly);
+  QPdfWriter writer(&buffer);
+  writer.setResolution(96);
+  writer.setCreator(QStringLiteral("koopinv"));
+  writer.setTitle(QStringLiteral("koopinv report: %1").arg(report.name));
+  writer.setPageSize(QPageSize(QPageSize::A4));
+  writer.setPageMargins(QMarginsF(0, 0, 0, 0));
+  QCPPainter painter;
+  if (!painter.begin(&writer)) throw std::runtime_error("cannot start report.pdf");
+  painter.setMode(QCPPainter::pmVectorized);
+  painter.setMode(QCPPainter::pmNoCaching);
+  int page = 0;
+  const auto newPage = [&] {
+    if (page > 0) writer.newPage();
+    ++page;
+  };
+  const auto drawText = [&](QTextDocument& document) {
+    const double height = kPageHeight - 2 * kMargin;
+    for (int p = 0; p < document.pageCount(); ++p) {
+      newPage();
+      painter.save();
+      painter.translate(kMargin, kMargin - p * height);
+      document.drawContents(&painter, QRectF(0, p * height, kPageWidth - 2 * kMargin, height));
+      painter.restore();
+      footer(painter, page, pages, report.name);
+    }
+  };
+  drawText(*body);
+  const Style& s = style();
+  const double width = kPageWidth - 2 * kMargin;
+  const double scale = width / s.logicalSize.width();
+  const double figureHeight = s.logicalSize.height() * scale;
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    const bool top = i % 2 == 0;
+    if (top) newPage();
+    const double y = kMargin + (top ? 0.0 : figureHeight + 70.0);
+    if (jobs[i].image) {
+      painter.drawImage(QRectF(kMargin, y, width, figureHeight), jobs[i].image(s.pngSize));
+    } else {
+      QCustomPlot plot;
+      plot.resize(s.logicalSize);
+      jobs[i].draw(plot);
+      painter.save();
+      painter.translate(kMargin, y);
+      painter.scale(scale, scale);
+      plot.toPainter(&painter, s.logicalSize.width(), s.logicalSize.height());
+      painter.restore();
+    }
+    painter.save();
+    painter.setFont(styleFont(8.5));
+    painter.setPen(s.axis);
+    painter.drawText(QRectF(kMargin, y + figureHeight + 6.0, width, 56.0), Qt::AlignLeft | Qt::AlignTop | Qt::TextWordWrap,
+                     QStringLiteral("%1 (%2). %3").arg(jobs[i].stem, QStringLiteral("figure %1").arg(i + 1), jobs[i].caption));
+    painter.restore();
+    if (!top || i + 1 == jobs.size()) footer(painter, page, pages, report.name);
+  }
+  drawText(*closing);
+  painter.end();
+  return bytes;
+}
+
+}  // namespace
+
+QStringList renderReport(const Report& report, const QString& directory, FigureFormats formats) {
+  if (report.runs.empty()) throw std::invalid_argument("a report needs at least one run");
+  registerFonts();
+  if (!QDir().mkpath(directory)) throw std::runtime_error("cannot create the folder " + directory.toStdString());
+  const QDir dir(directory);
+  // The files carry the time of the newest run, so they depend on the stored runs alone.
+  QDateTime created = report.runs.front().finished;
+  for (const ReportRun& run : report.runs) created = std::max(created, run.finished);
+
+  const std::vector<FigureJob> jobs = figureJobs(report);
+  QStringList written;
+  if (formats != FigureFormats::png) {
+    QByteArray pdf = reportPdf(report, jobs);
+    pinPdfCreationDate(pdf, created);
+    writeFileAtomically(dir.filePath(QStringLiteral("report.pdf")), pdf);
+    written << dir.filePath(QStringLiteral("report.pdf"));
+  }
+  const Style& s = style();
+  for (const FigureJob& job : jobs) {
+    const QString png = dir.filePath(job.stem + QStringLiteral(".png"));
+    const QString pdf = dir.filePath(job.stem + QStringLiteral(".pdf"));
+    if (job.image) {
+      const QImage image = job.image(s.pngSize);
+      if (formats != FigureFormats::pdf) {
+        saveImagePng(image, png);
+        written << png;
+      }
+      if (formats != FigureFormats::png) {
+        saveImagePdf(image, pdf, s.logicalSize, job.caption, created);
+        written << pdf;
+      }
+      continue;
+    }
+    QCustomPlot plot;
+    plot.resize(s.logicalSize);
+    job.draw(plot);
+    if (formats != FigureFormats::pdf) {
+      savePng(plot, png, s.pngSize);
+      written << png;
+    }
+    if (formats != FigureFormats::png) {
+      savePdf(plot, pdf, s.logicalSize, job.caption, created);
+      written << pdf;
+    }
+  }
+  return written;
+}
+
+}  // namespace koopinv::reports

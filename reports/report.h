@@ -1,0 +1,59 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// @file report.h
+/// A report: every run of one invocation, drawn from what was stored. The app loads the runs
+/// from the database into these plain values; nothing here recomputes a study.
+///
+/// Contents of report.pdf: a title page (runs, ids, seeds, dates, code version), the plant
+/// (equations, poles, zeros with the right-half-plane ones marked, relative degree, gains), the
+/// settings, the identification diagnostics and the metrics per case against the paper's
+/// claims, the figures (vectors, two to a page), and a reproducibility block (the commands that
+/// replay each run, library versions, host). Pages are numbered; text is selectable.
+///
+/// Figures, in order: for the paper's studies the paper's Figures 1-3 first (the disturbed
+/// tracking, its error, the Monte Carlo errors), then per study and case the tracking and error
+/// figures not yet shown, then the identification diagnostics of every case.
+
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include <QDateTime>
+#include <QString>
+#include <QStringList>
+
+#include "core/study.h"
+
+namespace koopinv::reports {
+
+struct ReportRun {
+  std::int64_t id = 0;
+  QString study, description, source;
+  std::uint64_t seed = 0;
+  QString command;  ///< the command that made the run
+  QString replay;   ///< a command that replays it
+  QDateTime started, finished;
+  double wallSeconds = 0.0, computeSeconds = 0.0;
+  int threads = 1;
+  QString codeVersion;
+  bool codeDirty = false;
+  QString eigenVersion, qtVersion, sqliteVersion, compiler, host;
+  std::vector<std::pair<QString, QString>> settings;  ///< the resolved study, by JSON path
+  std::vector<CaseSpec> specs;      ///< per case, as resolved
+  std::vector<CaseResult> results;  ///< per case, with the series
+};
+
+struct Report {
+  QString name;          ///< the study's name, or "paper" for the three paper studies
+  QString databasePath;  ///< where the runs are stored
+  std::vector<ReportRun> runs;
+};
+
+enum class FigureFormats { pdf, png, all };
+
+/// Writes into `directory`: report.pdf and each figure as <figure>.pdf (pdf), each figure as
+/// <figure>.png (png), or all of them (all). Returns the files written, report.pdf
+/// first. Throws std::runtime_error when a file cannot be written.
+QStringList renderReport(const Report& report, const QString& directory, FigureFormats formats);
+
+}  // namespace koopinv::reports
