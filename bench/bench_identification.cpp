@@ -19,14 +19,7 @@ using namespace koopinv;
 /// functions computed beforehand.
 void basisExperiments(benchmark::State& state, const char* study) {
   const CaseSpec spec = app::loadStudy(QString::fromLatin1(study)).study.cases.front();
-  ExperimentPlan plan;
-  plan.shape = {spec.op.N, spec.op.dt, spec.relative_degree};
-  plan.step = spec.simulation.step;
-  plan.dtSteps = wholeSteps(spec.op.dt, plan.step);
-  for (int j = 0; j < spec.identification.samples.count; ++j)
-    plan.sampleSteps.push_back(wholeSteps(spec.identification.samples.time(j), plan.step));
-  plan.disturbance = spec.identification.disturbance;
-  plan.method = spec.simulation.identify_with;
+  const ExperimentPlan plan = experimentPlan(spec);
   const Discretisation disc = discretise(spec.plant, plan.step, plan.method);
   const Eigen::MatrixXd basis =
       basisOnGrid(spec.reference, plan.shape, plan.step, plan.dtSteps, plan.sampleSteps.back());

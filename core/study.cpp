@@ -65,20 +65,24 @@ std::vector<std::string> gridProblems(const CaseSpec& spec) {
   return problems;
 }
 
+ExperimentPlan experimentPlan(const CaseSpec& spec) {
+  ExperimentPlan plan;
+  plan.shape = OperatorShape{spec.op.N, spec.op.dt, spec.relative_degree};
+  plan.step = spec.simulation.step;
+  plan.dtSteps = wholeSteps(spec.op.dt, plan.step);
+  plan.sampleSteps = sampleSteps(spec);
+  plan.repetitions = spec.identification.repetitions;
+  plan.disturbance = spec.identification.disturbance;
+  plan.method = spec.simulation.identify_with;
+  return plan;
+}
+
 CaseResult runCase(const CaseSpec& spec, std::uint64_t seed) {
   const std::vector<std::string> problems = gridProblems(spec);
   if (!problems.empty()) throw std::invalid_argument(problems.front());
   const double step = spec.simulation.step;
-  const OperatorShape shape{spec.op.N, spec.op.dt, spec.relative_degree};
-
-  ExperimentPlan experiments;
-  experiments.shape = shape;
-  experiments.step = step;
-  experiments.dtSteps = wholeSteps(spec.op.dt, step);
-  experiments.sampleSteps = sampleSteps(spec);
-  experiments.repetitions = spec.identification.repetitions;
-  experiments.disturbance = spec.identification.disturbance;
-  experiments.method = spec.simulation.identify_with;
+  const ExperimentPlan experiments = experimentPlan(spec);
+  const OperatorShape& shape = experiments.shape;
 
   CaseResult result;
   result.label = spec.label;

@@ -99,6 +99,10 @@ struct CaseResult {
 /// study-file field; empty when the case can run.
 std::vector<std::string> gridProblems(const CaseSpec& spec);
 
+/// The identification experiments of a case: its operator, grid, samples, repetitions,
+/// disturbance and method. Requires gridProblems(spec) to be empty.
+ExperimentPlan experimentPlan(const CaseSpec& spec);
+
 /// Identification then tracking. Throws std::invalid_argument when gridProblems is not empty.
 CaseResult runCase(const CaseSpec& spec, std::uint64_t seed);
 

@@ -39,6 +39,13 @@ void pinPdfCreationDate(QByteArray& pdf, const QDateTime& created) {
   }
 }
 
+void configurePdfWriter(QPdfWriter& writer, const QString& title) {
+  writer.setResolution(96);
+  writer.setCreator(QStringLiteral("koopinv"));
+  writer.setTitle(title);
+  writer.setPageMargins(QMarginsF(0, 0, 0, 0));
+}
+
 namespace {
 
 /// A one-page PDF of `logical` pixels at 96 dpi, its page painted by `paint`.
@@ -49,10 +56,7 @@ void writeOnePagePdf(const QString& path, QSize logical, const QString& title, c
     QBuffer buffer(&bytes);
     buffer.open(QIODevice::WriteOnly);
     QPdfWriter writer(&buffer);
-    writer.setResolution(96);
-    writer.setCreator(QStringLiteral("koopinv"));
-    writer.setTitle(title);
-    writer.setPageMargins(QMarginsF(0, 0, 0, 0));
+    configurePdfWriter(writer, title);
     writer.setPageSize(QPageSize(QSizeF(logical.width() * 72.0 / 96.0, logical.height() * 72.0 / 96.0), QPageSize::Point,
                                  QString(), QPageSize::ExactMatch));
     QCPPainter painter;

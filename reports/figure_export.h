@@ -16,6 +16,7 @@
 
 class QCustomPlot;
 class QImage;
+class QPdfWriter;
 
 namespace koopinv::reports {
 
@@ -31,6 +32,10 @@ void savePdf(QCustomPlot& plot, const QString& path, QSize logical, const QStrin
 void saveImagePng(const QImage& image, const QString& path);
 void saveImagePdf(const QImage& image, const QString& path, QSize logical, const QString& title,
                   const QDateTime& created);
+
+/// The settings of every PDF koopinv writes: 96 dpi (one figure pixel is 1/96 inch), no
+/// margins (pages lay themselves out), creator koopinv, and the title.
+void configurePdfWriter(QPdfWriter& writer, const QString& title);
 
 /// Overwrites the digits of the /CreationDate of a PDF written by Qt with `created` (UTC), in
 /// place, so no byte offset moves. Throws std::runtime_error when the field is not found.

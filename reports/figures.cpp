@@ -89,6 +89,20 @@ QCPGraph* line(QCustomPlot& plot, QCPAxisRect* rect, const QVector<double>& x, c
   return graph;
 }
 
+/// A note inside `rect`, anchored at (x, y) in axis-rect fractions.
+void noteIn(QCustomPlot& plot, QCPAxisRect* rect, double x, double y, Qt::Alignment anchor, const QString& text) {
+  auto* note = new QCPItemText(&plot);
+  note->setClipAxisRect(rect);
+  note->position->setAxisRect(rect);
+  note->position->setType(QCPItemPosition::ptAxisRectRatio);
+  note->position->setCoords(x, y);
+  note->setPositionAlignment(anchor);
+  note->setTextAlignment(Qt::AlignLeft);
+  note->setFont(styleFont(style().legendSize));
+  note->setColor(style().axis);
+  note->setText(text);
+}
+
 /// The evaluation window as a shaded band behind the curves.
 void shadeWindow(QCustomPlot& plot, QCPAxisRect* rect, double begin, double end) {
   auto* band = new QCPItemRect(&plot);
@@ -181,15 +195,8 @@ void errorFigure(QCustomPlot& plot, const CaseView& view, double bound) {
     timeAxis(rect, tr);
     rect->axis(QCPAxis::atLeft)->setLabel(panels[i].axis);
     rect->axis(QCPAxis::atLeft)->setRange(-range, range);
-    auto* note = new QCPItemText(&plot);
-    note->setClipAxisRect(rect);
-    note->position->setAxisRect(rect);
-    note->position->setType(QCPItemPosition::ptAxisRectRatio);
-    note->position->setCoords(0.01, 0.02);
-    note->setPositionAlignment(Qt::AlignTop | Qt::AlignLeft);
-    note->setFont(styleFont(s.legendSize));
-    note->setColor(s.axis);
-    note->setText(i == 0 ? windowText(view) + QStringLiteral(" (shaded)") : QStringLiteral("the start transient (x0 = 0) leaves the range"));
+    noteIn(plot, rect, 0.01, 0.02, Qt::AlignTop | Qt::AlignLeft,
+           i == 0 ? windowText(view) + QStringLiteral(" (shaded)") : QStringLiteral("the start transient (x0 = 0) leaves the range"));
   }
 }
 
@@ -328,15 +335,8 @@ void diagnosticsFigure(QCustomPlot& plot, const CaseView& view) {
     derivatives << QStringLiteral("y_d^(%1): %2").arg(i - 2 * view.N + 1).arg(QString::number(fit.K(i), 'g', 4));
   bars->setName(QStringLiteral("K for y_d(t - d dt), dt = %1 s").arg(view.dt));
   bars->addToLegend(legendRight);
-  auto* note = new QCPItemText(&plot);
-  note->setClipAxisRect(right);
-  note->position->setAxisRect(right);
-  note->position->setType(QCPItemPosition::ptAxisRectRatio);
-  note->position->setCoords(0.02, 0.98);
-  note->setPositionAlignment(Qt::AlignBottom | Qt::AlignLeft);
-  note->setFont(styleFont(s.legendSize));
-  note->setColor(s.axis);
-  note->setText(QStringLiteral("K for the derivatives\n%1").arg(derivatives.join(QLatin1Char('\n'))));
+  noteIn(plot, right, 0.02, 0.98, Qt::AlignBottom | Qt::AlignLeft,
+         QStringLiteral("K for the derivatives\n%1").arg(derivatives.join(QLatin1Char('\n'))));
   right->axis(QCPAxis::atBottom)->setLabel(QStringLiteral("shift d (negative: preview)"));
   right->axis(QCPAxis::atBottom)->setRange(-view.N + 0.2, view.N + 0.8);
   right->axis(QCPAxis::atLeft)->setLabel(QStringLiteral("K entry"));

@@ -4,6 +4,9 @@
 #include <cmath>
 #include <algorithm>
 #include <functional>
+#include <limits>
+#include <map>
+#include <tuple>
 #include <memory>
 #include <optional>
 #include <set>
@@ -218,11 +221,10 @@ std::pair<QString, QString> paperClaim(const ReportRun& run, std::size_t i) {
     return {QStringLiteral("max error at most 1e-8 (exact data)"), m.max_abs_error <= 1e-8 ? QStringLiteral("holds") : QStringLiteral("fails")};
   if (run.study == QStringLiteral("paper-disturbed")) {
     const double bound = 0.05 * maxAbsDesired(r);
+    const auto verdict = [&](double value) { return value < bound ? QStringLiteral("yes") : QStringLiteral("no"); };
     return {QStringLiteral("error &lt; 0.05 max |y_d| (Section V.B)"),
-            QStringLiteral("at the sample points: %1; noise-free: %2; measured on the grid: %3")
-                .arg(m.sample_max_abs_error < bound ? QStringLiteral("holds") : QStringLiteral("fails"),
-                     m.clean_max_abs_error < bound ? QStringLiteral("holds") : QStringLiteral("fails"),
-                     m.max_abs_error < bound ? QStringLiteral("holds") : QStringLiteral("fails (the output noise alone reaches 0.05 |y|)"))};
+            QStringLiteral("samples %1, noise-free %2, grid %3")
+                .arg(verdict(m.sample_max_abs_error), verdict(m.clean_max_abs_error), verdict(m.max_abs_error))};
   }
   if (run.study == QStringLiteral("paper-monte-carlo") && i > 0 && run.results[i - 1].tracking.metrics) {
     const double before = run.results[i - 1].tracking.metrics->max_abs_error;
@@ -231,6 +233,52 @@ std::pair<QString, QString> paperClaim(const ReportRun& run, std::size_t i) {
   }
   if (run.study == QStringLiteral("paper-monte-carlo")) return {QStringLiteral("error falls as M grows (Theorem 2)"), QStringLiteral("-")};
   return {QStringLiteral("-"), QStringLiteral("-")};
+}
+
+/// Per study and case, the metrics over the seeds of the report's runs (when a study has
+/// several runs): single seeds vary a lot under noise, means do not.
+QString seedSummary(const Report& report) {
+  struct Key {
+    QString study, label;
+    bool operator<(const Key& o) const { return std::tie(study, label) < std::tie(o.study, o.label); }
+  };
+  std::map<Key, std::vector<const TrackingMetrics*>> byCase;
+  std::vector<Key> order;
+  std::map<QString, int> runsOf;
+  for (const ReportRun& run : report.runs) {
+    ++runsOf[run.study];
+    for (const CaseResult& r : run.results) {
+      const Key key{run.study, QString::fromStdString(r.label)};
+      if (!byCase.count(key)) order.push_back(key);
+      auto& list = byCase[key];
+      if (r.tracking.metrics) list.push_back(&*r.tracking.metrics);
+    }
+  }
+  QString rows;
+  for (const Key& key : order) {
+    if (runsOf[key.study] < 2) continue;
+    const auto& list = byCase[key];
+    if (list.empty()) continue;
+    const auto stats = [&](double TrackingMetrics::*field) {
+      double sum = 0.0, lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      for (const TrackingMetrics* m : list) {
+        sum += m->*field;
+        lo = std::min(lo, m->*field);
+        hi = std::max(hi, m->*field);
+      }
+      return QStringLiteral("%1 (%2 to %3)").arg(number(sum / static_cast<double>(list.size())), number(lo), number(hi));
+    };
+    rows += QStringLiteral("<tr><td>%1 / %2</td><td>%3</td><td>%4</td><td>%5</td><td>%6</td></tr>")
+                .arg(esc(key.study), esc(key.label))
+                .arg(list.size())
+                .arg(stats(&TrackingMetrics::max_abs_error), stats(&TrackingMetrics::clean_max_abs_error),
+                     stats(&TrackingMetrics::sample_max_abs_error));
+  }
+  if (rows.isEmpty()) return QString();
+  return QStringLiteral("<h3>Over the seeds</h3><p>Mean (smallest to largest) over the runs of each study in this report.</p>"
+                        "<table border=\"1\" cellpadding=\"2\" style=\"%1\"><tr><th>study / case</th><th>runs</th>"
+                        "<th>max |y - y_d|</th><th>max |C x - y_d|</th><th>at sample times</th></tr>%2</table>")
+      .arg(QLatin1String(kTableStyle), rows);
 }
 
 QString resultsSection(const Report& report) {
@@ -283,7 +331,12 @@ QString resultsSection(const Report& report) {
   }
   html += QStringLiteral("</table>");
   for (const QString& note : omitted) html += QStringLiteral("<p><i>%1.</i></p>").arg(esc(note));
-  return html;
+  if (report.runs.front().study == QStringLiteral("paper-disturbed") ||
+      std::any_of(report.runs.begin(), report.runs.end(), [](const ReportRun& r) { return r.study == QStringLiteral("paper-disturbed"); }))
+    html += QStringLiteral("<p>For paper-disturbed, \"samples\", \"noise-free\" and \"grid\" say whether the error stays below "
+                           "0.05 max |y_d| at the identification sample times, for C x, and for y on the whole grid: the measured "
+                           "output carries the 5% output noise, which alone reaches 0.05 |y|.</p>");
+  return html + seedSummary(report);
 }
 
 QString titleSection(const Report& report) {
@@ -377,11 +430,8 @@ QByteArray reportPdf(const Report& report, const std::vector<FigureJob>& jobs) {
   QBuffer buffer(&bytes);
   buffer.open(QIODevice::WriteOnly);
   QPdfWriter writer(&buffer);
-  writer.setResolution(96);
-  writer.setCreator(QStringLiteral("koopinv"));
-  writer.setTitle(QStringLiteral("koopinv report: %1").arg(report.name));
+  configurePdfWriter(writer, QStringLiteral("koopinv report: %1").arg(report.name));
   writer.setPageSize(QPageSize(QPageSize::A4));
-  writer.setPageMargins(QMarginsF(0, 0, 0, 0));
   QCPPainter painter;
   if (!painter.begin(&writer)) throw std::runtime_error("cannot start report.pdf");
   painter.setMode(QCPPainter::pmVectorized);

@@ -31,20 +31,6 @@ Eigen::MatrixXd fixedMatrix(Eigen::Index rows, Eigen::Index cols, std::uint64_t 
   return M;
 }
 
-/// The experiment plan runCase builds for a case (paper grid).
-ExperimentPlan paperPlan(const CaseSpec& spec) {
-  ExperimentPlan plan;
-  plan.shape = OperatorShape{spec.op.N, spec.op.dt, spec.relative_degree};
-  plan.step = spec.simulation.step;
-  plan.dtSteps = wholeSteps(spec.op.dt, plan.step);
-  for (int j = 0; j < spec.identification.samples.count; ++j)
-    plan.sampleSteps.push_back(wholeSteps(spec.identification.samples.time(j), plan.step));
-  plan.repetitions = spec.identification.repetitions;
-  plan.disturbance = spec.identification.disturbance;
-  plan.method = spec.simulation.identify_with;
-  return plan;
-}
-
 TEST(Operator, BasisRowsAreShiftsThenDerivatives) {
   const OperatorShape shape{3, 0.05, 2};
   const double step = 0.01;
@@ -198,7 +184,7 @@ TEST(Identification, IdentifiedInputIsInverseOfPlantAtReferenceFrequency) {
 TEST(Identification, MonteCarloAveragesAreNested) {
   CaseSpec spec = testing::paperCase();
   spec.identification.disturbance = Disturbance{0.2, 0.2, 0.01};
-  ExperimentPlan plan = paperPlan(spec);
+  ExperimentPlan plan = experimentPlan(spec);
   const Eigen::MatrixXd basis =
       basisOnGrid(spec.reference, plan.shape, plan.step, plan.dtSteps, plan.sampleSteps.back());
   const Discretisation disc = discretise(spec.plant, plan.step, plan.method);
@@ -225,7 +211,7 @@ TEST(Identification, MonteCarloAveragesAreNested) {
 
 TEST(Identification, NoiseFreeRepetitionsAreNotAveraged) {
   const CaseSpec spec = testing::paperCase();
-  ExperimentPlan plan = paperPlan(spec);
+  ExperimentPlan plan = experimentPlan(spec);
   const Eigen::MatrixXd basis =
       basisOnGrid(spec.reference, plan.shape, plan.step, plan.dtSteps, plan.sampleSteps.back());
   const Discretisation disc = discretise(spec.plant, plan.step, plan.method);
