@@ -170,12 +170,13 @@ void RunDatabase::prepareSchema(Access access) {
     return std::tuple{static_cast<std::int32_t>(id.integer(0)), static_cast<int>(version.integer(0)), tables.integer(0)};
   };
   auto [applicationId, version, objects] = header();
-  if (applicationId == 0 && objects == 0) {
+  // Empty: no application id, no schema version and nothing in it (a new or 0-byte file).
+  if (applicationId == 0 && version == 0 && objects == 0) {
     if (access == Access::existing) refuse(path_, QStringLiteral("not a koopinv database (it is empty)"));
     db.execute("PRAGMA journal_mode = WAL");
     Transaction transaction(db);
     std::tie(applicationId, version, objects) = header();  // another process may have been first
-    if (applicationId == 0 && objects == 0) {
+    if (applicationId == 0 && version == 0 && objects == 0) {
       db.execute(kSchema);
       // Pragmas take no bound parameters; the values are the constants of this class.
       db.execute(("PRAGMA application_id = " + std::to_string(kApplicationId)).c_str());

@@ -40,8 +40,22 @@ add_executable(koopinv_runs_cli_tests
   cli/test_runs_cli.cpp
 )
 target_link_libraries(koopinv_runs_cli_tests PRIVATE Qt6::Core SQLite::SQLite3 GTest::gtest_main)
+target_include_directories(koopinv_runs_cli_tests PRIVATE ${CMAKE_SOURCE_DIR})
 target_compile_definitions(koopinv_runs_cli_tests PRIVATE
   KOOPINV_BINARY="$<TARGET_FILE:koopinv>"
   KOOPINV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(koopinv_runs_cli_tests koopinv)
 gtest_discover_tests(koopinv_runs_cli_tests DISCOVERY_TIMEOUT 60)
+
+# Reports through the real binary: report.pdf and the figures checked with poppler
+# (pdfinfo, pdffonts, pdftoppm, pdftotext) and by their pixels; the database changed with
+# SQLite itself to show that a report draws what is stored.
+add_executable(koopinv_report_cli_tests
+  cli/test_report_cli.cpp
+)
+target_link_libraries(koopinv_report_cli_tests PRIVATE Qt6::Core Qt6::Gui SQLite::SQLite3 GTest::gtest_main)
+target_compile_definitions(koopinv_report_cli_tests PRIVATE
+  KOOPINV_BINARY="$<TARGET_FILE:koopinv>"
+  KOOPINV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(koopinv_report_cli_tests koopinv)
+gtest_discover_tests(koopinv_report_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)

@@ -13,6 +13,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/raw_sqlite_file.h"
+
 #include <QDir>
 #include <QFile>
 #include <QFileInfo>
@@ -27,37 +29,7 @@
 namespace koopinv::app {
 namespace {
 
-/// A connection of the test's own to a database file.
-class RawFile {
- public:
-  explicit RawFile(const QString& path) {
-    const int code = sqlite3_open_v2(path.toUtf8().constData(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr);
-    EXPECT_EQ(code, SQLITE_OK) << path.toStdString();
-    sqlite3_busy_timeout(db_, 10000);
-  }
-  ~RawFile() { sqlite3_close(db_); }
-  RawFile(const RawFile&) = delete;
-  RawFile& operator=(const RawFile&) = delete;
-
-  void execute(const char* sql) {
-    char* error = nullptr;
-    EXPECT_EQ(sqlite3_exec(db_, sql, nullptr, nullptr, &error), SQLITE_OK) << sql << ": " << (error ? error : "");
-    sqlite3_free(error);
-  }
-  /// The integer in the first column of the first row; `sql` may use ?1 for `parameter`.
-  std::int64_t integer(const char* sql, std::int64_t parameter = 0) {
-    sqlite3_stmt* statement = nullptr;
-    EXPECT_EQ(sqlite3_prepare_v2(db_, sql, -1, &statement, nullptr), SQLITE_OK) << sql << ": " << sqlite3_errmsg(db_);
-    if (sqlite3_bind_parameter_count(statement) > 0) sqlite3_bind_int64(statement, 1, parameter);
-    EXPECT_EQ(sqlite3_step(statement), SQLITE_ROW) << sql;
-    const std::int64_t value = sqlite3_column_int64(statement, 0);
-    sqlite3_finalize(statement);
-    return value;
-  }
-
- private:
-  sqlite3* db_ = nullptr;
-};
+using testing::RawFile;
 
 /// The rows of every table, for "nothing else changed".
 struct TableCounts {
@@ -66,14 +38,14 @@ struct TableCounts {
 };
 
 TableCounts tableCounts(const QString& path) {
-  RawFile file(path);
+  RawFile file(path, true);
   return {file.integer("SELECT count(*) FROM runs"), file.integer("SELECT count(*) FROM cases"),
           file.integer("SELECT count(*) FROM metrics"), file.integer("SELECT count(*) FROM series")};
 }
 
 /// The rows that belong to run `id` in each table.
 TableCounts rowsOfRun(const QString& path, std::int64_t id) {
-  RawFile file(path);
+  RawFile file(path, true);
   return {file.integer("SELECT count(*) FROM runs WHERE id = ?1", id),
           file.integer("SELECT count(*) FROM cases WHERE run_id = ?1", id),
           file.integer("SELECT count(*) FROM metrics WHERE run_id = ?1", id),
@@ -305,9 +277,9 @@ constexpr RunDatabase::Access kBothAccesses[] = {RunDatabase::Access::create, Ru
 
 TEST_F(RunDatabaseTest, AnotherApplicationsDatabaseIsRefused) {
   {
-    RawFile other(file("notes.sqlite"));
+    RawFile other(file("notes.sqlite"), true);
     other.execute("CREATE TABLE notes (id INTEGER PRIMARY KEY, body TEXT); INSERT INTO notes (body) VALUES ('keep me');");
-    RawFile marked(file("marked.sqlite"));
+    RawFile marked(file("marked.sqlite"), true);
     marked.execute("PRAGMA application_id = 42");  // another application's mark, no table yet
   }
   for (const RunDatabase::Access access : kBothAccesses) {
@@ -318,7 +290,7 @@ TEST_F(RunDatabaseTest, AnotherApplicationsDatabaseIsRefused) {
 
 TEST_F(RunDatabaseTest, ANewerSchemaIsRefused) {
   {
-    RawFile newer(file());
+    RawFile newer(file(), true);
     newer.execute("PRAGMA application_id = 1263488848; PRAGMA user_version = 99; CREATE TABLE runs (id INTEGER PRIMARY KEY);");
   }
   ASSERT_EQ(RunDatabase::kApplicationId, 1263488848);
@@ -333,7 +305,7 @@ TEST_F(RunDatabaseTest, AFileThatIsNotSqliteIsRefused) {
 
 TEST_F(RunDatabaseTest, AnEmptyDatabaseIsRefusedForBrowsing) {
   {
-    RawFile empty(file());
+    RawFile empty(file(), true);
     empty.execute("CREATE TABLE t (x); DROP TABLE t; VACUUM;");  // a valid SQLite file without tables
   }
   ASSERT_GT(fileBytes(file())->size(), 0);
@@ -367,7 +339,7 @@ TEST_F(RunDatabaseTest, ALocationThatCannotBeCreatedIsRefused) {
 TEST_F(RunDatabaseTest, ANewFileGetsTheSchemaAndItsMarks) {
   { RunDatabase db(file(), RunDatabase::Access::create); }
   EXPECT_EQ(fileBytes(file())->at(18), 2) << "not in WAL mode";  // file format: write version 2 is WAL
-  RawFile raw(file());
+  RawFile raw(file(), true);
   EXPECT_EQ(raw.integer("PRAGMA application_id"), RunDatabase::kApplicationId);
   EXPECT_EQ(raw.integer("PRAGMA user_version"), RunDatabase::kSchemaVersion);
   EXPECT_EQ(raw.integer("SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name IN ('runs', 'cases', 'metrics', 'series')"), 4);
@@ -384,7 +356,7 @@ TEST_F(RunDatabaseTest, ARunWhoseStoringFailsMidwayLeavesNoRow) {
   const StoredRun earlier = handMadeRun(QStringLiteral("earlier"), utc(1000), 1);
   const std::int64_t earlierId = db.storeRun(earlier);
   // Fails the 8th series row of the newest run: case 0 and half of case 1 are in by then.
-  RawFile(file()).execute(
+  RawFile(file(), true).execute(
       "CREATE TRIGGER fail BEFORE INSERT ON series WHEN (SELECT count(*) FROM series s JOIN cases c ON c.id = s.case_id "
       "WHERE c.run_id = (SELECT max(id) FROM runs)) >= 7 BEGIN SELECT RAISE(ABORT, 'injected failure'); END;");
   const TableCounts before = tableCounts(file());
@@ -397,11 +369,11 @@ TEST_F(RunDatabaseTest, ARunWhoseStoringFailsMidwayLeavesNoRow) {
   }
   EXPECT_EQ(tableCounts(file()), before);
   EXPECT_EQ(rowsOfRun(file(), earlierId + 1), (TableCounts{0, 0, 0, 0}));
-  EXPECT_EQ(RawFile(file()).integer("SELECT count(*) FROM cases WHERE run_id NOT IN (SELECT id FROM runs)"), 0);
+  EXPECT_EQ(RawFile(file(), true).integer("SELECT count(*) FROM cases WHERE run_id NOT IN (SELECT id FROM runs)"), 0);
   expectSameRun(earlier, db.loadRun(earlierId, true), true);
   EXPECT_EQ(db.listRuns({}).size(), 1u);
 
-  RawFile(file()).execute("DROP TRIGGER fail");
+  RawFile(file(), true).execute("DROP TRIGGER fail");
   const std::int64_t id = db.storeRun(run);
   expectSameRun(run, db.loadRun(id, true), true);
   EXPECT_EQ(rowsOfRun(file(), id), (TableCounts{1, 3, 15, 15}));
@@ -415,11 +387,11 @@ TEST_F(RunDatabaseTest, DeletingARunRemovesItsRowsFromEveryTable) {
   const StoredRun run = handMadeRun(QStringLiteral("s"), utc(0), 3);
   const std::int64_t a = db.storeRun(run), b = db.storeRun(run), c = db.storeRun(run);
   ASSERT_EQ(rowsOfRun(file(), b), (TableCounts{1, 3, 15, 15}));
-  const std::int64_t firstCaseOfB = RawFile(file()).integer("SELECT min(id) FROM cases WHERE run_id = ?1", b);
+  const std::int64_t firstCaseOfB = RawFile(file(), true).integer("SELECT min(id) FROM cases WHERE run_id = ?1", b);
   db.deleteRuns({b});
   EXPECT_EQ(rowsOfRun(file(), b), (TableCounts{0, 0, 0, 0}));
   // Series and metrics are keyed by case: none may outlive their case.
-  RawFile raw(file());
+  RawFile raw(file(), true);
   EXPECT_EQ(raw.integer("SELECT count(*) FROM series WHERE case_id NOT IN (SELECT id FROM cases)"), 0);
   EXPECT_EQ(raw.integer("SELECT count(*) FROM metrics WHERE case_id NOT IN (SELECT id FROM cases)"), 0);
   EXPECT_EQ(raw.integer("SELECT count(*) FROM series WHERE case_id BETWEEN ?1 AND ?1 + 2", firstCaseOfB), 0);
