@@ -13,7 +13,7 @@ KOOPINV := $(BUILD_DIR)/bin/koopinv
 PACKAGES := build-essential cmake pkg-config ninja-build git \
   qt6-base-dev libqt6sql6-sqlite libqcustomplot-dev libqcustomplot2.1-qt6 \
   libeigen3-dev libosmesa6-dev libsqlite3-dev fonts-dejavu-core poppler-utils \
-  libgtest-dev libgmock-dev libbenchmark-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libpoppler-qt6-dev
 
 .PHONY: all deps configure build report test bench clean
 

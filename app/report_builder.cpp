@@ -9,6 +9,7 @@
 
 #include "app/builtin_studies.h"
 #include "app/study_file.h"
+#include "koopinv_version.h"
 
 namespace koopinv::app {
 namespace {
@@ -63,6 +64,7 @@ reports::ReportRun reportRun(const StoredRun& stored) {
 reports::Report reportFromDatabase(RunDatabase& database, const std::vector<std::int64_t>& ids) {
   reports::Report report;
   report.databasePath = database.path();
+  report.software = QStringLiteral("koopinv %1 (%2)").arg(QStringLiteral(KOOPINV_VERSION), QStringLiteral(KOOPINV_GIT_DESCRIBE));
   std::set<QString> studies;
   for (const std::int64_t id : ids) {
     report.runs.push_back(reportRun(database.loadRun(id, true)));

@@ -2,6 +2,7 @@
 #include "reports/report.h"
 
 #include <cmath>
+#include <cstring>
 #include <algorithm>
 #include <functional>
 #include <limits>
@@ -13,6 +14,11 @@
 #include <stdexcept>
 
 #include <QBuffer>
+#include <QCryptographicHash>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QtEndian>
 #include <QDir>
 #include <QPdfWriter>
 #include <QTextDocument>
@@ -27,13 +33,33 @@
 namespace koopinv::reports {
 namespace {
 
-/// One figure: a plot (draw), or a raster image (image, such as the OSMesa surface).
+/// A series a figure plots, by name: what its sidecar records.
+struct PlottedSeries {
+  QString name;
+  Eigen::RowVectorXd values;
+};
+
+/// One figure: a plot (draw), or a raster image (image, such as the OSMesa surface), with the
+/// runs and data it shows.
 struct FigureJob {
   QString stem;
   QString caption;
   std::function<void(QCustomPlot&)> draw;
   std::function<QImage(QSize)> image = {};
+  std::vector<const ReportRun*> runs = {};
+  std::vector<PlottedSeries> data = {};
 };
+
+/// The plotted series of a case's tracking (t, y, C x, y_d) or error figure.
+std::vector<PlottedSeries> trackingData(const CaseResult& r, bool errors) {
+  const Tracking& t = r.tracking;
+  const QString label = QString::fromStdString(r.label);
+  if (errors)
+    return {{label + QStringLiteral(": t"), t.t}, {label + QStringLiteral(": y - y_d"), t.y - t.yd},
+            {label + QStringLiteral(": C x - y_d"), t.yClean - t.yd}};
+  return {{label + QStringLiteral(": t"), t.t}, {label + QStringLiteral(": y"), t.y},
+          {label + QStringLiteral(": C x"), t.yClean}, {label + QStringLiteral(": y_d"), t.yd}};
+}
 
 CaseView caseView(const ReportRun& run, std::size_t i) {
   const CaseSpec& spec = run.specs[i];
@@ -57,6 +83,16 @@ bool hasSeries(const CaseResult& r) { return r.tracking.t.size() > 0; }
 constexpr std::size_t kMostListedCases = 40;
 bool listedCases(const ReportRun& run) { return run.results.size() > kMostListedCases; }
 
+/// The grid of a sweep: N, dt and the error (row by row, dt slowest).
+std::vector<PlottedSeries> sweepData(const SweepView& sweep) {
+  Eigen::RowVectorXd N(static_cast<Eigen::Index>(sweep.N.size())), dt(static_cast<Eigen::Index>(sweep.dt.size()));
+  for (std::size_t i = 0; i < sweep.N.size(); ++i) N(static_cast<Eigen::Index>(i)) = sweep.N[i];
+  for (std::size_t i = 0; i < sweep.dt.size(); ++i) dt(static_cast<Eigen::Index>(i)) = sweep.dt[i];
+  const Eigen::MatrixXd rowMajor = sweep.error.transpose();
+  return {{QStringLiteral("N"), N}, {QStringLiteral("dt"), dt},
+          {sweep.metric, Eigen::Map<const Eigen::RowVectorXd>(rowMajor.data(), rowMajor.size())}};
+}
+
 std::vector<FigureJob> figureJobs(const Report& report) {
   std::vector<FigureJob> jobs;
   int number = 0;
@@ -76,11 +112,11 @@ std::vector<FigureJob> figureJobs(const Report& report) {
       const QString prefix = paperFigure.isEmpty() ? QString() : paperFigure + QStringLiteral(": ");
       jobs.push_back({stem(QStringLiteral("tracking")),
                       prefix + QStringLiteral("y, its noise-free part C x and y_d (%1, case %2).").arg(runCaption(view), view.label),
-                      [view](QCustomPlot& p) { trackingFigure(p, view); }});
+                      [view](QCustomPlot& p) { trackingFigure(p, view); }, {}, {&run}, trackingData(run.results[i], false)});
       jobs.push_back({stem(QStringLiteral("error")),
                       QStringLiteral("%1the tracking error, measured and noise-free, with the bound 0.05 max |y_d| (%2, case %3).")
                           .arg(paperFigure.isEmpty() ? QString() : QStringLiteral("After the paper's Figure 2: "), runCaption(view), view.label),
-                      [view, bound](QCustomPlot& p) { errorFigure(p, view, bound); }});
+                      [view, bound](QCustomPlot& p) { errorFigure(p, view, bound); }, {}, {&run}, trackingData(run.results[i], true)});
     }
     done.insert(&run);
   };
@@ -94,11 +130,28 @@ std::vector<FigureJob> figureJobs(const Report& report) {
       for (std::size_t i = 0; i < other.results.size(); ++i) view.spread.push_back(caseView(other, i));
     }
     if (runs < 2) view.spread.clear();
+    std::vector<const ReportRun*> used{&run};
+    std::vector<PlottedSeries> data;
+    for (const CaseResult& r : run.results) {
+      std::vector<PlottedSeries> errors = trackingData(r, true);
+      data.push_back(errors[0]);
+      data.push_back(errors[2]);
+    }
+    if (!view.spread.empty()) {
+      Eigen::RowVectorXd spread(static_cast<Eigen::Index>(view.spread.size()));
+      for (std::size_t k = 0; k < view.spread.size(); ++k) {
+        const auto& m = view.spread[k].result->tracking.metrics;
+        spread(static_cast<Eigen::Index>(k)) = m ? m->max_abs_error : std::numeric_limits<double>::quiet_NaN();
+      }
+      data.push_back({QStringLiteral("max |C x - y_d| of every case of every run"), spread});
+      for (const ReportRun& other : report.runs)
+        if (other.study == run.study && &other != &run) used.push_back(&other);
+    }
     jobs.push_back({stem(QStringLiteral("monte-carlo")),
                     prefix + QStringLiteral("the noise-free tracking error with K from disturbed data averaged over M repetitions (%1)%2.")
                                  .arg(runCaption(view.curves.front()))
                                  .arg(runs > 1 ? QStringLiteral("; right, max |C x - y_d| over the %1 runs of the study").arg(runs) : QString()),
-                    [view](QCustomPlot& p) { monteCarloFigure(p, view); }});
+                    [view](QCustomPlot& p) { monteCarloFigure(p, view); }, {}, used, data});
     done.insert(&run);
   };
 
@@ -116,7 +169,7 @@ std::vector<FigureJob> figureJobs(const Report& report) {
                                      "it falls like e^(-N dt) (the right-half-plane zero at +1) down to a floor.")
                           .arg(views.size())
                           .arg(runCaption(views.front())),
-                      [view = *sweep](QCustomPlot& p) { sweepFigure(p, view); }});
+                      [view = *sweep](QCustomPlot& p) { sweepFigure(p, view); }, {}, {run}, sweepData(*sweep)});
       SurfaceData surface;
       surface.x.assign(sweep->N.begin(), sweep->N.end());
       surface.y = sweep->dt;
@@ -127,7 +180,7 @@ std::vector<FigureJob> figureJobs(const Report& report) {
       surface.title = QStringLiteral("Theorem 1 as a surface: %1").arg(runCaption(sweep->first));
       jobs.push_back({stem(QStringLiteral("surface")),
                       QStringLiteral("The same error as a lit surface over (N, dt), log scale (rendered with OSMesa)."), {},
-                      [surface](QSize size) { return renderSurface(surface, size); }});
+                      [surface](QSize size) { return renderSurface(surface, size); }, {run}, sweepData(*sweep)});
     }
   }
   for (const ReportRun* run : shown) {
@@ -145,7 +198,9 @@ std::vector<FigureJob> figureJobs(const Report& report) {
       jobs.push_back({stem(QStringLiteral("identification")),
                       QStringLiteral("Identification of %1, case %2: singular values of O with the rank threshold, and the entries of K by shift.")
                           .arg(runCaption(view), view.label),
-                      [view](QCustomPlot& p) { diagnosticsFigure(p, view); }});
+                      [view](QCustomPlot& p) { diagnosticsFigure(p, view); }, {}, {run},
+                      {{view.label + QStringLiteral(": singular values"), run->results[i].fit.singularValues.transpose()},
+                       {view.label + QStringLiteral(": K"), run->results[i].fit.K.transpose()}}});
     }
   }
   return jobs;
@@ -486,6 +541,63 @@ QByteArray reportPdf(const Report& report, const std::vector<FigureJob>& jobs) {
   return bytes;
 }
 
+QByteArray float64Bytes(const Eigen::RowVectorXd& values) {
+  QByteArray bytes(static_cast<qsizetype>(values.size()) * 8, Qt::Uninitialized);
+  for (Eigen::Index i = 0; i < values.size(); ++i) {
+    const double value = values(i);
+    std::uint64_t bits;
+    std::memcpy(&bits, &value, 8);
+    qToLittleEndian(bits, bytes.data() + i * 8);
+  }
+  return bytes;
+}
+
+/// What a figure shows, beside it: its runs, its data (with a hash, summary statistics and the
+/// values themselves), and the software that drew it. A comparison of figures can then tell
+/// a change of the numbers from a change of the rasterisation.
+QJsonObject sidecarJson(const Report& report, const FigureJob& job) {
+  QJsonArray runs;
+  for (const ReportRun* run : job.runs)
+    runs.append(QJsonObject{{QStringLiteral("run_id"), static_cast<qint64>(run->id)},
+                            {QStringLiteral("study"), run->study},
+                            {QStringLiteral("seed"), static_cast<qint64>(run->seed)}});
+  QJsonArray series;
+  for (const PlottedSeries& s : job.data) {
+    const QByteArray bytes = float64Bytes(s.values);
+    double lo = std::numeric_limits<double>::quiet_NaN(), hi = lo, sum = 0.0;
+    Eigen::Index finite = 0;
+    for (Eigen::Index i = 0; i < s.values.size(); ++i) {
+      const double v = s.values(i);
+      if (!std::isfinite(v)) continue;
+      lo = finite ? std::min(lo, v) : v;
+      hi = finite ? std::max(hi, v) : v;
+      sum += v;
+      ++finite;
+    }
+    const auto number = [](double v) { return std::isfinite(v) ? QJsonValue(v) : QJsonValue(); };
+    series.append(QJsonObject{{QStringLiteral("name"), s.name},
+                              {QStringLiteral("count"), static_cast<qint64>(s.values.size())},
+                              {QStringLiteral("sha256"), QString::fromLatin1(QCryptographicHash::hash(bytes, QCryptographicHash::Sha256).toHex())},
+                              {QStringLiteral("min"), number(lo)},
+                              {QStringLiteral("max"), number(hi)},
+                              {QStringLiteral("mean"), number(finite ? sum / static_cast<double>(finite) : std::nan(""))},
+                              {QStringLiteral("float64_le_base64"), QString::fromLatin1(bytes.toBase64())}});
+  }
+  const Style& s = style();
+  return QJsonObject{{QStringLiteral("figure"), job.stem},
+                     {QStringLiteral("kind"), job.stem.section(QLatin1Char('-'), 1)},
+                     {QStringLiteral("caption"), job.caption},
+                     {QStringLiteral("report"), report.name},
+                     {QStringLiteral("runs"), runs},
+                     {QStringLiteral("series"), series},
+                     {QStringLiteral("png_size"), QJsonArray{s.pngSize.width(), s.pngSize.height()}},
+                     {QStringLiteral("renderer"), report.software},
+                     {QStringLiteral("font"), QStringLiteral("%1 %2").arg(s.family, s.fontVersion)},
+                     {QStringLiteral("qt_version"), QString::fromLatin1(qVersion())},
+                     {QStringLiteral("qcustomplot_version"), QStringLiteral(QCUSTOMPLOT_VERSION_STR)},
+                     {QStringLiteral("rasteriser"), job.image ? QStringLiteral("OSMesa (llvmpipe)") : QStringLiteral("Qt raster (QCustomPlot)")}};
+}
+
 }  // namespace
 
 QStringList renderReport(const Report& report, const QString& directory, FigureFormats formats) {
@@ -509,6 +621,9 @@ QStringList renderReport(const Report& report, const QString& directory, FigureF
   for (const FigureJob& job : jobs) {
     const QString png = dir.filePath(job.stem + QStringLiteral(".png"));
     const QString pdf = dir.filePath(job.stem + QStringLiteral(".pdf"));
+    const QString sidecar = dir.filePath(job.stem + QStringLiteral(".json"));
+    writeFileAtomically(sidecar, QJsonDocument(sidecarJson(report, job)).toJson(QJsonDocument::Indented));
+    written << sidecar;
     if (job.image) {
       const QImage image = job.image(s.pngSize);
       if (formats != FigureFormats::pdf) {

@@ -45,6 +45,7 @@ struct ReportRun {
 
 struct Report {
   QString name;          ///< the study's name, or "paper" for the three paper studies
+  QString software;      ///< "koopinv <version> (<git describe>)", recorded in the figures' sidecars
   QString databasePath;  ///< where the runs are stored
   std::vector<ReportRun> runs;
 };
@@ -52,7 +53,8 @@ struct Report {
 enum class FigureFormats { pdf, png, all };
 
 /// Writes into `directory`: report.pdf and each figure as <figure>.pdf (pdf), each figure as
-/// <figure>.png (png), or all of them (all). Returns the files written, report.pdf
+/// <figure>.png (png), or all of them (all); and beside each figure its sidecar <figure>.json
+/// (the runs, the plotted series with their hash and values, the software that drew it). Returns the files written, report.pdf
 /// first. Throws std::runtime_error when a file cannot be written.
 QStringList renderReport(const Report& report, const QString& directory, FigureFormats formats);
 

@@ -17,6 +17,7 @@ struct Style {
   // Fonts (points at the figure's 96 dpi logical resolution).
   QString family = QStringLiteral("DejaVu Sans");
   QString monoFamily = QStringLiteral("DejaVu Sans Mono");
+  QString fontVersion = QStringLiteral("2.37");  ///< of the files in assets/fonts (fonts-dejavu-core)
   double titleSize = 13.0;
   double labelSize = 11.0;
   double tickSize = 9.5;
