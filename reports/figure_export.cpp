@@ -27,16 +27,30 @@ void savePng(QCustomPlot& plot, const QString& path, QSize pixels) {
 }
 
 void pinPdfCreationDate(QByteArray& pdf, const QDateTime& created) {
+  // Qt writes (D:YYYYMMDDHHmmSS) followed by its local zone: Z, or +HH'MM' / -HH'MM'. The date is
+  // written in UTC, with the zone Z or +00'00' (the same length as Qt's), and the whole field is
+  // checked before a byte is written.
   const QByteArray key("/CreationDate (D:");
   const qsizetype at = pdf.indexOf(key);
   if (at < 0) throw std::runtime_error("the PDF has no /CreationDate");
-  const QByteArray digits = created.toUTC().toString(QStringLiteral("yyyyMMddHHmmss")).toLatin1();
   const qsizetype start = at + key.size();
-  for (qsizetype i = 0; i < digits.size(); ++i) {
-    if (start + i >= pdf.size() || !std::isdigit(static_cast<unsigned char>(pdf[start + i])))
-      throw std::runtime_error("the PDF's /CreationDate is not in the expected form");
-    pdf[start + i] = digits[i];
+  const auto digit = [&](qsizetype i) { return i < pdf.size() && std::isdigit(static_cast<unsigned char>(pdf[i])); };
+  for (qsizetype i = start; i < start + 14; ++i)
+    if (!digit(i)) throw std::runtime_error("the PDF's /CreationDate is not in the expected form");
+  const qsizetype zone = start + 14;
+  qsizetype zoneLength = 0;
+  if (zone < pdf.size() && pdf[zone] == 'Z') {
+    zoneLength = 1;
+  } else if (zone + 7 <= pdf.size() && (pdf[zone] == '+' || pdf[zone] == '-') && digit(zone + 1) && digit(zone + 2) &&
+             pdf[zone + 3] == '\'' && digit(zone + 4) && digit(zone + 5) && pdf[zone + 6] == '\'') {
+    zoneLength = 7;
+  } else {
+    throw std::runtime_error("the PDF's /CreationDate has a time zone in an unexpected form");
   }
+  const QByteArray digits = created.toUTC().toString(QStringLiteral("yyyyMMddHHmmss")).toLatin1();
+  const QByteArray utc = zoneLength == 1 ? QByteArray("Z") : QByteArray("+00'00'");
+  pdf.replace(start, 14, digits);
+  pdf.replace(zone, zoneLength, utc);
 }
 
 void configurePdfWriter(QPdfWriter& writer, const QString& title) {

@@ -54,8 +54,14 @@ add_executable(koopinv_report_cli_tests
   cli/test_report_cli.cpp
 )
 target_link_libraries(koopinv_report_cli_tests PRIVATE Qt6::Core Qt6::Gui SQLite::SQLite3 GTest::gtest_main)
+target_include_directories(koopinv_report_cli_tests PRIVATE ${CMAKE_SOURCE_DIR})
 target_compile_definitions(koopinv_report_cli_tests PRIVATE
   KOOPINV_BINARY="$<TARGET_FILE:koopinv>"
   KOOPINV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(koopinv_report_cli_tests koopinv)
 gtest_discover_tests(koopinv_report_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+
+# Figure comparison (koopinv compare).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/compare/CMakeLists.txt)
+  add_subdirectory(compare)
+endif()

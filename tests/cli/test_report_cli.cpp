@@ -34,7 +34,11 @@
 #include <QTemporaryDir>
 #include <QtEndian>
 
-#include <sqlite3.h>
+#include "tests/support/raw_sqlite_file.h"
+
+// GoogleTest prints Qt's strings and dates readably in failure messages (found by ADL).
+void PrintTo(const QString& text, std::ostream* os) { *os << '"' << text.toStdString() << '"'; }
+void PrintTo(const QDateTime& time, std::ostream* os) { *os << time.toString(Qt::ISODateWithMs).toStdString(); }
 
 namespace {
 
@@ -61,10 +65,11 @@ Outcome runProgram(const QString& program, const QStringList& arguments, const Q
 /// koopinv as a user runs it on a machine with no display: no DISPLAY, no QT_QPA_PLATFORM (it
 /// must choose the offscreen platform itself), the working directory `dir`, and KOOPINV_DB
 /// inside `dir` so that a command without --db never reaches a database outside it.
-Outcome koopinv(const QString& dir, const QStringList& arguments) {
+Outcome koopinv(const QString& dir, const QStringList& arguments, const std::map<QString, QString>& more = {}) {
   QProcessEnvironment environment = QProcessEnvironment::systemEnvironment();
   for (const char* name : {"DISPLAY", "WAYLAND_DISPLAY", "QT_QPA_PLATFORM"}) environment.remove(QString::fromLatin1(name));
   environment.insert(QStringLiteral("KOOPINV_DB"), QDir(dir).filePath(QStringLiteral("default.sqlite")));
+  for (const auto& [name, value] : more) environment.insert(name, value);
   return runProgram(QStringLiteral(KOOPINV_BINARY), arguments, dir, environment);
 }
 
@@ -362,8 +367,8 @@ void expectCurveFollows(const QImage& image, double t0, double t1, const std::fu
   const double va = yd(reference.first), vb = yd(reference.second);
   // Upwards is larger: the sign of the row difference is opposite to that of the values.
   EXPECT_LT((b.row - a.row) * (vb - va), 0.0) << "y_d is drawn upside down: rows " << a.row << ", " << b.row;
-  // The y_d curve spans a good part of the plot area: it was not drawn squeezed.
-  EXPECT_GT(std::abs(b.row - a.row), 0.3 * area.height());
+  // The references are far apart on the plot: a curve drawn flat (or not at all) fails here.
+  EXPECT_GT(std::abs(b.row - a.row), 0.2 * area.height());
   for (const double t : checks) {
     const double predicted = a.row + (yd(t) - va) / (vb - va) * (b.row - a.row);
     const CurvePoint p = curveRow(image, area, column(t), predicted);
@@ -394,68 +399,9 @@ std::map<QString, std::map<QString, std::vector<double>>> exportedSeries(const Q
   return cases;
 }
 
-/// A connection of the test's own to a run database, to change what is stored.
-class RawDatabase {
- public:
-  explicit RawDatabase(const QString& path) {
-    EXPECT_EQ(sqlite3_open_v2(path.toUtf8().constData(), &db_, SQLITE_OPEN_READWRITE, nullptr), SQLITE_OK) << path.toStdString();
-    sqlite3_busy_timeout(db_, 10000);
-  }
-  ~RawDatabase() { sqlite3_close(db_); }
-  RawDatabase(const RawDatabase&) = delete;
-  RawDatabase& operator=(const RawDatabase&) = delete;
-
-  /// Series `name` of the only case of run `id` (count little-endian float64).
-  std::vector<double> series(std::int64_t id, const char* name) {
-    std::vector<double> values;
-    sqlite3_stmt* statement = prepare("SELECT s.count, s.data FROM series s JOIN cases c ON c.id = s.case_id "
-                                      "WHERE c.run_id = ?1 AND s.name = ?2");
-    sqlite3_bind_int64(statement, 1, id);
-    sqlite3_bind_text(statement, 2, name, -1, SQLITE_TRANSIENT);
-    if (sqlite3_step(statement) == SQLITE_ROW) {
-      values.resize(static_cast<std::size_t>(sqlite3_column_int64(statement, 0)));
-      EXPECT_EQ(sqlite3_column_bytes(statement, 1), static_cast<int>(8 * values.size()));
-      const auto* bytes = static_cast<const char*>(sqlite3_column_blob(statement, 1));
-      for (std::size_t i = 0; i < values.size(); ++i) {
-        const std::uint64_t bits = qFromLittleEndian<std::uint64_t>(bytes + 8 * i);
-        std::memcpy(&values[i], &bits, 8);
-      }
-    }
-    sqlite3_finalize(statement);
-    return values;
-  }
-
-  /// Replaces series `name` of the cases of run `id`; returns the rows changed.
-  int setSeries(std::int64_t id, const char* name, const std::vector<double>& values) {
-    QByteArray blob(static_cast<qsizetype>(8 * values.size()), '\0');
-    for (std::size_t i = 0; i < values.size(); ++i) {
-      std::uint64_t bits;
-      std::memcpy(&bits, &values[i], 8);
-      qToLittleEndian(bits, blob.data() + 8 * i);
-    }
-    sqlite3_stmt* statement = prepare("UPDATE series SET count = ?3, data = ?4 WHERE name = ?2 AND "
-                                      "case_id IN (SELECT id FROM cases WHERE run_id = ?1)");
-    sqlite3_bind_int64(statement, 1, id);
-    sqlite3_bind_text(statement, 2, name, -1, SQLITE_TRANSIENT);
-    sqlite3_bind_int64(statement, 3, static_cast<sqlite3_int64>(values.size()));
-    sqlite3_bind_blob(statement, 4, blob.constData(), static_cast<int>(blob.size()), SQLITE_TRANSIENT);
-    EXPECT_EQ(sqlite3_step(statement), SQLITE_DONE) << sqlite3_errmsg(db_);
-    sqlite3_finalize(statement);
-    return sqlite3_changes(db_);
-  }
-
- private:
-  sqlite3_stmt* prepare(const char* sql) {
-    sqlite3_stmt* statement = nullptr;
-    EXPECT_EQ(sqlite3_prepare_v2(db_, sql, -1, &statement, nullptr), SQLITE_OK) << sql << ": " << sqlite3_errmsg(db_);
-    return statement;
-  }
-  sqlite3* db_ = nullptr;
-};
-
 /// finished_at of a stored run, from `koopinv runs show ID --json`, truncated to the second (a
 /// PDF date has whole seconds).
-QDateTime finishedAt(const QString& dir, const QString& db, std::int64_t id) {
+QDateTime finishedAtTime(const QString& dir, const QString& db, std::int64_t id) {
   const Outcome shown = koopinv(dir, {QStringLiteral("runs"), QStringLiteral("show"), QString::number(id), QStringLiteral("--json"),
                                       QStringLiteral("--db"), db});
   EXPECT_EQ(shown.exitCode, 0) << shown.err.toStdString();
@@ -466,11 +412,16 @@ QDateTime finishedAt(const QString& dir, const QString& db, std::int64_t id) {
   return finished.addMSecs(-finished.time().msec());
 }
 
-QDateTime pdfCreationDate(const QString& pdf) {
+QString finishedAt(const QString& dir, const QString& db, std::int64_t id) {
+  return finishedAtTime(dir, db, id).toString(Qt::ISODate);
+}
+
+/// pdfinfo's CreationDate of `pdf` as an ISO 8601 UTC string (2026-12-12T12:53:32Z).
+QString pdfCreationDate(const QString& pdf) {
   const QString text = pdfInfo(pdf)[QStringLiteral("CreationDate")];
   const QDateTime date = QDateTime::fromString(text, Qt::ISODate);
   EXPECT_TRUE(date.isValid()) << pdf.toStdString() << ": CreationDate '" << text.toStdString() << "'";
-  return date.toUTC();
+  return date.toUTC().toString(Qt::ISODate);
 }
 
 // =============================================================================================
@@ -535,14 +486,18 @@ TEST_F(PaperReport, RunPrintsTheReportPathAndWritesReportAndEveryFigureAsPngAndP
   const QStringList files = filesIn(s().report);
   const std::vector<FigureName> pngs = figureStems(files, QStringLiteral(".png"));
   const std::vector<FigureName> pdfs = figureStems(files, QStringLiteral(".pdf"));
+  const std::vector<FigureName> sidecars = figureStems(files, QStringLiteral(".json"));
   ASSERT_GE(pngs.size(), 8u);
-  // Every figure both ways, numbered 1..F without gaps, and nothing else in the folder.
+  // Every figure both ways with its sidecar <figure>.json (reports/report.h), numbered 1..F
+  // without gaps, and nothing else in the folder.
   ASSERT_EQ(pngs.size(), pdfs.size());
+  ASSERT_EQ(pngs.size(), sidecars.size());
   QStringList expectedFiles{QStringLiteral("report.pdf")};
   for (std::size_t i = 0; i < pngs.size(); ++i) {
     EXPECT_EQ(pngs[i].number, static_cast<int>(i + 1));
     EXPECT_EQ(pngs[i].stem, pdfs[i].stem);
-    expectedFiles << pngs[i].stem + QStringLiteral(".png") << pngs[i].stem + QStringLiteral(".pdf");
+    EXPECT_EQ(pngs[i].stem, sidecars[i].stem);
+    expectedFiles << pngs[i].stem + QStringLiteral(".png") << pngs[i].stem + QStringLiteral(".pdf") << pngs[i].stem + QStringLiteral(".json");
     EXPECT_GT(QFileInfo(reportFile(pngs[i].stem + QStringLiteral(".png"))).size(), 10000) << pngs[i].stem.toStdString();
   }
   expectedFiles.sort();
@@ -691,9 +646,12 @@ TEST_F(PaperReport, TrackingFigureDrawsTheDesiredOutputWhereTheDataSays) {
 
 TEST_F(PaperReport, ReportRendersByteIdenticalFilesDatedByTheStoredRuns) {
   // `koopinv report` twice into two folders, and the report `run` rendered: the same bytes.
+  // The second runs in another time zone (+05:30, a date field of another length): koopinv
+  // works in UTC itself (Qt writes the PDF date in local time).
   QStringList arguments = QStringList{QStringLiteral("report")} + idArguments(s().ids) + QStringList{QStringLiteral("--db"), s().db};
   const Outcome a = koopinv(s().dir.path(), arguments + QStringList{QStringLiteral("--out"), QStringLiteral("A")});
-  const Outcome b = koopinv(s().dir.path(), arguments + QStringList{QStringLiteral("--out"), QStringLiteral("B")});
+  const Outcome b = koopinv(s().dir.path(), arguments + QStringList{QStringLiteral("--out"), QStringLiteral("B")},
+                            {{QStringLiteral("TZ"), QStringLiteral("IST-5:30")}});
   ASSERT_EQ(a.exitCode, 0) << a.err.toStdString();
   ASSERT_EQ(b.exitCode, 0) << b.err.toStdString();
   const QString folder = QStringLiteral("paper-%1").arg(s().ids.front());
@@ -710,9 +668,10 @@ TEST_F(PaperReport, ReportRendersByteIdenticalFilesDatedByTheStoredRuns) {
   }
 
   // The PDFs are dated by the newest run's finished time (runs show --json, to the second).
-  QDateTime newest;
-  for (const std::int64_t id : s().ids) newest = std::max(newest, finishedAt(s().dir.path(), s().db, id));
-  ASSERT_TRUE(newest.isValid());
+  QDateTime newestTime;
+  for (const std::int64_t id : s().ids) newestTime = std::max(newestTime, finishedAtTime(s().dir.path(), s().db, id));
+  ASSERT_TRUE(newestTime.isValid());
+  const QString newest = newestTime.toString(Qt::ISODate);
   for (const QString& name : files) {
     if (!name.endsWith(QStringLiteral(".pdf"))) continue;
     EXPECT_EQ(pdfCreationDate(QDir(dirA).filePath(name)), newest) << name.toStdString();
@@ -767,19 +726,28 @@ TEST(ReportCommand, FormatChoosesTheFiles) {
   ASSERT_FALSE(pngFiles.isEmpty());
   EXPECT_TRUE(pdfFiles.contains(QStringLiteral("report.pdf")));
   EXPECT_FALSE(pngFiles.contains(QStringLiteral("report.pdf")));
-  for (const QString& name : pdfFiles) EXPECT_TRUE(name.endsWith(QStringLiteral(".pdf"))) << name.toStdString();
-  for (const QString& name : pngFiles) EXPECT_TRUE(name.endsWith(QStringLiteral(".png"))) << name.toStdString();
+  // Besides the format asked for, only each figure's sidecar <figure>.json (reports/report.h).
+  const auto only = [](const QStringList& names, const QString& suffix) {
+    QStringList kept;
+    for (const QString& name : names)
+      if (name.endsWith(suffix)) kept << name;
+    return kept;
+  };
+  EXPECT_EQ(only(pdfFiles, QStringLiteral(".pdf")).size() + only(pdfFiles, QStringLiteral(".json")).size(), pdfFiles.size()) << pdfFiles.join(' ').toStdString();
+  EXPECT_EQ(only(pngFiles, QStringLiteral(".png")).size() + only(pngFiles, QStringLiteral(".json")).size(), pngFiles.size()) << pngFiles.join(' ').toStdString();
   // The same figures each way: tracking, error and identification of the one case.
-  QStringList pdfStems, pngStems;
+  QStringList pdfStems, pngStems, sidecarStems;
   for (const FigureName& f : figureStems(pdfFiles, QStringLiteral(".pdf"))) pdfStems << f.stem;
   for (const FigureName& f : figureStems(pngFiles, QStringLiteral(".png"))) pngStems << f.stem;
-  EXPECT_EQ(pdfStems.size(), pdfFiles.size() - 1);
+  for (const FigureName& f : figureStems(allFiles, QStringLiteral(".json"))) sidecarStems << f.stem;
+  EXPECT_EQ(pdfStems.size(), only(pdfFiles, QStringLiteral(".pdf")).size() - 1);
   EXPECT_EQ(pngStems, pdfStems);
+  EXPECT_EQ(sidecarStems, pdfStems);
   EXPECT_GE(pngStems.size(), 3);
-  QStringList both = pdfFiles + pngFiles;
-  both.sort();
-  EXPECT_EQ(allFiles, both);
-  EXPECT_EQ(filesIn(run.folder(QStringLiteral("D"))), both) << "the default format is all";
+  std::set<QString> both(pdfFiles.begin(), pdfFiles.end());
+  both.insert(pngFiles.begin(), pngFiles.end());
+  EXPECT_EQ(std::set<QString>(allFiles.begin(), allFiles.end()), both);
+  EXPECT_EQ(filesIn(run.folder(QStringLiteral("D"))), allFiles) << "the default format is all";
   // Each format writes the same bytes as `all`.
   for (const QString& name : pdfFiles)
     EXPECT_TRUE(readFile(QDir(run.folder(QStringLiteral("P"))).filePath(name)) == readFile(QDir(run.folder(QStringLiteral("A"))).filePath(name))) << name.toStdString();
@@ -888,16 +856,22 @@ TEST(ReportFromStore, FigureShowsTheStoredSeriesNotARecomputedOne) {
   const Outcome before = koopinv(dir.path(), report + QStringList{QStringLiteral("--out"), QStringLiteral("before")});
   ASSERT_EQ(before.exitCode, 0) << before.err.toStdString();
 
-  // Behind koopinv's back: y_d becomes -y_d, and the measured y becomes zero.
+  // Behind koopinv's back: the stored y_d becomes a copy of the stored input u (another
+  // sinusoid: half the amplitude, another phase), and the measured y becomes zeros.
+  std::vector<double> t, u;
   {
-    RawDatabase raw(db);
-    const std::vector<double> t = raw.series(id, "t");
-    std::vector<double> yd = raw.series(id, "y_d");
-    ASSERT_EQ(yd.size(), t.size());
+    koopinv::testing::RawFile raw(db);
+    t = raw.series(id, QStringLiteral("default"), "t");
+    u = raw.series(id, QStringLiteral("default"), "u");
     ASSERT_GT(t.size(), 1000u);
-    for (double& v : yd) v = -v;
-    EXPECT_EQ(raw.setSeries(id, "y_d", yd), 1);
-    EXPECT_EQ(raw.setSeries(id, "y", std::vector<double>(t.size(), 0.0)), 1);
+    ASSERT_EQ(u.size(), t.size());
+    const std::int64_t count = static_cast<std::int64_t>(t.size());
+    EXPECT_EQ(raw.integer("UPDATE series SET data = (SELECT s.data FROM series s WHERE s.case_id = series.case_id AND s.name = 'u') "
+                          "WHERE name = 'y_d' AND case_id IN (SELECT id FROM cases WHERE run_id = ?1) RETURNING count", id),
+              count);
+    EXPECT_EQ(raw.integer("UPDATE series SET data = zeroblob(8 * count) WHERE name = 'y' AND "
+                          "case_id IN (SELECT id FROM cases WHERE run_id = ?1) RETURNING count", id),
+              count);
   }
   const Outcome after = koopinv(dir.path(), report + QStringList{QStringLiteral("--out"), QStringLiteral("after")});
   ASSERT_EQ(after.exitCode, 0) << after.err.toStdString();
@@ -909,20 +883,32 @@ TEST(ReportFromStore, FigureShowsTheStoredSeriesNotARecomputedOne) {
   ASSERT_EQ(trackingAfter.size(), QSize(1600, 1000));
   EXPECT_GT(differingPixels(trackingBefore, trackingAfter), 20000) << "the figure does not show the changed series";
 
-  // y_d where the stored values say: sin(0.1 t) before, -sin(0.1 t) after (tolerance as in
-  // TrackingFigureDrawsTheDesiredOutputWhereTheDataSays).
-  const std::vector<double> checks{10 * kPi, 20 * kPi, 25 * kPi, 20.0, 40.0, 90.0};
+  // The dashed y_d curve where the stored values say: sin(0.1 t) before (tolerance as in
+  // TrackingFigureDrawsTheDesiredOutputWhereTheDataSays), the stored u after. The references for
+  // u are its extremes on [5, 60] s, left of the legend; the grid step is 0.01 s.
   {
     SCOPED_TRACE("before");
-    expectCurveFollows(trackingBefore, 0.0, 100.0, [](double t) { return std::sin(0.1 * t); }, {5 * kPi, 15 * kPi}, checks, 3.0);
+    expectCurveFollows(trackingBefore, 0.0, 100.0, [](double time) { return std::sin(0.1 * time); }, {5 * kPi, 15 * kPi},
+                       {10 * kPi, 20 * kPi, 25 * kPi, 20.0, 40.0, 90.0}, 3.0);
   }
   {
     SCOPED_TRACE("after");
-    expectCurveFollows(trackingAfter, 0.0, 100.0, [](double t) { return -std::sin(0.1 * t); }, {5 * kPi, 15 * kPi}, checks, 3.0);
+    const auto stored = [&](double time) {
+      const auto k = static_cast<std::size_t>(std::lround(time / (t[1] - t[0])));
+      return u[std::min(k, u.size() - 1)];
+    };
+    const auto first = std::find_if(t.begin(), t.end(), [](double time) { return time >= 5.0; }) - t.begin();
+    const auto last = std::find_if(t.begin(), t.end(), [](double time) { return time >= 60.0; }) - t.begin();
+    const auto low = std::min_element(u.begin() + first, u.begin() + last) - u.begin();
+    const auto high = std::max_element(u.begin() + first, u.begin() + last) - u.begin();
+    ASSERT_GT(u[static_cast<std::size_t>(high)] - u[static_cast<std::size_t>(low)], 0.5) << "u is not the sinusoid this test expects";
+    expectCurveFollows(trackingAfter, 0.0, 100.0, stored, {t[static_cast<std::size_t>(low)], t[static_cast<std::size_t>(high)]},
+                       {10 * kPi, 20 * kPi, 25 * kPi, 20.0, 40.0, 90.0}, 3.0);
   }
 
   // The measured y: before, a noisy band along the sinusoid over hundreds of rows; after, a
   // flat line: nearly all its pixels on a few rows (the rest is its sample in the legend).
+  // Measured: 9% of the blue pixels in the fullest band of 7 rows before, 97% after.
   const auto blueRows = [](const QImage& image) {
     std::map<int, long> rows;
     long total = 0;
@@ -943,6 +929,25 @@ TEST(ReportFromStore, FigureShowsTheStoredSeriesNotARecomputedOne) {
   EXPECT_GT(totalAfter, 1000);
   EXPECT_LT(bandBefore, 0.3) << "y was drawn flat before the change";
   EXPECT_GT(bandAfter, 0.8) << "y = 0 stored, but the figure does not draw it flat";
+
+  // The figure's sidecar records the plotted y_d: the stored values (now u), bit for bit.
+  {
+    const QJsonObject sidecar = parseObject(readFile(dir.filePath(QStringLiteral("after/") + folder + QStringLiteral("fig1-tracking.json"))));
+    bool found = false;
+    for (const QJsonValue& series : sidecar[QStringLiteral("series")].toArray()) {
+      if (!series[QStringLiteral("name")].toString().endsWith(QStringLiteral("y_d"))) continue;
+      found = true;
+      const QByteArray bytes = QByteArray::fromBase64(series[QStringLiteral("float64_le_base64")].toString().toLatin1());
+      ASSERT_EQ(bytes.size(), static_cast<qsizetype>(8 * u.size()));
+      for (std::size_t i = 0; i < u.size(); ++i) {
+        double v;
+        const std::uint64_t bits = qFromLittleEndian<std::uint64_t>(bytes.constData() + 8 * i);
+        std::memcpy(&v, &bits, 8);
+        ASSERT_EQ(v, u[i]) << "sample " << i;
+      }
+    }
+    EXPECT_TRUE(found) << "no y_d series in the sidecar of fig1-tracking";
+  }
 
   // K and the singular values were not touched: the identification figure is the same file.
   const QStringList names = filesIn(dir.filePath(QStringLiteral("before/") + folder));

@@ -7,6 +7,15 @@ add_executable(koopinv_reports_tests
 target_link_libraries(koopinv_reports_tests PRIVATE koopinv_reports GTest::gtest)
 gtest_discover_tests(koopinv_reports_tests DISCOVERY_TIMEOUT 60)
 
+# reports::renderReport on a hand-built Report, the PDF date, the fonts and the colour map. Its
+# own main() sets up the offscreen QApplication and registers the fonts (and, run as
+# --font-probe, reports what registerFonts changes in a process that has no fonts).
+add_executable(koopinv_report_tests
+  test_report.cpp
+)
+target_link_libraries(koopinv_report_tests PRIVATE koopinv_reports GTest::gtest)
+gtest_discover_tests(koopinv_report_tests DISCOVERY_TIMEOUT 60)
+
 # The surface renderer must call GL only through OSMesaGetProcAddress (Qt's libOpenGL exports
 # the same gl* symbols; see reports/surface_renderer.h): its object file may not reference any
 # gl* symbol directly.

@@ -1,0 +1,557 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// reports::renderReport on a hand-built Report (one run, one short case: a few hundred points),
+// the in-place PDF date (pinPdfCreationDate), the bundled fonts (registerFonts) and the colour
+// map (viridis). Real offscreen Qt; the PDFs are checked with poppler (pdfinfo, pdftoppm).
+//
+// The program has its own main(): it chooses the offscreen platform unless one is set,
+// constructs the QApplication and registers the bundled fonts before any test runs. Run as
+// `--font-probe` (by RegisterFonts.MakesTheDejaVuFamilyAvailable, with a fontconfig that knows
+// no fonts) it registers nothing first and reports what registerFonts changes.
+
+#include <cmath>
+#include <ctime>
+#include <iostream>
+#include <map>
+#include <set>
+#include <stdexcept>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include <QApplication>
+#include <QBuffer>
+#include <QDir>
+#include <QFile>
+#include <QFileInfo>
+#include <QFontDatabase>
+#include <QFontInfo>
+#include <QImage>
+#include <QPainter>
+#include <QPdfWriter>
+#include <QProcess>
+#include <QTemporaryDir>
+
+#include "reports/figure_export.h"
+#include "reports/report.h"
+#include "reports/style.h"
+
+// GoogleTest prints Qt's strings and dates readably in failure messages (found by ADL).
+void PrintTo(const QString& text, std::ostream* os) { *os << '"' << text.toStdString() << '"'; }
+void PrintTo(const QDateTime& time, std::ostream* os) { *os << time.toString(Qt::ISODateWithMs).toStdString(); }
+
+namespace koopinv::reports {
+namespace {
+
+// --- a hand-built report ---------------------------------------------------------------------
+
+/// The paper's plant (Section V.A): G(s) = (s - 1)(s + 2) / ((s + 0.5)(s + 1)(s^2 + 2 s + 2)).
+Plant paperPlant() {
+  Plant p;
+  p.A.resize(4, 4);
+  p.A << 0, 1, 0, 0,
+         0, 0, 1, 0,
+         0, 0, 0, 1,
+         -1, -4, -5.5, -3.5;
+  p.B = Eigen::Vector4d(0, 0, 0, 1);
+  p.C = Eigen::RowVector4d(-2, 1, 1, 0);
+  p.G = Eigen::Vector4d(0, 0, 0, 1);
+  p.x0 = Eigen::Vector4d::Zero();
+  return p;
+}
+
+constexpr int kN = 5;  ///< shifts each way; K has 2 N + r = 12 entries
+
+CaseSpec smallSpec() {
+  CaseSpec spec;
+  spec.label = "default";
+  spec.plant = paperPlant();
+  spec.relative_degree = 2;
+  spec.reference = Reference::sine(1.0, 0.3, 0.0);
+  spec.op = OperatorSpec{kN, 0.5};
+  spec.simulation = SimulationSpec{0.1, Hold::foh, Hold::foh};
+  spec.identification.samples = SampleSpec{5.0, 0.5, 20};
+  spec.identification.rank_threshold = 1e-8;
+  spec.tracking.horizon = 30.0;
+  spec.tracking.window_begin = 10.0;
+  spec.tracking.window_end = 30.0;
+  return spec;
+}
+
+/// 301 points on t in [0, 30]: y_d = sin(0.3 t), C x = y_d with a decaying start transient, y =
+/// C x with a deterministic ripple standing in for the output noise.
+CaseResult smallResult() {
+  CaseResult r;
+  r.label = "default";
+  r.experiments = 2 * kN + 2;
+  r.fit.K.resize(2 * kN + 2);
+  r.fit.singularValues.resize(2 * kN + 2);
+  for (int i = 0; i < 2 * kN + 2; ++i) {
+    r.fit.K(i) = 0.1 * std::sin(0.7 * i) - 0.02 * i;
+    r.fit.singularValues(i) = 50.0 * std::pow(10.0, -0.8 * i);
+  }
+  r.fit.rank = 10;
+  r.fit.threshold = 1e-8;
+  r.fit.residual = 1e-3;
+  Tracking& tr = r.tracking;
+  const int n = 301;
+  tr.t.resize(n);
+  tr.yd.resize(n);
+  tr.u.resize(n);
+  tr.y.resize(n);
+  tr.yClean.resize(n);
+  for (int k = 0; k < n; ++k) {
+    const double t = 0.1 * k;
+    tr.t(k) = t;
+    tr.yd(k) = std::sin(0.3 * t);
+    tr.yClean(k) = tr.yd(k) - 0.3 * std::exp(-t) * std::sin(2.0 * t);
+    tr.y(k) = tr.yClean(k) + 0.02 * std::sin(7.0 * t);
+    tr.u(k) = std::cos(0.3 * t);
+  }
+  TrackingMetrics m;
+  m.max_abs_error = 0.03;
+  m.rms_error = 0.014;
+  m.clean_max_abs_error = 1e-3;
+  m.clean_rms_error = 5e-4;
+  m.sample_max_abs_error = 0.02;
+  tr.metrics = m;
+  return r;
+}
+
+Report smallReport() {
+  ReportRun run;
+  run.id = 7;
+  run.study = QStringLiteral("unit-study");
+  run.description = QStringLiteral("A hand-built run for the report's unit test");
+  run.source = QStringLiteral("built-in");
+  run.seed = 3;
+  run.command = QStringLiteral("koopinv run unit-study");
+  run.replay = QStringLiteral("koopinv run unit-study --seed 3");
+  run.started = QDateTime(QDate(2026, 1, 2), QTime(3, 4, 5), Qt::UTC);
+  run.finished = run.started.addSecs(2);
+  run.wallSeconds = 2.0;
+  run.computeSeconds = 1.5;
+  run.threads = 2;
+  run.codeVersion = QStringLiteral("v0-test");
+  run.eigenVersion = QStringLiteral("3.4.0");
+  run.qtVersion = QString::fromLatin1(qVersion());
+  run.sqliteVersion = QStringLiteral("3.40.1");
+  run.compiler = QStringLiteral("test compiler");
+  run.host = QStringLiteral("test host");
+  run.settings = {{QStringLiteral("seed"), QStringLiteral("3")},
+                  {QStringLiteral("operator.N"), QString::number(kN)},
+                  {QStringLiteral("operator.dt"), QStringLiteral("0.5")}};
+  run.specs = {smallSpec()};
+  run.results = {smallResult()};
+  Report report;
+  report.name = run.study;
+  report.databasePath = QStringLiteral("/nowhere/unit.sqlite");
+  report.runs = {run};
+  return report;
+}
+
+// --- helpers ---------------------------------------------------------------------------------
+
+QByteArray readFile(const QString& path) {
+  QFile file(path);
+  EXPECT_TRUE(file.open(QIODevice::ReadOnly)) << path.toStdString();
+  return file.readAll();
+}
+
+QStringList filesIn(const QString& dir) {
+  QStringList paths;
+  for (const QString& name : QDir(dir).entryList(QDir::Files | QDir::Hidden | QDir::NoDotAndDotDot, QDir::Name))
+    paths << QDir(dir).filePath(name);
+  return paths;
+}
+
+struct Outcome {
+  int exitCode = -1;
+  QByteArray out, err;
+};
+
+Outcome runProgram(const QString& program, const QStringList& arguments,
+                   const QProcessEnvironment& environment = QProcessEnvironment::systemEnvironment()) {
+  QProcess process;
+  process.setProcessEnvironment(environment);
+  process.start(program, arguments);
+  EXPECT_TRUE(process.waitForFinished(60000)) << program.toStdString();
+  return {process.exitStatus() == QProcess::NormalExit ? process.exitCode() : -1, process.readAllStandardOutput(),
+          process.readAllStandardError()};
+}
+
+/// pdfinfo's Pages and CreationDate (-isodates), and whether poppler complained.
+struct PdfInfo {
+  int pages = 0;
+  QString creator;
+  QDateTime created;
+  QByteArray err;
+};
+
+PdfInfo pdfInfo(const QString& pdf) {
+  const Outcome info = runProgram(QStringLiteral("pdfinfo"), {QStringLiteral("-isodates"), pdf});
+  EXPECT_EQ(info.exitCode, 0) << info.err.toStdString();
+  PdfInfo result;
+  result.err = info.err;
+  for (const QString& line : QString::fromUtf8(info.out).split(QLatin1Char('\n'))) {
+    const QString value = line.section(QLatin1Char(':'), 1).trimmed();
+    if (line.startsWith(QStringLiteral("Pages:"))) result.pages = value.toInt();
+    if (line.startsWith(QStringLiteral("Creator:"))) result.creator = value;
+    if (line.startsWith(QStringLiteral("CreationDate:"))) result.created = QDateTime::fromString(value, Qt::ISODate).toUTC();
+  }
+  return result;
+}
+
+long differingPixels(const QImage& a, const QImage& b) {
+  if (a.size() != b.size()) return long(a.width()) * a.height();
+  long count = 0;
+  for (int y = 0; y < a.height(); ++y)
+    for (int x = 0; x < a.width(); ++x) count += a.pixel(x, y) != b.pixel(x, y);
+  return count;
+}
+
+double inkFraction(const QImage& image) {
+  long ink = 0;
+  for (int y = 0; y < image.height(); ++y)
+    for (int x = 0; x < image.width(); ++x) {
+      const QRgb p = image.pixel(x, y);
+      ink += std::min({qRed(p), qGreen(p), qBlue(p)}) < 230;
+    }
+  return double(ink) / (double(image.width()) * image.height());
+}
+
+// --- renderReport ----------------------------------------------------------------------------
+
+TEST(RenderReport, WritesTheFilesItReturnsReportPdfFirst) {
+  QTemporaryDir dir;
+  const QString out = dir.filePath(QStringLiteral("report"));  // created by renderReport
+  const QStringList written = renderReport(smallReport(), out, FigureFormats::all);
+  ASSERT_FALSE(written.isEmpty());
+  EXPECT_EQ(written.front(), QDir(out).filePath(QStringLiteral("report.pdf")));
+  // Exactly the files returned, each once, each non-empty; nothing else in the folder.
+  QStringList sorted = written;
+  sorted.sort();
+  EXPECT_EQ(sorted, filesIn(out));
+  EXPECT_EQ(QSet<QString>(written.begin(), written.end()).size(), written.size()) << "a file is listed twice";
+  // One case: its tracking, its error and its identification, each as PNG and PDF, each with
+  // its sidecar <figure>.json (report.h).
+  std::map<QString, std::set<QString>> suffixes;  // by figure
+  for (const QString& path : written.mid(1)) {
+    const QFileInfo info(path);
+    EXPECT_GT(info.size(), 500) << path.toStdString();
+    suffixes[info.completeBaseName()].insert(info.suffix());
+  }
+  ASSERT_EQ(suffixes.size(), 3u);
+  std::set<QString> pngs;
+  for (const auto& [stem, kinds] : suffixes) {
+    EXPECT_EQ(kinds, (std::set<QString>{QStringLiteral("json"), QStringLiteral("pdf"), QStringLiteral("png")})) << stem.toStdString();
+    pngs.insert(stem);
+  }
+  for (const char* kind : {"-tracking", "-error", "-identification"})
+    EXPECT_EQ(std::count_if(pngs.begin(), pngs.end(), [&](const QString& s) { return s.endsWith(QLatin1String(kind)); }), 1) << kind;
+
+  // report.pdf: a real PDF by koopinv, dated by the run's finished time, and it renders.
+  const QByteArray pdf = readFile(written.front());
+  EXPECT_TRUE(pdf.startsWith("%PDF-1."));
+  EXPECT_TRUE(pdf.trimmed().endsWith("%%EOF"));
+  const PdfInfo info = pdfInfo(written.front());
+  EXPECT_TRUE(info.err.isEmpty()) << info.err.toStdString();
+  // Title and plant pages, the three figures two to a page, the reproducibility block.
+  EXPECT_GE(info.pages, 4);
+  EXPECT_EQ(info.creator, QStringLiteral("koopinv"));
+  EXPECT_EQ(info.created.toString(Qt::ISODate), smallReport().runs.front().finished.toString(Qt::ISODate));
+  QTemporaryDir scratch;
+  const Outcome raster = runProgram(QStringLiteral("pdftoppm"), {QStringLiteral("-r"), QStringLiteral("30"), QStringLiteral("-png"),
+                                                                 written.front(), scratch.filePath(QStringLiteral("page"))});
+  EXPECT_EQ(raster.exitCode, 0);
+  EXPECT_TRUE(raster.err.isEmpty()) << "poppler: " << raster.err.toStdString();
+  EXPECT_EQ(filesIn(scratch.path()).size(), info.pages);
+
+  for (const QString& stem : pngs) {
+    const QImage png(QDir(out).filePath(stem + QStringLiteral(".png")));
+    EXPECT_EQ(png.size(), style().pngSize) << stem.toStdString();
+    EXPECT_GT(inkFraction(png), 0.02) << stem.toStdString();  // measured 4 to 11%: not blank
+    const PdfInfo figure = pdfInfo(QDir(out).filePath(stem + QStringLiteral(".pdf")));
+    EXPECT_EQ(figure.pages, 1) << stem.toStdString();
+    EXPECT_EQ(figure.created.toString(Qt::ISODate), smallReport().runs.front().finished.toString(Qt::ISODate)) << stem.toStdString();
+  }
+}
+
+TEST(RenderReport, FormatsChooseTheFiles) {
+  QTemporaryDir dir;
+  const QStringList all = renderReport(smallReport(), dir.filePath(QStringLiteral("all")), FigureFormats::all);
+  const QStringList pdf = renderReport(smallReport(), dir.filePath(QStringLiteral("pdf")), FigureFormats::pdf);
+  const QStringList png = renderReport(smallReport(), dir.filePath(QStringLiteral("png")), FigureFormats::png);
+  ASSERT_FALSE(pdf.isEmpty());
+  ASSERT_FALSE(png.isEmpty());
+  EXPECT_EQ(QFileInfo(pdf.front()).fileName(), QStringLiteral("report.pdf"));
+  // Besides the asked-for format only the figures' sidecars (<figure>.json, in every format).
+  const auto suffix = [](const QString& path) { return QFileInfo(path).suffix(); };
+  for (const QString& path : pdf) EXPECT_TRUE(suffix(path) == QStringLiteral("pdf") || suffix(path) == QStringLiteral("json")) << path.toStdString();
+  for (const QString& path : png) EXPECT_TRUE(suffix(path) == QStringLiteral("png") || suffix(path) == QStringLiteral("json")) << path.toStdString();
+  EXPECT_GE(std::count_if(pdf.begin(), pdf.end(), [&](const QString& p) { return suffix(p) == QStringLiteral("pdf"); }), 4);
+  EXPECT_GE(std::count_if(png.begin(), png.end(), [&](const QString& p) { return suffix(p) == QStringLiteral("png"); }), 3);
+  std::set<QString> names, expected;
+  for (const QString& path : all) names.insert(QFileInfo(path).fileName());
+  for (const QString& path : pdf + png) expected.insert(QFileInfo(path).fileName());
+  EXPECT_EQ(names, expected);
+  EXPECT_EQ(static_cast<std::size_t>(all.size()), names.size()) << "a file is listed twice";
+  EXPECT_EQ(filesIn(dir.filePath(QStringLiteral("png"))).size(), png.size());
+  // The same figure is the same PNG (and sidecar), whichever format asked for it.
+  for (const QString& path : png)
+    EXPECT_TRUE(readFile(path) == readFile(dir.filePath(QStringLiteral("all/") + QFileInfo(path).fileName()))) << path.toStdString();
+}
+
+TEST(RenderReport, EmptyReportThrowsAndWritesNothing) {
+  QTemporaryDir dir;
+  Report empty = smallReport();
+  empty.runs.clear();
+  const QString out = dir.filePath(QStringLiteral("empty"));
+  EXPECT_THROW(renderReport(empty, out, FigureFormats::all), std::invalid_argument);
+  EXPECT_THROW(renderReport(Report{}, out, FigureFormats::png), std::invalid_argument);
+  EXPECT_FALSE(QFileInfo::exists(out));
+}
+
+TEST(RenderReport, UnwritableFolderThrowsRuntimeError) {
+  QTemporaryDir dir;
+  QFile blocker(dir.filePath(QStringLiteral("file")));
+  ASSERT_TRUE(blocker.open(QIODevice::WriteOnly));
+  blocker.close();
+  // A folder below a regular file cannot be made.
+  EXPECT_THROW(renderReport(smallReport(), dir.filePath(QStringLiteral("file/report")), FigureFormats::all), std::runtime_error);
+}
+
+TEST(RenderReport, FiguresFollowTheirDataAndOnlyTheirData) {
+  QTemporaryDir dir;
+  const Report original = smallReport();
+  Report changed = original;
+  // y_d and C x a quarter period later: another curve, and the fit (K, singular values) as it was.
+  Tracking& tr = changed.runs.front().results.front().tracking;
+  for (Eigen::Index k = 0; k < tr.t.size(); ++k) {
+    tr.yd(k) = std::cos(0.3 * tr.t(k));
+    tr.yClean(k) = tr.yd(k);
+  }
+  const QStringList a = renderReport(original, dir.filePath(QStringLiteral("a")), FigureFormats::png);
+  const QStringList again = renderReport(original, dir.filePath(QStringLiteral("again")), FigureFormats::png);
+  const QStringList b = renderReport(changed, dir.filePath(QStringLiteral("b")), FigureFormats::png);
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_EQ(a.size(), again.size());
+  int trackingFigures = 0;
+  for (qsizetype i = 0; i < a.size(); ++i) {
+    const QString name = QFileInfo(a[i]).fileName();
+    ASSERT_EQ(QFileInfo(b[i]).fileName(), name);
+    if (!name.endsWith(QStringLiteral(".png"))) continue;  // the sidecars
+    // The same data draws the same bytes.
+    EXPECT_TRUE(readFile(a[i]) == readFile(again[i])) << name.toStdString() << " differs between two renderings";
+    const long differing = differingPixels(QImage(a[i]), QImage(b[i]));
+    if (name.contains(QStringLiteral("-identification"))) {
+      EXPECT_EQ(differing, 0) << name.toStdString() << " changed, but K and the singular values did not";
+    } else {
+      // The curves move over much of the plot (a curve 3 px wide across 1400 px is about 4000
+      // pixels; both y_d and C x moved, and the axes' range with them).
+      EXPECT_GT(differing, 5000) << name.toStdString() << " does not follow its series";
+      ++trackingFigures;
+    }
+  }
+  EXPECT_EQ(trackingFigures, 2);
+}
+
+// --- pinPdfCreationDate ----------------------------------------------------------------------
+
+TEST(PinPdfCreationDate, OverwritesTheDigitsInPlace) {
+  const QByteArray head = QByteArray("%PDF-1.4\n%\xE2\xE3\xCF\xD3\n1 0 obj\n<<\n/Producer (Qt 6.4.2)\n");
+  const QByteArray tail("\n/Creator (koopinv)\n>>\nendobj\n2 0 obj 12345678901234 endobj\n%%EOF\n");
+  const QByteArray original = head + QByteArray("/CreationDate (D:19990102030405Z)") + tail;
+  QByteArray pdf = original;
+  pinPdfCreationDate(pdf, QDateTime(QDate(2026, 12, 12), QTime(12, 53, 32, 776), Qt::UTC));
+  EXPECT_EQ(pdf.size(), original.size());
+  EXPECT_EQ(pdf, head + QByteArray("/CreationDate (D:20261212125332Z)") + tail);  // milliseconds dropped
+
+  // A time given in another zone is written in UTC: 14:00 at +02:00 is 12:00 UTC.
+  pdf = original;
+  pinPdfCreationDate(pdf, QDateTime(QDate(2026, 6, 1), QTime(14, 0, 0), Qt::OffsetFromUTC, 2 * 3600));
+  EXPECT_EQ(pdf, head + QByteArray("/CreationDate (D:20260601120000Z)") + tail);
+  // Only the first /CreationDate is the document's: later bytes, even look-alikes, stay.
+  QByteArray twice = original + QByteArray("/CreationDate (D:20000101000000Z)");
+  const QByteArray expectedTwice = head + QByteArray("/CreationDate (D:20300101000000Z)") + tail + QByteArray("/CreationDate (D:20000101000000Z)");
+  pinPdfCreationDate(twice, QDateTime(QDate(2030, 1, 1), QTime(0, 0), Qt::UTC));
+  EXPECT_EQ(twice, expectedTwice);
+}
+
+TEST(PinPdfCreationDate, ThrowsWithoutACreationDate) {
+  QByteArray none("%PDF-1.4\n1 0 obj\n<< /Creator (koopinv) /ModDate (D:20260101000000Z) >>\nendobj\n%%EOF\n");
+  const QByteArray before = none;
+  const QDateTime when(QDate(2026, 1, 1), QTime(0, 0), Qt::UTC);
+  EXPECT_THROW(pinPdfCreationDate(none, when), std::runtime_error);
+  EXPECT_EQ(none, before);
+  QByteArray empty;
+  EXPECT_THROW(pinPdfCreationDate(empty, when), std::runtime_error);
+  // Fewer than 14 digits (the field cut short) is not the expected form either.
+  QByteArray shortDate("<< /CreationDate (D:2026) >>");
+  EXPECT_THROW(pinPdfCreationDate(shortDate, when), std::runtime_error);
+  QByteArray cut("<< /CreationDate (D:202601");
+  EXPECT_THROW(pinPdfCreationDate(cut, when), std::runtime_error);
+}
+
+/// The instant a PDF date string (D:YYYYMMDDHHmmSS followed by Z, +HH'mm' or -HH'mm') names.
+QDateTime pdfDate(const QByteArray& pdf) {
+  const QByteArray key("/CreationDate (D:");
+  const qsizetype at = pdf.indexOf(key);
+  if (at < 0) return {};
+  const QByteArray text = pdf.mid(at + key.size(), pdf.indexOf(')', at) - at - key.size());
+  QDateTime local = QDateTime::fromString(QString::fromLatin1(text.left(14)), QStringLiteral("yyyyMMddHHmmss"));
+  if (!local.isValid()) return {};
+  int offset = 0;
+  if (text.size() > 14 && (text[14] == '+' || text[14] == '-')) {
+    offset = (text.mid(15, 2).toInt() * 60 + text.mid(18, 2).toInt()) * 60 * (text[14] == '-' ? -1 : 1);
+  }
+  local.setOffsetFromUtc(offset);
+  return local.toUTC();
+}
+
+TEST(PinPdfCreationDate, TheDateIsTrueWhateverZoneQtWroteItIn) {
+  // Qt writes the creation date in local time with the zone's offset: Z in UTC, +01'00' in
+  // Berlin, +05'30' in India. Pinned, the date must name `created` whatever the offset was,
+  // and stay the same length (the xref offsets after it must not move). koopinv sets TZ=UTC
+  // itself, but renderReport and pinPdfCreationDate are library functions: in a process on
+  // local time they otherwise date the files hours off.
+  const QDateTime created(QDate(2026, 12, 12), QTime(12, 53, 32), Qt::UTC);
+  for (const char* written : {"D:19990102030405Z", "D:19990102030405+01'00'", "D:19990102030405+05'30'", "D:19990102030405-08'00'"}) {
+    SCOPED_TRACE(written);
+    const QByteArray original = QByteArray("<< /CreationDate (") + written + QByteArray(") /Creator (koopinv) >>");
+    QByteArray pdf = original;
+    pinPdfCreationDate(pdf, created);
+    EXPECT_EQ(pdf.size(), original.size());
+    EXPECT_EQ(pdfDate(pdf), created) << "pinned: " << pdf.toStdString();
+    EXPECT_TRUE(pdf.endsWith(") /Creator (koopinv) >>")) << pdf.toStdString();
+  }
+}
+
+/// A one-page PDF as Qt writes it, in memory.
+QByteArray qtPdf() {
+  QByteArray bytes;
+  QBuffer buffer(&bytes);
+  buffer.open(QIODevice::WriteOnly);
+  {
+    QPdfWriter writer(&buffer);
+    writer.setCreator(QStringLiteral("koopinv"));
+    QPainter painter(&writer);
+    painter.setFont(styleFont(12.0));
+    painter.drawText(QPointF(100, 100), QStringLiteral("koopinv"));
+  }
+  return bytes;
+}
+
+TEST(PinPdfCreationDate, DatesARealQtPdf) {
+  QByteArray pdf = qtPdf();
+  const qsizetype size = pdf.size();
+  const QDateTime when(QDate(2031, 7, 8), QTime(9, 10, 11), Qt::UTC);
+  pinPdfCreationDate(pdf, when);
+  EXPECT_EQ(pdf.size(), size);
+  QTemporaryDir dir;
+  const QString path = dir.filePath(QStringLiteral("pinned.pdf"));
+  writeFileAtomically(path, pdf);
+  const PdfInfo info = pdfInfo(path);
+  EXPECT_TRUE(info.err.isEmpty()) << info.err.toStdString();  // offsets (xref) still right
+  EXPECT_EQ(info.pages, 1);
+  EXPECT_EQ(info.created.toString(Qt::ISODate), when.toString(Qt::ISODate));
+}
+
+// --- fonts and colours -----------------------------------------------------------------------
+
+TEST(RegisterFonts, MakesTheDejaVuFamilyAvailable) {
+  // In this process (main registered them): the families are there, and the style's font
+  // resolves to them; registering again is harmless.
+  EXPECT_NO_THROW(registerFonts());
+  const QStringList families = QFontDatabase::families();
+  EXPECT_TRUE(families.contains(style().family));
+  EXPECT_TRUE(families.contains(style().monoFamily));
+  EXPECT_EQ(QFontInfo(styleFont(10.0)).family(), style().family);
+  EXPECT_EQ(QFontInfo(styleFont(10.0, true)).family(), style().family);
+  EXPECT_TRUE(QFontInfo(styleFont(10.0, true)).bold());
+
+  // On a machine without the fonts, registerFonts is what makes them available: a child
+  // process whose fontconfig knows no fonts at all reports the families before and after.
+  QTemporaryDir dir;
+  const QString config = dir.filePath(QStringLiteral("fonts.conf"));
+  QFile file(config);
+  ASSERT_TRUE(file.open(QIODevice::WriteOnly));
+  file.write("<?xml version=\"1.0\"?>\n<!DOCTYPE fontconfig SYSTEM \"fonts.dtd\">\n<fontconfig>\n"
+             "  <cachedir>" + dir.filePath(QStringLiteral("cache")).toUtf8() + "</cachedir>\n</fontconfig>\n");
+  file.close();
+  QProcessEnvironment environment = QProcessEnvironment::systemEnvironment();
+  environment.insert(QStringLiteral("FONTCONFIG_FILE"), config);
+  environment.insert(QStringLiteral("QT_QPA_PLATFORM"), QStringLiteral("offscreen"));
+  environment.insert(QStringLiteral("QT_QPA_FONTDIR"), dir.filePath(QStringLiteral("no-fonts")));
+  const Outcome probe = runProgram(QCoreApplication::applicationFilePath(), {QStringLiteral("--font-probe")}, environment);
+  ASSERT_EQ(probe.exitCode, 0) << probe.err.toStdString();
+  std::map<QString, QString> lines;
+  for (const QString& line : QString::fromUtf8(probe.out).split(QLatin1Char('\n'), Qt::SkipEmptyParts))
+    lines[line.section(QLatin1Char('='), 0, 0)] = line.section(QLatin1Char('='), 1);
+  EXPECT_EQ(lines[QStringLiteral("before")], QStringLiteral("0")) << "the child sees DejaVu before registering: " << probe.out.toStdString();
+  EXPECT_EQ(lines[QStringLiteral("after")], QStringLiteral("1")) << probe.out.toStdString() << probe.err.toStdString();
+  EXPECT_EQ(lines[QStringLiteral("resolved")], style().family) << probe.out.toStdString();
+}
+
+/// --font-probe: the child's side of RegisterFonts.MakesTheDejaVuFamilyAvailable.
+int fontProbe() {
+  const auto present = [] {
+    const QStringList families = QFontDatabase::families();
+    return families.contains(style().family) && families.contains(style().monoFamily);
+  };
+  std::cout << "before=" << present() << std::endl;
+  try {
+    registerFonts();
+  } catch (const std::exception& error) {
+    std::cout << "error=" << error.what() << std::endl;
+    return 0;
+  }
+  std::cout << "after=" << present() << std::endl;
+  std::cout << "resolved=" << QFontInfo(styleFont(10.0)).family().toStdString() << std::endl;
+  return 0;
+}
+
+TEST(Viridis, EndsAndMiddleAreTheMapsColours) {
+  // matplotlib's viridis: 0 -> (0.267004, 0.004874, 0.329415), 0.5 -> (0.127568, 0.566949,
+  // 0.550556), 1 -> (0.993248, 0.906157, 0.143936). QColor keeps 16 bits a channel; 1e-4
+  // allows for the float the value passes through.
+  const auto expectColour = [](const QColor& c, double r, double g, double b, const char* what) {
+    EXPECT_NEAR(c.redF(), r, 1e-4) << what;
+    EXPECT_NEAR(c.greenF(), g, 1e-4) << what;
+    EXPECT_NEAR(c.blueF(), b, 1e-4) << what;
+  };
+  expectColour(viridis(0.0), 0.267004, 0.004874, 0.329415, "viridis(0)");
+  expectColour(viridis(0.5), 0.127568, 0.566949, 0.550556, "viridis(0.5)");
+  expectColour(viridis(1.0), 0.993248, 0.906157, 0.143936, "viridis(1)");
+  // As 8-bit colours: the well-known #440154 and #fde725.
+  EXPECT_EQ(viridis(0.0).name(), QStringLiteral("#440154"));
+  EXPECT_EQ(viridis(1.0).name(), QStringLiteral("#fde725"));
+  // Clamped outside [0, 1].
+  EXPECT_EQ(viridis(-3.0), viridis(0.0));
+  EXPECT_EQ(viridis(7.0), viridis(1.0));
+  // Lightness grows along the map (perceptually uniform, dark to light).
+  double previous = -1.0;
+  for (int i = 0; i <= 20; ++i) {
+    const QColor c = viridis(i / 20.0);
+    const double luma = 0.2126 * c.redF() + 0.7152 * c.greenF() + 0.0722 * c.blueF();
+    EXPECT_GT(luma, previous) << "at " << i / 20.0;
+    previous = luma;
+  }
+}
+
+}  // namespace
+}  // namespace koopinv::reports
+
+int main(int argc, char** argv) {
+  if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
+  // As koopinv's main does (reports/figure_export.h): Qt's PDFs are written in UTC, and Qt's
+  // runtime folder is a private one of this process (silencing XDG_RUNTIME_DIR warnings).
+  qputenv("TZ", "UTC");
+  tzset();
+  static QTemporaryDir runtime;
+  if (qEnvironmentVariableIsEmpty("XDG_RUNTIME_DIR")) qputenv("XDG_RUNTIME_DIR", runtime.path().toLocal8Bit());
+  ::testing::InitGoogleTest(&argc, argv);
+  QApplication app(argc, argv);
+  if (argc > 1 && std::string(argv[1]) == "--font-probe") return koopinv::reports::fontProbe();
+  koopinv::reports::registerFonts();
+  return RUN_ALL_TESTS();
+}
