@@ -11,12 +11,12 @@
 #include <QStringList>
 #include <QSysInfo>
 #include <QTimeZone>
-#include <QtEndian>
 
 #include <Eigen/Core>
 #include <sqlite3.h>
 
 #include "app/study_file.h"
+#include "core/float64_bytes.h"
 #include "koopinv_version.h"
 
 namespace koopinv::app {
@@ -90,26 +90,13 @@ QDateTime fromIso(const QString& text) {
   return time;
 }
 
-/// Doubles as little-endian IEEE 754 float64: lossless for every value (-0, NaN, infinities).
 QByteArray encode(const Eigen::Ref<const Eigen::RowVectorXd>& values) {
-  QByteArray bytes(static_cast<qsizetype>(values.size()) * 8, Qt::Uninitialized);
-  for (Eigen::Index i = 0; i < values.size(); ++i) {
-    const double value = values(i);
-    std::uint64_t bits;
-    std::memcpy(&bits, &value, 8);
-    qToLittleEndian(bits, bytes.data() + i * 8);
-  }
-  return bytes;
+  return QByteArray::fromStdString(float64Bytes(values));
 }
 
 Eigen::RowVectorXd decode(const QByteArray& bytes, std::int64_t count) {
   if (bytes.size() != count * 8) throw DatabaseError("a stored series has the wrong length", SQLITE_CORRUPT);
-  Eigen::RowVectorXd values(count);
-  for (Eigen::Index i = 0; i < count; ++i) {
-    const std::uint64_t bits = qFromLittleEndian<std::uint64_t>(bytes.constData() + i * 8);
-    std::memcpy(&values(i), &bits, 8);
-  }
-  return values;
+  return fromFloat64Bytes(bytes.constData(), static_cast<std::size_t>(bytes.size()));
 }
 
 QString objectText(const QJsonObject& object) {

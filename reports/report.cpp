@@ -18,13 +18,13 @@
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
-#include <QtEndian>
 #include <QDir>
 #include <QPdfWriter>
 #include <QTextDocument>
 
 #include <qcustomplot.h>
 
+#include "core/float64_bytes.h"
 #include "reports/figure_export.h"
 #include "reports/figures.h"
 #include "reports/style.h"
@@ -541,17 +541,6 @@ QByteArray reportPdf(const Report& report, const std::vector<FigureJob>& jobs) {
   return bytes;
 }
 
-QByteArray float64Bytes(const Eigen::RowVectorXd& values) {
-  QByteArray bytes(static_cast<qsizetype>(values.size()) * 8, Qt::Uninitialized);
-  for (Eigen::Index i = 0; i < values.size(); ++i) {
-    const double value = values(i);
-    std::uint64_t bits;
-    std::memcpy(&bits, &value, 8);
-    qToLittleEndian(bits, bytes.data() + i * 8);
-  }
-  return bytes;
-}
-
 /// What a figure shows, beside it: its runs, its data (with a hash, summary statistics and the
 /// values themselves), and the software that drew it. A comparison of figures can then tell
 /// a change of the numbers from a change of the rasterisation.
@@ -563,7 +552,7 @@ QJsonObject sidecarJson(const Report& report, const FigureJob& job) {
                             {QStringLiteral("seed"), static_cast<qint64>(run->seed)}});
   QJsonArray series;
   for (const PlottedSeries& s : job.data) {
-    const QByteArray bytes = float64Bytes(s.values);
+    const QByteArray bytes = QByteArray::fromStdString(float64Bytes(s.values));
     double lo = std::numeric_limits<double>::quiet_NaN(), hi = lo, sum = 0.0;
     Eigen::Index finite = 0;
     for (Eigen::Index i = 0; i < s.values.size(); ++i) {

@@ -13,6 +13,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/files.h"
+
 #include "tests/support/raw_sqlite_file.h"
 
 #include <QDir>
@@ -28,6 +30,9 @@
 
 namespace koopinv::app {
 namespace {
+
+using koopinv::testing::fileBytes;
+using koopinv::testing::writeFile;
 
 using testing::RawFile;
 
@@ -50,19 +55,6 @@ TableCounts rowsOfRun(const QString& path, std::int64_t id) {
           file.integer("SELECT count(*) FROM cases WHERE run_id = ?1", id),
           file.integer("SELECT count(*) FROM metrics WHERE run_id = ?1", id),
           file.integer("SELECT count(*) FROM series s JOIN cases c ON c.id = s.case_id WHERE c.run_id = ?1", id)};
-}
-
-/// The bytes of a regular file; nothing when there is none.
-std::optional<QByteArray> fileBytes(const QString& path) {
-  QFile file(path);
-  if (!QFileInfo(path).isFile() || !file.open(QIODevice::ReadOnly)) return std::nullopt;
-  return file.readAll();
-}
-
-void writeFile(const QString& path, const QByteArray& bytes) {
-  QFile file(path);
-  ASSERT_TRUE(file.open(QIODevice::WriteOnly)) << path.toStdString();
-  ASSERT_EQ(file.write(bytes), bytes.size());
 }
 
 template <typename Derived>

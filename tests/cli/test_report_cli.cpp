@@ -21,6 +21,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/images.h"
+
 #include <QDateTime>
 #include <QDir>
 #include <QFile>
@@ -41,6 +43,8 @@ void PrintTo(const QString& text, std::ostream* os) { *os << '"' << text.toStdSt
 void PrintTo(const QDateTime& time, std::ostream* os) { *os << time.toString(Qt::ISODateWithMs).toStdString(); }
 
 namespace {
+
+using koopinv::testing::differingPixels;
 
 constexpr double kPi = std::numbers::pi;
 
@@ -224,14 +228,6 @@ std::size_t distinctColours(const QImage& image) {
   for (int y = 0; y < image.height(); ++y)
     for (int x = 0; x < image.width(); ++x) colours.insert(image.pixel(x, y) | 0xff000000u);
   return colours.size();
-}
-
-long differingPixels(const QImage& a, const QImage& b) {
-  if (a.size() != b.size()) return long(a.width()) * a.height();
-  long count = 0;
-  for (int y = 0; y < a.height(); ++y)
-    for (int x = 0; x < a.width(); ++x) count += a.pixel(x, y) != b.pixel(x, y);
-  return count;
 }
 
 QImage loadPng(const QString& path) {

@@ -18,6 +18,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/files.h"
+
 #include "tests/support/raw_sqlite_file.h"
 
 #include <QDir>
@@ -35,6 +37,9 @@
 #include <sqlite3.h>
 
 namespace {
+
+using koopinv::testing::fileBytes;
+using koopinv::testing::writeFile;
 
 using namespace std::chrono_literals;
 using koopinv::testing::RawFile;
@@ -106,19 +111,6 @@ QJsonObject parseObject(const QByteArray& bytes) {
   const QJsonDocument document = QJsonDocument::fromJson(bytes, &error);
   EXPECT_EQ(error.error, QJsonParseError::NoError) << error.errorString().toStdString() << ": " << bytes.left(200).toStdString();
   return document.object();
-}
-
-/// The bytes of a regular file; nothing when there is none.
-std::optional<QByteArray> fileBytes(const QString& path) {
-  QFile file(path);
-  if (!QFileInfo(path).isFile() || !file.open(QIODevice::ReadOnly)) return std::nullopt;
-  return file.readAll();
-}
-
-void writeFile(const QString& path, const QByteArray& bytes) {
-  QFile file(path);
-  ASSERT_TRUE(file.open(QIODevice::WriteOnly)) << path.toStdString();
-  ASSERT_EQ(file.write(bytes), bytes.size());
 }
 
 std::vector<std::int64_t> runIds(const QJsonArray& runs) {

@@ -18,6 +18,9 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/core/paper_plant.h"
+#include "tests/support/images.h"
+
 #include <QApplication>
 #include <QBuffer>
 #include <QDir>
@@ -42,22 +45,10 @@ void PrintTo(const QDateTime& time, std::ostream* os) { *os << time.toString(Qt:
 namespace koopinv::reports {
 namespace {
 
-// --- a hand-built report ---------------------------------------------------------------------
+using koopinv::testing::paperPlant;
+using koopinv::testing::differingPixels;
 
-/// The paper's plant (Section V.A): G(s) = (s - 1)(s + 2) / ((s + 0.5)(s + 1)(s^2 + 2 s + 2)).
-Plant paperPlant() {
-  Plant p;
-  p.A.resize(4, 4);
-  p.A << 0, 1, 0, 0,
-         0, 0, 1, 0,
-         0, 0, 0, 1,
-         -1, -4, -5.5, -3.5;
-  p.B = Eigen::Vector4d(0, 0, 0, 1);
-  p.C = Eigen::RowVector4d(-2, 1, 1, 0);
-  p.G = Eigen::Vector4d(0, 0, 0, 1);
-  p.x0 = Eigen::Vector4d::Zero();
-  return p;
-}
+// --- a hand-built report ---------------------------------------------------------------------
 
 constexpr int kN = 5;  ///< shifts each way; K has 2 N + r = 12 entries
 
@@ -199,14 +190,6 @@ PdfInfo pdfInfo(const QString& pdf) {
     if (line.startsWith(QStringLiteral("CreationDate:"))) result.created = QDateTime::fromString(value, Qt::ISODate).toUTC();
   }
   return result;
-}
-
-long differingPixels(const QImage& a, const QImage& b) {
-  if (a.size() != b.size()) return long(a.width()) * a.height();
-  long count = 0;
-  for (int y = 0; y < a.height(); ++y)
-    for (int x = 0; x < a.width(); ++x) count += a.pixel(x, y) != b.pixel(x, y);
-  return count;
 }
 
 double inkFraction(const QImage& image) {
