@@ -12,6 +12,7 @@ add_library(koopinv_app STATIC
   run_database.cpp
   runs_command.cpp
   report_builder.cpp
+  compare_command.cpp
 )
 set_target_properties(koopinv_app PROPERTIES AUTOMOC OFF)
 target_include_directories(koopinv_app PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)

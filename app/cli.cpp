@@ -19,6 +19,7 @@
 
 #include "app/builtin_studies.h"
 #include "app/cli_support.h"
+#include "app/compare_command.h"
 #include "app/exit_codes.h"
 #include "app/report_builder.h"
 #include "app/run_database.h"
@@ -43,6 +44,7 @@ const QString kUsage = QStringLiteral(
     "  runs list|show|diff|export|delete\n"
     "                       browse the run database (koopinv runs --help)\n"
     "  report ID...         render one report for stored runs (koopinv report --help)\n"
+    "  compare REF NEW      compare figures with their references (koopinv compare --help)\n"
     "  db check             check the run database's integrity and schema version\n"
     "  studies              list the built-in studies\n"
     "  studies show NAME    print a built-in study file (a template for your own)\n"
@@ -404,8 +406,9 @@ int runCli(const QStringList& arguments) {
     if (command == QStringLiteral("runs")) return runsCommand(QStringList{arguments.value(0)} + arguments.mid(2));
     if (command == QStringLiteral("db")) return dbCommand(QStringList{arguments.value(0)} + arguments.mid(2));
     if (command == QStringLiteral("report")) return reportCommand(rest);
+    if (command == QStringLiteral("compare")) return compareCommand(rest);
     if (command.isEmpty()) throw UsageError{QStringLiteral("expected a command")};
-    throw UsageError{QStringLiteral("unknown command '%1' (expected run, runs, report, db or studies)").arg(command)};
+    throw UsageError{QStringLiteral("unknown command '%1' (expected run, runs, report, compare, db or studies)").arg(command)};
   } catch (const UsageError& error) {
     writeErr(QStringLiteral("koopinv: error: %1\nTry 'koopinv --help'.\n").arg(error.message));
     return kInvalidInput;

@@ -10,12 +10,16 @@ add_library(koopinv_reports STATIC
   figure_export.cpp
   report.cpp
   surface_renderer.cpp
+  figure_compare.cpp
 )
+# Poppler's Qt 6 bindings rasterise PDF figures in process for koopinv compare.
+pkg_check_modules(PopplerQt6 REQUIRED IMPORTED_TARGET GLOBAL poppler-qt6)
 target_include_directories(koopinv_reports PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(koopinv_reports PUBLIC
   PkgConfig::OSMesa
   koopinv_core
-  Qt6::Widgets Qt6::PrintSupport QCustomPlotQt6::QCustomPlotQt6)
+  Qt6::Widgets Qt6::PrintSupport QCustomPlotQt6::QCustomPlotQt6
+  PkgConfig::PopplerQt6)
 qt_add_resources(koopinv_reports koopinv_fonts
   PREFIX /fonts
   BASE ${CMAKE_SOURCE_DIR}/assets/fonts

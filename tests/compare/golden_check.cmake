@@ -1,0 +1,20 @@
+# Golden.PaperFigures: draws the paper's figures at seed 1 and compares them with the references
+# in assets/golden/paper-1 (see assets/golden/README.md). Arguments: KOOPINV, GOLDEN, WORK.
+file(REMOVE_RECURSE "${WORK}")
+file(MAKE_DIRECTORY "${WORK}")
+function(koopinv)
+  execute_process(COMMAND "${KOOPINV}" ${ARGN} WORKING_DIRECTORY "${WORK}"
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  set(rc "${rc}" PARENT_SCOPE)
+  set(out "${out}" PARENT_SCOPE)
+  if(NOT rc EQUAL 0 AND NOT ARGV0 STREQUAL "compare")
+    message(FATAL_ERROR "koopinv ${ARGN} exited ${rc}:\n${out}\n${err}")
+  endif()
+endfunction()
+koopinv(run paper --seed 1 --db "${WORK}/golden.sqlite" --no-report)
+koopinv(report 1 2 3 --format png --db "${WORK}/golden.sqlite" --out "${WORK}/out")
+koopinv(compare "${GOLDEN}" "${WORK}/out/paper-1" --out "${WORK}/compare")
+message("${out}")
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "the figures differ from the golden ones (exit ${rc}); review ${WORK}/compare/index.html")
+endif()
