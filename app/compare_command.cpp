@@ -28,6 +28,7 @@ namespace {
 
 using reports::FigureComparison;
 using reports::SummaryEntry;
+using reports::statusName;
 
 const QString kCompareUsage = QStringLiteral(
     "Usage: koopinv compare REF NEW [--tolerance RMS] [--data-tolerance ABS] [--out DIR] [--json]\n"
@@ -147,17 +148,6 @@ int rank(SummaryEntry::Status status) {
     case SummaryEntry::Status::identical: return 4;
   }
   return 5;
-}
-
-QString statusWord(SummaryEntry::Status status) {
-  switch (status) {
-    case SummaryEntry::Status::differs: return QStringLiteral("differs");
-    case SummaryEntry::Status::withinTolerance: return QStringLiteral("within tolerance");
-    case SummaryEntry::Status::identical: return QStringLiteral("identical");
-    case SummaryEntry::Status::missingInNew: return QStringLiteral("missing in NEW");
-    case SummaryEntry::Status::extraInNew: return QStringLiteral("extra in NEW");
-  }
-  return QString();
 }
 
 /// The diff image of a page: DIR/<path>-diff.png, or DIR/<path>-p<k>-diff.png in a PDF of
@@ -290,7 +280,7 @@ std::map<QString, QByteArray> diffImages(const Outcome& outcome, const QString& 
 }
 
 QJsonObject entryJson(const SummaryEntry& e, const QString& out, bool written) {
-  QJsonObject o{{QStringLiteral("path"), e.path}, {QStringLiteral("status"), statusWord(e.status)}};
+  QJsonObject o{{QStringLiteral("path"), e.path}, {QStringLiteral("status"), statusName(e.status)}};
   if (!e.comparison) return o;
   const FigureComparison& c = *e.comparison;
   o[QStringLiteral("kind")] = c.kind == reports::FigureKind::png ? QStringLiteral("png") : QStringLiteral("pdf");
@@ -323,7 +313,7 @@ QJsonObject entryJson(const SummaryEntry& e, const QString& out, bool written) {
 }
 
 QString entryText(const SummaryEntry& e, const QString& out, bool written) {
-  QString text = QStringLiteral("%1  %2\n").arg(statusWord(e.status), -16).arg(e.path);
+  QString text = QStringLiteral("%1  %2\n").arg(statusName(e.status), -16).arg(e.path);
   if (!e.comparison) return text;
   const FigureComparison& c = *e.comparison;
   if (e.status == SummaryEntry::Status::identical) return text;

@@ -642,8 +642,6 @@ QStringList describeComparison(const FigureComparison& c) {
   return lines;
 }
 
-namespace {
-
 QString statusName(SummaryEntry::Status status) {
   switch (status) {
     case SummaryEntry::Status::differs: return QStringLiteral("differs");
@@ -654,6 +652,9 @@ QString statusName(SummaryEntry::Status status) {
   }
   return QString();
 }
+
+namespace {
+
 
 QString statusClass(SummaryEntry::Status status) {
   switch (status) {

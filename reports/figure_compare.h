@@ -251,12 +251,17 @@ QByteArray pngBytes(const QImage& image);
 /// One entry of the summary page: a figure compared, or one present on one side only.
 struct SummaryEntry {
   enum class Status { differs, withinTolerance, identical, missingInNew, extraInNew };
+
   QString path;  ///< relative to REF and NEW (or the file name)
   Status status = Status::identical;
   std::optional<FigureComparison> comparison;  ///< when both sides have it
   QString onlySidePath;                        ///< missing/extra: the file on the side that has it
   std::vector<QByteArray> onlySide;            ///< missing/extra: its pages, PNG
 };
+
+/// The word of a status in the text, the JSON and the summary page: "differs", "within
+/// tolerance", "identical", "missing in NEW", "extra in NEW".
+QString statusName(SummaryEntry::Status status);
 
 struct ComparisonSummary {
   QString reference, candidate;  ///< REF and NEW as given
