@@ -208,6 +208,13 @@ std::vector<FigureJob> figureJobs(const Report& report) {
 
 QString esc(const QString& text) { return text.toHtmlEscaped(); }
 
+/// The code version, saying when the build's tree had uncommitted changes (git describe marks
+/// that with -dirty already; a build without git does not).
+QString codeText(const ReportRun& run) {
+  const bool marked = run.codeVersion.endsWith(QStringLiteral("-dirty"));
+  return run.codeVersion + (run.codeDirty && !marked ? QStringLiteral(" (uncommitted changes)") : QString());
+}
+
 QString number(double value, int digits = 4) {
   return std::isfinite(value) ? QString::number(value, 'g', digits) : QStringLiteral("n/a");
 }
@@ -408,7 +415,7 @@ QString titleSection(const Report& report) {
                 .arg(esc(run.study))
                 .arg(run.seed)
                 .arg(run.started.toUTC().toString(QStringLiteral("yyyy-MM-dd HH:mm:ss")),
-                     esc(run.codeVersion + (run.codeDirty ? QStringLiteral(" (uncommitted changes)") : QString())));
+                     esc(codeText(run)));
   }
   html += QStringLiteral("</table><p>Every number and figure of this report is drawn from the runs stored in <tt>%1</tt>; "
                          "nothing is recomputed.</p>")
@@ -432,7 +439,7 @@ QString reproducibilitySection(const Report& report) {
   for (const ReportRun& run : report.runs) {
     html += QStringLiteral("<tr><td>%1</td><td>%2</td><td>%3</td><td>%4</td><td>%5</td><td>%6</td><td>%7</td><td>%8 / %9</td><td>%10</td></tr>")
                 .arg(run.id)
-                .arg(esc(run.codeVersion + (run.codeDirty ? QStringLiteral(" (dirty)") : QString())), esc(run.eigenVersion),
+                .arg(esc(codeText(run)), esc(run.eigenVersion),
                      esc(run.qtVersion), esc(run.sqliteVersion), esc(run.compiler), esc(run.host), number(run.wallSeconds, 3),
                      number(run.computeSeconds, 3))
                 .arg(run.threads);
