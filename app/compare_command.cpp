@@ -18,6 +18,7 @@
 #include <QLocale>
 
 #include "app/cli_support.h"
+#include "app/json_values.h"
 #include "app/exit_codes.h"
 #include "app/study_file.h"
 #include "reports/figure_compare.h"
@@ -157,7 +158,6 @@ QString diffImagePath(const QString& out, const QString& path, const FigureCompa
   return joined(out, paged ? QStringLiteral("%1-p%2-diff.png").arg(path).arg(page) : path + QStringLiteral("-diff.png"));
 }
 
-QJsonValue number(double value) { return std::isfinite(value) ? QJsonValue(value) : QJsonValue(); }
 
 QJsonArray sizeJson(QSize size) { return QJsonArray{size.width(), size.height()}; }
 
@@ -179,11 +179,11 @@ QJsonObject dataJson(const reports::DataComparison& d) {
                   {QStringLiteral("reference_count"), s.change == reports::SeriesDifference::Change::added ? QJsonValue() : QJsonValue(s.referenceCount)},
                   {QStringLiteral("new_count"), s.change == reports::SeriesDifference::Change::removed ? QJsonValue() : QJsonValue(s.newCount)}};
     if (s.change == reports::SeriesDifference::Change::values) {
-      o[QStringLiteral("max_abs_difference")] = number(s.maxAbsDifference);
+      o[QStringLiteral("max_abs_difference")] = jsonNumber(s.maxAbsDifference);
       o[QStringLiteral("index")] = s.index;
       o[QStringLiteral("t")] = s.t ? QJsonValue(*s.t) : QJsonValue();
-      o[QStringLiteral("reference_value")] = number(s.referenceValue);
-      o[QStringLiteral("new_value")] = number(s.newValue);
+      o[QStringLiteral("reference_value")] = jsonNumber(s.referenceValue);
+      o[QStringLiteral("new_value")] = jsonNumber(s.newValue);
       o[QStringLiteral("differing_values")] = s.differingValues;
     }
     differences.append(o);
@@ -194,7 +194,7 @@ QJsonObject dataJson(const reports::DataComparison& d) {
   return QJsonObject{{QStringLiteral("verdict"), reports::dataVerdictName(d.verdict)},
                      {QStringLiteral("data_tolerance"), d.dataTolerance},
                      {QStringLiteral("series_compared"), static_cast<qint64>(d.seriesCompared)},
-                     {QStringLiteral("max_abs_difference"), number(d.maxAbsDifference)},
+                     {QStringLiteral("max_abs_difference"), jsonNumber(d.maxAbsDifference)},
                      {QStringLiteral("differences"), differences},
                      {QStringLiteral("notes"), notes}};
 }

@@ -8,22 +8,12 @@
 #include <QJsonDocument>
 
 #include "app/builtin_studies.h"
+#include "app/json_values.h"
 #include "app/study_file.h"
 #include "koopinv_version.h"
 
 namespace koopinv::app {
 namespace {
-
-void flatten(const QJsonValue& value, const QString& path, std::vector<std::pair<QString, QString>>& rows) {
-  if (value.isObject()) {
-    const QJsonObject object = value.toObject();
-    for (auto it = object.begin(); it != object.end(); ++it)
-      flatten(it.value(), path.isEmpty() ? it.key() : path + QLatin1Char('.') + it.key(), rows);
-    return;
-  }
-  const QString text = QString::fromUtf8(QJsonDocument(QJsonArray{value}).toJson(QJsonDocument::Compact));
-  rows.emplace_back(path, text.mid(1).chopped(1));
-}
 
 reports::ReportRun reportRun(const StoredRun& stored) {
   reports::ReportRun run;
@@ -54,7 +44,7 @@ reports::ReportRun reportRun(const StoredRun& stored) {
   QJsonObject settings = stored.document;
   settings.remove(QStringLiteral("name"));
   settings.remove(QStringLiteral("description"));
-  flatten(settings, QString(), run.settings);
+  for (const auto& [path, value] : jsonLeaves(settings, false)) run.settings.emplace_back(path, compactJson(value));
   for (const StoredCase& c : stored.cases) run.results.push_back(c.result);
   return run;
 }

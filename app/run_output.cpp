@@ -6,27 +6,21 @@
 #include <QJsonArray>
 #include <QStringList>
 
+#include "app/json_values.h"
+#include "core/number_text.h"
+
 namespace koopinv::app {
 namespace {
 
-QJsonValue number(double value) { return std::isfinite(value) ? QJsonValue(value) : QJsonValue(); }
-
 QJsonArray numbers(const Eigen::VectorXd& values) {
   QJsonArray array;
-  for (Eigen::Index i = 0; i < values.size(); ++i) array.append(number(values(i)));
+  for (Eigen::Index i = 0; i < values.size(); ++i) array.append(jsonNumber(values(i)));
   return array;
-}
-
-QString complexText(std::complex<double> z) {
-  if (z.imag() == 0.0) return QString::number(z.real(), 'g', 6);
-  return QStringLiteral("%1 %2 %3j")
-      .arg(QString::number(z.real(), 'g', 6), z.imag() < 0 ? QStringLiteral("-") : QStringLiteral("+"),
-           QString::number(std::abs(z.imag()), 'g', 6));
 }
 
 QString listText(const std::vector<std::complex<double>>& values) {
   QStringList parts;
-  for (const auto& z : values) parts << complexText(z);
+  for (const auto& z : values) parts << QString::fromStdString(complexText(z));
   return parts.isEmpty() ? QStringLiteral("none") : parts.join(QStringLiteral(", "));
 }
 
@@ -46,14 +40,14 @@ QJsonObject caseJson(const CaseResult& result) {
   c[QStringLiteral("rank")] = result.fit.rank;
   c[QStringLiteral("threshold")] = result.fit.threshold;
   c[QStringLiteral("singular_values")] = numbers(result.fit.singularValues);
-  c[QStringLiteral("residual")] = number(result.fit.residual);
+  c[QStringLiteral("residual")] = jsonNumber(result.fit.residual);
   c[QStringLiteral("experiments")] = result.experiments;
   c[QStringLiteral("diverged_at")] =
       result.tracking.diverged ? QJsonValue(result.tracking.divergedAt) : QJsonValue();
   if (result.tracking.metrics) {
     const TrackingMetrics& m = *result.tracking.metrics;
     QJsonObject metrics;
-    for (const MetricField& field : kTrackingMetrics) metrics[QLatin1String(field.name)] = number(m.*field.value);
+    for (const MetricField& field : kTrackingMetrics) metrics[QLatin1String(field.name)] = jsonNumber(m.*field.value);
     c[QStringLiteral("metrics")] = metrics;
   } else {
     c[QStringLiteral("metrics")] = QJsonValue();

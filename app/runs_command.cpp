@@ -13,6 +13,7 @@
 
 #include "app/cli_support.h"
 #include "app/exit_codes.h"
+#include "app/json_values.h"
 #include "app/run_database.h"
 #include "app/run_output.h"
 #include "app/study_file.h"
@@ -37,8 +38,6 @@ QString whenText(const QDateTime& time) {
 QString valueText(double value) {
   return std::isfinite(value) ? QString::number(value, 'g', 4) : QStringLiteral("n/a");
 }
-
-QJsonValue jsonNumber(double value) { return std::isfinite(value) ? QJsonValue(value) : QJsonValue(); }
 
 /// Parses the command's options; returns the positional arguments after the sub-command.
 QStringList parseCommand(QCommandLineParser& parser, const QStringList& arguments) {
@@ -204,30 +203,13 @@ int showCommand(const QStringList& arguments) {
   return kSuccess;
 }
 
-/// Every leaf of `value` by JSON path (a.b[2].c).
-void flatten(const QJsonValue& value, const QString& path, std::map<QString, QJsonValue>& leaves) {
-  if (value.isObject()) {
-    const QJsonObject object = value.toObject();
-    for (auto it = object.begin(); it != object.end(); ++it)
-      flatten(it.value(), path.isEmpty() ? it.key() : path + QLatin1Char('.') + it.key(), leaves);
-  } else if (value.isArray() && !value.toArray().isEmpty() && (value.toArray().first().isObject() || value.toArray().first().isArray())) {
-    const QJsonArray array = value.toArray();
-    for (qsizetype i = 0; i < array.size(); ++i) flatten(array[i], QStringLiteral("%1[%2]").arg(path).arg(i), leaves);
-  } else {
-    leaves[path] = value;
-  }
-}
-
 QString compact(const QJsonValue& value) {
-  if (value.isUndefined()) return QStringLiteral("(absent)");
-  return QString::fromUtf8(QJsonDocument(QJsonArray{value}).toJson(QJsonDocument::Compact)).mid(1).chopped(1);
+  return value.isUndefined() ? QStringLiteral("(absent)") : compactJson(value);
 }
 
 /// The leaves that differ between a and b, as {"path", "a", "b"}.
 QJsonArray differences(const QJsonObject& a, const QJsonObject& b) {
-  std::map<QString, QJsonValue> left, right;
-  flatten(a, QString(), left);
-  flatten(b, QString(), right);
+  const std::vector<std::pair<QString, QJsonValue>> left = jsonLeaves(a, true), right = jsonLeaves(b, true);
   const std::pair<QJsonValue, QJsonValue> absent{QJsonValue(QJsonValue::Undefined), QJsonValue(QJsonValue::Undefined)};
   std::map<QString, std::pair<QJsonValue, QJsonValue>> all;
   for (const auto& [path, value] : left) all.emplace(path, absent).first->second.first = value;

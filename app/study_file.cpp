@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "app/study_file.h"
 
+#include "app/json_values.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -57,8 +59,7 @@ struct Node {
 
 /// The value as compact JSON, shortened when long.
 QString compact(const QJsonValue& value) {
-  const QByteArray text = QJsonDocument(QJsonArray{value}).toJson(QJsonDocument::Compact);
-  QString inner = QString::fromUtf8(text.mid(1, text.size() - 2));
+  QString inner = compactJson(value);
   constexpr qsizetype kLongest = 60;
   if (inner.size() > kLongest) inner = inner.left(kLongest - 3) + QStringLiteral("...");
   return inner;

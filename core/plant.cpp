@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "core/plant.h"
 
+#include "core/number_text.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -22,18 +24,6 @@ std::vector<std::complex<double>> sortedEigenvalues(const Eigen::MatrixXd& M) {
     return a.real() != b.real() ? a.real() < b.real() : a.imag() < b.imag();
   });
   return values;
-}
-
-/// Six significant digits, and parts below 1e-12 shown as 0: pole and zero locations carry
-/// round-off beyond that.
-std::string formatComplex(std::complex<double> z) {
-  const auto clean = [](double x) { return std::abs(x) < 1e-12 ? 0.0 : x; };
-  z = {clean(z.real()), clean(z.imag())};
-  std::ostringstream out;
-  out.precision(6);
-  out << z.real();
-  if (z.imag() != 0.0) out << (z.imag() < 0 ? " - " : " + ") << std::abs(z.imag()) << "j";
-  return out.str();
 }
 
 }  // namespace
@@ -120,14 +110,14 @@ AssumptionCheck checkAssumptions(const PlantProperties& properties, int givenRel
   for (const auto& pole : properties.poles) {
     if (pole.real() >= -tolerance) {
       check.errors.push_back("expected all poles in the open left half plane (a stable plant), got a pole at " +
-                             formatComplex(pole));
+                             complexText(pole));
     }
   }
   bool nonMinimumPhase = false;
   for (const auto& zero : properties.zeros) {
     if (std::abs(zero.real()) <= tolerance) {
       check.errors.push_back("expected no zero on the imaginary axis, got a zero at " +
-                             formatComplex(zero));
+                             complexText(zero));
     } else if (zero.real() > 0.0) {
       nonMinimumPhase = true;
     }

@@ -25,6 +25,7 @@
 #include <qcustomplot.h>
 
 #include "core/float64_bytes.h"
+#include "core/number_text.h"
 #include "reports/figure_export.h"
 #include "reports/figures.h"
 #include "reports/style.h"
@@ -219,14 +220,6 @@ QString number(double value, int digits = 4) {
   return std::isfinite(value) ? QString::number(value, 'g', digits) : QStringLiteral("n/a");
 }
 
-QString complexText(std::complex<double> z) {
-  const auto clean = [](double x) { return std::abs(x) < 1e-12 ? 0.0 : x; };
-  const double re = clean(z.real()), im = clean(z.imag());
-  if (im == 0.0) return QString::number(re, 'g', 6);
-  return QStringLiteral("%1 %2 %3j").arg(QString::number(re, 'g', 6), im < 0 ? QStringLiteral("-") : QStringLiteral("+"),
-                                          QString::number(std::abs(im), 'g', 6));
-}
-
 QString matrixText(const Eigen::MatrixXd& M) {
   QStringList rows;
   for (Eigen::Index i = 0; i < M.rows(); ++i) {
@@ -244,11 +237,11 @@ QString plantSection(const ReportRun& run) {
   const PlantProperties p = analysePlant(plant);
   QStringList zeros;
   for (const auto& z : p.zeros) {
-    zeros << (z.real() > 0.0 ? QStringLiteral("<b style=\"color:#b03a2e\">%1 (right half plane)</b>").arg(esc(complexText(z)))
-                             : esc(complexText(z)));
+    zeros << (z.real() > 0.0 ? QStringLiteral("<b style=\"color:#b03a2e\">%1 (right half plane)</b>").arg(esc(QString::fromStdString(complexText(z))))
+                             : esc(QString::fromStdString(complexText(z))));
   }
   QStringList poles;
-  for (const auto& z : p.poles) poles << esc(complexText(z));
+  for (const auto& z : p.poles) poles << esc(QString::fromStdString(complexText(z)));
   QString html = QStringLiteral("<h2>The plant of %1</h2>").arg(esc(run.study));
   html += QStringLiteral("<p>dx/dt = A x + B u + G w,&nbsp;&nbsp; y = C x + h,&nbsp;&nbsp; x(0) = x0 (Eq. 2); the method "
                          "sees only the relative degree r.</p>");
