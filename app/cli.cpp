@@ -219,12 +219,13 @@ StoredRun storedRun(const RunResult& run, const RunProvenance& environment) {
   const QJsonArray cases = loaded.resolved[QStringLiteral("cases")].toArray();
   for (std::size_t i = 0; i < run.cases.size(); ++i) {
     // The overrides as written; the points of a sweep are derived from the stored study.
-    QJsonObject overrides = i < static_cast<std::size_t>(cases.size()) && !loaded.resolved.contains(QStringLiteral("sweep"))
-                                ? cases[static_cast<qsizetype>(i)].toObject()
+    const std::size_t caseIndex = run.caseOf[i];
+    QJsonObject overrides = caseIndex < static_cast<std::size_t>(cases.size()) && !loaded.resolved.contains(QStringLiteral("sweep"))
+                                ? cases[static_cast<qsizetype>(caseIndex)].toObject()
                                 : QJsonObject{};
     overrides.remove(QStringLiteral("label"));
     StoredCase c{overrides, run.cases[i]};
-    if (!loaded.storeSeries[i])
+    if (!loaded.storeSeries[caseIndex])
       for (const SeriesField& field : kTrackingSeries) (c.result.tracking.*field.values).resize(0);
     stored.cases.push_back(std::move(c));
   }
@@ -296,7 +297,9 @@ int runCommand(const QStringList& arguments) {
 
   std::vector<RunRequest> requests;
   for (const LoadedStudy& loaded : studies) {
-    const std::vector<std::uint64_t> runSeeds = seeds ? *seeds : std::vector<std::uint64_t>{loaded.study.seed};
+    const std::vector<std::uint64_t> runSeeds = seeds                       ? *seeds
+                                                : !loaded.study.seeds.empty() ? loaded.study.seeds
+                                                                              : std::vector<std::uint64_t>{loaded.study.seed};
     for (const std::uint64_t seed : runSeeds) requests.push_back({&loaded, seed});
   }
   const std::vector<RunResult> runs = executeRuns(requests, threads, progressBar());

@@ -40,12 +40,19 @@ reports::ReportRun reportRun(const StoredRun& stored) {
   // The stored study, read back: the cases exactly as they were run.
   const LoadedStudy loaded = parseStudy(QJsonDocument(stored.document).toJson(), QStringLiteral("run %1").arg(stored.id));
   run.description = QString::fromStdString(loaded.study.description);
-  run.specs = loaded.study.cases;
+  // One spec per stored entry: a case with test references has one entry per reference.
+  for (const CaseSpec& spec : loaded.study.cases)
+    for (std::size_t q = 0; q < testReferences(spec).size(); ++q) run.specs.push_back(entrySpec(spec, q));
   QJsonObject settings = stored.document;
   settings.remove(QStringLiteral("name"));
   settings.remove(QStringLiteral("description"));
   for (const auto& [path, value] : jsonLeaves(settings, false)) run.settings.emplace_back(path, compactJson(value));
   for (const StoredCase& c : stored.cases) run.results.push_back(c.result);
+  if (run.specs.size() != run.results.size())
+    throw InputError(QStringLiteral("run %1").arg(stored.id),
+                     QStringLiteral("the stored study has %1 entries but the run stores %2; the database was changed by hand")
+                         .arg(run.specs.size())
+                         .arg(run.results.size()));
   return run;
 }
 

@@ -1,10 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "app/run_database.h"
 
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <string>
 #include <tuple>
+#include <vector>
 
 #include <QFileInfo>
 #include <QJsonDocument>
@@ -49,17 +51,21 @@ CREATE TABLE cases (
   id              INTEGER PRIMARY KEY,
   run_id          INTEGER NOT NULL REFERENCES runs (id) ON DELETE CASCADE,
   position        INTEGER NOT NULL,   -- order in the study
-  label           TEXT    NOT NULL,
+  label           TEXT    NOT NULL,   -- "<case>" or "<case> / <reference>"
   overrides       TEXT    NOT NULL,   -- the case as written in the study (JSON)
-  method          TEXT    NOT NULL,
+  method          TEXT    NOT NULL,   -- koopman | stable-inverse | causal-inverse
   status          TEXT    NOT NULL,   -- ok | diverged
   experiments     INTEGER NOT NULL,
-  rank            INTEGER,
+  rank            INTEGER,            -- NULL for a baseline (no identification)
   threshold       REAL,
   residual        REAL,
   K               BLOB,               -- little-endian IEEE 754 float64, like series.data
   singular_values BLOB,               -- little-endian IEEE 754 float64
   diverged_at     REAL,
+  case_label      TEXT    NOT NULL,   -- the case the entry belongs to
+  reference       TEXT,               -- the test reference's label; NULL for the default
+  design          TEXT,               -- per-basis | shifted; NULL for a baseline
+  lambda          REAL,               -- ridge lambda relative to s_1^2; NULL without ridge
   UNIQUE (run_id, position),
   UNIQUE (run_id, label)
 );
@@ -73,12 +79,35 @@ CREATE TABLE metrics (
 CREATE INDEX metrics_by_run ON metrics (run_id);
 CREATE TABLE series (
   case_id         INTEGER NOT NULL REFERENCES cases (id) ON DELETE CASCADE,
-  name            TEXT    NOT NULL,   -- t | y_d | u | y | y_clean
+  name            TEXT    NOT NULL,   -- t | y_d | u | y | y_clean | ridge.lambda | ridge.criterion | ridge.residual | ridge.norm
   count           INTEGER NOT NULL,
   data            BLOB    NOT NULL,   -- count little-endian IEEE 754 float64
   PRIMARY KEY (case_id, name)
 );
 )sql";
+
+/// From schema version 1: the entries of a case (one per test reference), the identification
+/// design and the ridge lambda. Rows of version 1 are single entries of the per-basis design.
+constexpr const char* kMigrationTo2 = R"sql(
+ALTER TABLE cases ADD COLUMN case_label TEXT NOT NULL DEFAULT '';
+UPDATE cases SET case_label = label;
+ALTER TABLE cases ADD COLUMN reference TEXT;
+ALTER TABLE cases ADD COLUMN design TEXT;
+UPDATE cases SET design = 'per-basis' WHERE method = 'koopman';
+ALTER TABLE cases ADD COLUMN lambda REAL;
+)sql";
+
+/// The ridge trade-off as series of its case.
+struct PathField {
+  const char* name;
+  std::vector<double> RegularisationPath::*values;
+};
+constexpr std::array<PathField, 4> kPathSeries{{
+    {"ridge.lambda", &RegularisationPath::lambda},
+    {"ridge.criterion", &RegularisationPath::criterion},
+    {"ridge.residual", &RegularisationPath::residual},
+    {"ridge.norm", &RegularisationPath::norm},
+}};
 
 const QString kIso = QStringLiteral("yyyy-MM-ddTHH:mm:ss.zzzZ");
 
@@ -184,8 +213,18 @@ void RunDatabase::prepareSchema(Access access) {
                       .arg(kSchemaVersion));
   }
   if (version < 1) refuse(path_, QStringLiteral("unknown koopinv schema version %1").arg(version));
-  // Version 1 is the first schema: there is nothing to migrate from yet. Migrations from
-  // version v to v + 1 run here, each inside a transaction with the version bump.
+  // Migrations from version v to v + 1, each inside a transaction with the version bump (a
+  // failed or interrupted migration leaves the file at version v).
+  if (version == 1) {
+    Transaction transaction(db);
+    Statement current = db.prepare("PRAGMA user_version");
+    current.step();
+    if (current.integer(0) == 1) {  // another process may have migrated it meanwhile
+      db.execute(kMigrationTo2);
+      db.execute("PRAGMA user_version = 2");
+    }
+    transaction.commit();
+  }
   db.execute("PRAGMA foreign_keys = ON");
 }
 
@@ -221,8 +260,8 @@ std::int64_t RunDatabase::storeRun(const StoredRun& run) {
 
   Statement insertCase = db.prepare(
       "INSERT INTO cases (run_id, position, label, overrides, method, status, experiments, rank, "
-      "threshold, residual, K, singular_values, diverged_at) "
-      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13)");
+      "threshold, residual, K, singular_values, diverged_at, case_label, reference, design, lambda) "
+      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17)");
   Statement insertMetric = db.prepare("INSERT INTO metrics (run_id, case_id, name, value) VALUES (?1, ?2, ?3, ?4)");
   Statement insertSeries = db.prepare("INSERT INTO series (case_id, name, count, data) VALUES (?1, ?2, ?3, ?4)");
   for (std::size_t i = 0; i < run.cases.size(); ++i) {
@@ -232,18 +271,34 @@ std::int64_t RunDatabase::storeRun(const StoredRun& run) {
         .bind(2, static_cast<std::int64_t>(i))
         .bind(3, QString::fromStdString(c.label))
         .bind(4, objectText(run.cases[i].overrides))
-        .bind(5, QString::fromStdString(c.method))
+        .bind(5, QString::fromUtf8(methodName(c.method)))
         .bind(6, c.status == CaseStatus::ok ? QStringLiteral("ok") : QStringLiteral("diverged"))
         .bind(7, static_cast<std::int64_t>(c.experiments))
-        .bind(8, static_cast<std::int64_t>(c.fit.rank))
-        .bind(9, c.fit.threshold)
-        .bind(10, c.fit.residual)
-        .bind(11, encode(c.fit.K.transpose()))
-        .bind(12, encode(c.fit.singularValues.transpose()));
+        .bind(14, QString::fromStdString(c.caseLabel));
+    if (c.method == Method::koopman) {
+      insertCase.bind(8, static_cast<std::int64_t>(c.fit.rank))
+          .bind(9, c.fit.threshold)
+          .bind(10, c.fit.residual)
+          .bind(11, encode(c.fit.K.transpose()))
+          .bind(12, encode(c.fit.singularValues.transpose()))
+          .bind(16, QString::fromUtf8(designName(c.design)));
+    } else {
+      for (const int column : {8, 9, 10, 11, 12, 16}) insertCase.bindNull(column);
+    }
     if (c.tracking.diverged) {
       insertCase.bind(13, c.tracking.divergedAt);
     } else {
       insertCase.bindNull(13);
+    }
+    if (c.reference.empty()) {
+      insertCase.bindNull(15);
+    } else {
+      insertCase.bind(15, QString::fromStdString(c.reference));
+    }
+    if (c.fit.lambda > 0.0) {
+      insertCase.bind(17, c.fit.lambda);
+    } else {
+      insertCase.bindNull(17);
     }
     insertCase.run();
     const std::int64_t caseId = db.lastInsertId();
@@ -265,6 +320,17 @@ std::int64_t RunDatabase::storeRun(const StoredRun& run) {
           .bind(2, QLatin1String(field.name))
           .bind(3, static_cast<std::int64_t>(values.size()))
           .bind(4, encode(values))
+          .run();
+    }
+    for (const PathField& field : kPathSeries) {
+      const std::vector<double>& values = c.fit.path.*field.values;
+      if (values.empty()) continue;  // not regularised
+      const Eigen::Map<const Eigen::RowVectorXd> row(values.data(), static_cast<Eigen::Index>(values.size()));
+      insertSeries.reset();
+      insertSeries.bind(1, caseId)
+          .bind(2, QLatin1String(field.name))
+          .bind(3, static_cast<std::int64_t>(values.size()))
+          .bind(4, encode(row))
           .run();
     }
   }
@@ -343,7 +409,8 @@ StoredRun RunDatabase::loadRun(std::int64_t id, bool withSeries) {
 
   Statement cases = db.prepare(
       "SELECT id, label, overrides, method, status, experiments, rank, threshold, residual, K, "
-      "singular_values, diverged_at FROM cases WHERE run_id = ?1 ORDER BY position");
+      "singular_values, diverged_at, case_label, reference, design, lambda FROM cases "
+      "WHERE run_id = ?1 ORDER BY position");
   cases.bind(1, id);
   Statement metrics = db.prepare("SELECT name, value FROM metrics WHERE case_id = ?1");
   Statement series = db.prepare("SELECT name, count, data FROM series WHERE case_id = ?1");
@@ -353,15 +420,24 @@ StoredRun RunDatabase::loadRun(std::int64_t id, bool withSeries) {
     CaseResult& c = stored.result;
     c.label = cases.text(1).toStdString();
     stored.overrides = objectFromText(cases.text(2));
-    c.method = cases.text(3).toStdString();
+    const QString method = cases.text(3);
+    c.method = method == QLatin1String(methodName(Method::stable_inverse))   ? Method::stable_inverse
+               : method == QLatin1String(methodName(Method::causal_inverse)) ? Method::causal_inverse
+                                                                             : Method::koopman;
     c.status = cases.text(4) == QStringLiteral("diverged") ? CaseStatus::diverged : CaseStatus::ok;
     c.experiments = static_cast<int>(cases.integer(5));
-    c.fit.rank = static_cast<int>(cases.integer(6));
-    c.fit.threshold = cases.real(7);
-    c.fit.residual = cases.real(8);
-    const QByteArray K = cases.blob(9), singularValues = cases.blob(10);
-    c.fit.K = decode(K, K.size() / 8).transpose();
-    c.fit.singularValues = decode(singularValues, singularValues.size() / 8).transpose();
+    c.caseLabel = cases.text(12).toStdString();
+    c.reference = cases.isNull(13) ? std::string() : cases.text(13).toStdString();
+    c.design = cases.text(14) == QLatin1String(designName(Design::shifted)) ? Design::shifted : Design::per_basis;
+    c.fit.lambda = cases.isNull(15) ? 0.0 : cases.real(15);
+    if (c.method == Method::koopman) {
+      c.fit.rank = static_cast<int>(cases.integer(6));
+      c.fit.threshold = cases.real(7);
+      c.fit.residual = cases.real(8);
+      const QByteArray K = cases.blob(9), singularValues = cases.blob(10);
+      c.fit.K = decode(K, K.size() / 8).transpose();
+      c.fit.singularValues = decode(singularValues, singularValues.size() / 8).transpose();
+    }
     c.tracking.diverged = c.status == CaseStatus::diverged;
     if (c.tracking.diverged) c.tracking.divergedAt = cases.real(11);
 
@@ -375,14 +451,18 @@ StoredRun RunDatabase::loadRun(std::int64_t id, bool withSeries) {
     }
     if (!c.tracking.diverged) c.tracking.metrics = values;
 
-    if (withSeries) {
-      series.reset();
-      series.bind(1, caseId);
-      while (series.step()) {
-        const QString name = series.text(0);
-        for (const SeriesField& field : kTrackingSeries)
-          if (name == QLatin1String(field.name)) c.tracking.*field.values = decode(series.blob(2), series.integer(1));
+    series.reset();
+    series.bind(1, caseId);
+    while (series.step()) {
+      const QString name = series.text(0);
+      for (const PathField& field : kPathSeries) {
+        if (name != QLatin1String(field.name)) continue;
+        const Eigen::RowVectorXd values = decode(series.blob(2), series.integer(1));
+        c.fit.path.*field.values = std::vector<double>(values.data(), values.data() + values.size());
       }
+      if (!withSeries) continue;
+      for (const SeriesField& field : kTrackingSeries)
+        if (name == QLatin1String(field.name)) c.tracking.*field.values = decode(series.blob(2), series.integer(1));
     }
     run.cases.push_back(std::move(stored));
   }

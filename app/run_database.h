@@ -1,15 +1,19 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// The run database: every run koopinv completes, in one SQLite file (README, "The run
-/// database"). Schema version 1:
+/// database"). Schema version 2:
 ///
 ///     runs     (id, study, study_document, source, seed, status, started_at, finished_at,
 ///               wall_seconds, compute_seconds, threads, command, code_version, code_dirty,
 ///               eigen_version, qt_version, sqlite_version, compiler, host)
 ///     cases    (id, run_id -> runs.id, position, label, overrides, method, status,
-///               experiments, rank, threshold, residual, K, singular_values, diverged_at)
+///               experiments, rank, threshold, residual, K, singular_values, diverged_at,
+///               case_label, reference, design, lambda)      one row per (case, reference)
 ///     metrics  (run_id -> runs.id, case_id -> cases.id, name, value)
 ///     series   (case_id -> cases.id, name, count, data)   data: count little-endian float64
+///
+/// A version 1 file (no test references, designs or ridge) is migrated to version 2 when it is
+/// opened, in one transaction.
 ///
 /// PRAGMA application_id marks the file as koopinv's, PRAGMA user_version is the schema
 /// version. A run is stored in one transaction: it is committed whole or not at all (a killed
@@ -86,7 +90,7 @@ struct DatabaseCheck {
 
 class RunDatabase {
  public:
-  static constexpr int kSchemaVersion = 1;
+  static constexpr int kSchemaVersion = 2;
   static constexpr std::int32_t kApplicationId = 0x4B4F4F50;  ///< "KOOP"
 
   enum class Access {

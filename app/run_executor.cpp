@@ -16,6 +16,7 @@ std::vector<RunResult> executeRuns(const std::vector<RunRequest>& requests, int 
     std::size_t run, index;
   };
   std::vector<RunResult> results(requests.size());
+  std::vector<std::vector<std::vector<CaseResult>>> entries(requests.size());
   std::vector<Unit> units;
   struct Timing {
     double seconds = 0.0;
@@ -26,7 +27,7 @@ std::vector<RunResult> executeRuns(const std::vector<RunRequest>& requests, int 
     const std::size_t count = requests[r].study->study.cases.size();
     results[r].study = requests[r].study;
     results[r].seed = requests[r].seed;
-    results[r].cases.resize(count);
+    entries[r].resize(count);
     timings[r].assign(count, Timing{});
     for (std::size_t c = 0; c < count; ++c) units.push_back({r, c});
   }
@@ -44,7 +45,7 @@ std::vector<RunResult> executeRuns(const std::vector<RunRequest>& requests, int 
         timing.started = std::chrono::system_clock::now();
         const auto start = std::chrono::steady_clock::now();
         const CaseSpec& spec = requests[unit.run].study->study.cases[unit.index];
-        results[unit.run].cases[unit.index] = runCase(spec, requests[unit.run].seed);
+        entries[unit.run][unit.index] = runCase(spec, requests[unit.run].seed);
         timing.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         timing.finished = std::chrono::system_clock::now();
         if (progress) {
@@ -66,6 +67,13 @@ std::vector<RunResult> executeRuns(const std::vector<RunRequest>& requests, int 
   if (failure) std::rethrow_exception(failure);
 
   for (std::size_t r = 0; r < results.size(); ++r) {
+    for (std::size_t c = 0; c < entries[r].size(); ++c) {
+      for (std::size_t q = 0; q < entries[r][c].size(); ++q) {
+        results[r].cases.push_back(std::move(entries[r][c][q]));
+        results[r].caseOf.push_back(c);
+        results[r].referenceOf.push_back(q);
+      }
+    }
     if (timings[r].empty()) continue;
     results[r].started = timings[r].front().started;
     results[r].finished = timings[r].front().finished;

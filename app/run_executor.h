@@ -24,7 +24,10 @@ struct RunRequest {
 struct RunResult {
   const LoadedStudy* study = nullptr;
   std::uint64_t seed = 1;
+  /// The entries of every case in order: one per (case, test reference).
   std::vector<CaseResult> cases;
+  /// Per entry: its case's index in study->study.cases, and its test reference's index.
+  std::vector<std::size_t> caseOf, referenceOf;
   double computeSeconds = 0.0;  ///< summed over the run's cases
   /// From the start of the run's first case to the end of its last.
   std::chrono::system_clock::time_point started, finished;

@@ -33,14 +33,20 @@ QString metricText(double value) {
 QJsonObject caseJson(const CaseResult& result) {
   QJsonObject c;
   c[QStringLiteral("label")] = QString::fromStdString(result.label);
-  c[QStringLiteral("method")] = QString::fromStdString(result.method);
+  c[QStringLiteral("case")] = QString::fromStdString(result.caseLabel);
+  c[QStringLiteral("reference")] =
+      result.reference.empty() ? QJsonValue() : QJsonValue(QString::fromStdString(result.reference));
+  c[QStringLiteral("method")] = QString::fromUtf8(methodName(result.method));
   c[QStringLiteral("status")] =
       result.status == CaseStatus::ok ? QStringLiteral("ok") : QStringLiteral("diverged");
-  c[QStringLiteral("K")] = numbers(result.fit.K);
-  c[QStringLiteral("rank")] = result.fit.rank;
-  c[QStringLiteral("threshold")] = result.fit.threshold;
-  c[QStringLiteral("singular_values")] = numbers(result.fit.singularValues);
-  c[QStringLiteral("residual")] = jsonNumber(result.fit.residual);
+  const bool identified = result.method == Method::koopman;
+  c[QStringLiteral("design")] = identified ? QJsonValue(QString::fromUtf8(designName(result.design))) : QJsonValue();
+  c[QStringLiteral("K")] = identified ? QJsonValue(numbers(result.fit.K)) : QJsonValue();
+  c[QStringLiteral("rank")] = identified ? QJsonValue(result.fit.rank) : QJsonValue();
+  c[QStringLiteral("threshold")] = identified ? QJsonValue(result.fit.threshold) : QJsonValue();
+  c[QStringLiteral("singular_values")] = identified ? QJsonValue(numbers(result.fit.singularValues)) : QJsonValue();
+  c[QStringLiteral("residual")] = identified ? jsonNumber(result.fit.residual) : QJsonValue();
+  c[QStringLiteral("lambda")] = identified && result.fit.lambda > 0.0 ? QJsonValue(result.fit.lambda) : QJsonValue();
   c[QStringLiteral("experiments")] = result.experiments;
   c[QStringLiteral("diverged_at")] =
       result.tracking.diverged ? QJsonValue(result.tracking.divergedAt) : QJsonValue();
@@ -86,7 +92,7 @@ QString runSummary(const RunResult& run) {
   out += QLatin1Char('\n');
   const Plant* previous = nullptr;
   for (std::size_t i = 0; i < run.cases.size(); ++i) {
-    const CaseSpec& spec = study.cases[i];
+    const CaseSpec& spec = study.cases[run.caseOf[i]];
     const CaseResult& result = run.cases[i];
     const bool samePlant = previous && previous->A == spec.plant.A && previous->B == spec.plant.B &&
                            previous->C == spec.plant.C;
@@ -95,18 +101,28 @@ QString runSummary(const RunResult& run) {
 
     const OperatorFit& fit = result.fit;
     const Eigen::Index p = fit.singularValues.size();
-    out += QStringLiteral("  case %1: N %2, dt %3, %4 experiments; rank %5 of %6 (threshold %7), "
-                          "singular values %8 .. %9, residual %10\n")
-               .arg(QString::fromStdString(result.label))
-               .arg(spec.op.N)
-               .arg(spec.op.dt)
-               .arg(result.experiments)
-               .arg(fit.rank)
-               .arg(p)
-               .arg(fit.threshold)
-               .arg(p > 0 ? QString::number(fit.singularValues(0), 'g', 4) : QStringLiteral("-"),
-                    p > 0 ? QString::number(fit.singularValues(p - 1), 'g', 4) : QStringLiteral("-"),
-                    QString::number(fit.residual, 'g', 4));
+    const bool firstOfCase = i == 0 || run.caseOf[i - 1] != run.caseOf[i];
+    if (spec.method != Method::koopman) {
+      if (firstOfCase || result.reference.empty())
+        out += QStringLiteral("  case %1: %2 (model-based baseline, no identification)\n")
+                   .arg(QString::fromStdString(result.caseLabel), QString::fromUtf8(methodName(spec.method)));
+    } else if (firstOfCase || result.reference.empty()) {
+      out += QStringLiteral("  case %1: N %2, dt %3, %4 design, %5 experiments; rank %6 of %7 (threshold %8), "
+                            "singular values %9 .. %10, residual %11%12\n")
+                 .arg(QString::fromStdString(result.caseLabel))
+                 .arg(spec.op.N)
+                 .arg(spec.op.dt)
+                 .arg(QString::fromUtf8(designName(result.design)))
+                 .arg(result.experiments)
+                 .arg(fit.rank)
+                 .arg(p)
+                 .arg(fit.threshold)
+                 .arg(p > 0 ? QString::number(fit.singularValues(0), 'g', 4) : QStringLiteral("-"),
+                      p > 0 ? QString::number(fit.singularValues(p - 1), 'g', 4) : QStringLiteral("-"),
+                      QString::number(fit.residual, 'g', 4),
+                      fit.lambda > 0.0 ? QStringLiteral(", ridge lambda %1").arg(fit.lambda, 0, 'g', 4) : QString());
+    }
+    if (!result.reference.empty()) out += QStringLiteral("   %1:\n").arg(QString::fromStdString(result.label));
     if (result.tracking.metrics) {
       const TrackingMetrics& m = *result.tracking.metrics;
       out += QStringLiteral("    max_abs_error %1, rms_error %2, clean_max_abs_error %3, "

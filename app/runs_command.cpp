@@ -175,20 +175,26 @@ int showCommand(const QStringList& arguments) {
                    p.qtVersion, p.sqliteVersion, p.compiler, p.host);
   for (const StoredCase& c : run.cases) {
     const CaseResult& r = c.result;
-    text += QStringLiteral("  case %1 %2: %3, %4, %5 experiments, rank %6 of %7 (threshold %8), residual %9\n")
-                .arg(QString::fromStdString(r.label),
-                     QString::fromUtf8(QJsonDocument(c.overrides).toJson(QJsonDocument::Compact)),
-                     QString::fromStdString(r.method),
-                     r.status == CaseStatus::ok ? QStringLiteral("ok") : QStringLiteral("diverged"))
-                .arg(r.experiments)
-                .arg(r.fit.rank)
-                .arg(r.fit.singularValues.size())
-                .arg(r.fit.threshold)
-                .arg(valueText(r.fit.residual));
-    QStringList k, sv;
-    for (Eigen::Index i = 0; i < r.fit.K.size(); ++i) k << QString::number(r.fit.K(i), 'g', 6);
-    for (Eigen::Index i = 0; i < r.fit.singularValues.size(); ++i) sv << QString::number(r.fit.singularValues(i), 'g', 4);
-    text += QStringLiteral("    K: %1\n    singular values: %2\n").arg(k.join(QStringLiteral(" ")), sv.join(QStringLiteral(" ")));
+    const QString status = r.status == CaseStatus::ok ? QStringLiteral("ok") : QStringLiteral("diverged");
+    const QString overrides = QString::fromUtf8(QJsonDocument(c.overrides).toJson(QJsonDocument::Compact));
+    if (r.method != Method::koopman) {
+      text += QStringLiteral("  case %1 %2: %3, %4 (model-based baseline, no identification)\n")
+                  .arg(QString::fromStdString(r.label), overrides, QString::fromUtf8(methodName(r.method)), status);
+    } else {
+      text += QStringLiteral("  case %1 %2: %3, %4, %5 design, %6 experiments, rank %7 of %8 (threshold %9), residual %10%11\n")
+                  .arg(QString::fromStdString(r.label), overrides, QString::fromUtf8(methodName(r.method)), status,
+                       QString::fromUtf8(designName(r.design)))
+                  .arg(r.experiments)
+                  .arg(r.fit.rank)
+                  .arg(r.fit.singularValues.size())
+                  .arg(r.fit.threshold)
+                  .arg(valueText(r.fit.residual),
+                       r.fit.lambda > 0.0 ? QStringLiteral(", ridge lambda %1").arg(valueText(r.fit.lambda)) : QString());
+      QStringList k, sv;
+      for (Eigen::Index i = 0; i < r.fit.K.size(); ++i) k << QString::number(r.fit.K(i), 'g', 6);
+      for (Eigen::Index i = 0; i < r.fit.singularValues.size(); ++i) sv << QString::number(r.fit.singularValues(i), 'g', 4);
+      text += QStringLiteral("    K: %1\n    singular values: %2\n").arg(k.join(QStringLiteral(" ")), sv.join(QStringLiteral(" ")));
+    }
     if (r.tracking.metrics) {
       QStringList metrics;
       for (const MetricField& field : kTrackingMetrics)

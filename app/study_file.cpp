@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
+#include <tuple>
 #include <optional>
 #include <stdexcept>
 
@@ -29,10 +31,9 @@ InputError::InputError(const QString& path, const QString& reason)
 
 namespace {
 
-const QStringList kCaseKeys = {"plant",     "relative_degree", "reference",
-                               "operator",  "simulation",      "identification",
-                               "tracking"};
-const QStringList kStudyKeys = QStringList{"name", "description", "seed"} + kCaseKeys +
+const QStringList kCaseKeys = {"method",    "plant",      "relative_degree", "reference",
+                               "operator",  "simulation", "identification",  "tracking"};
+const QStringList kStudyKeys = QStringList{"name", "description", "seed", "seeds"} + kCaseKeys +
                                QStringList{"cases", "sweep", "store_series"};
 /// Sweeps larger than this are refused: they are almost certainly a mistake.
 constexpr qsizetype kMostSweepPoints = 100000;
@@ -217,6 +218,11 @@ QJsonObject toJson(const Reference& reference) {
       json.insert("components", components);
       break;
     }
+    case ReferenceKind::schroeder_multisine:
+      json.insert("band", QJsonArray{reference.band_min, reference.band_max});
+      json.insert("tones", reference.tones);
+      json.insert("amplitude", reference.amplitude);
+      break;
     case ReferenceKind::smooth_step:
       json.insert("from", reference.from);
       json.insert("to", reference.to);
@@ -235,21 +241,52 @@ QJsonObject toJson(const SimulationSpec& s) {
           {"track_with", holdName(s.track_with)}};
 }
 
-QJsonObject toJson(const IdentificationSpec& id) {
+QJsonObject toJson(const RegularisationSpec& r) {
+  if (!r.ridge) return {{"kind", "none"}};
+  QJsonObject json{{"kind", "ridge"}};
+  switch (r.choice) {
+    case LambdaChoice::fixed: json.insert("lambda", r.lambda); break;
+    case LambdaChoice::gcv: json.insert("lambda", "gcv"); break;
+    case LambdaChoice::holdout:
+      json.insert("lambda", "holdout");
+      json.insert("holdout_every", r.holdout_every);
+      break;
+  }
+  return json;
+}
+
+QJsonObject toJson(const IdentificationSpec& id, const Reference& reference) {
   const QJsonObject samples{{"first", id.samples.first},
                             {"step", id.samples.step},
                             {"count", id.samples.count}};
-  return {{"samples", samples},
-          {"repetitions", id.repetitions},
-          {"disturbance", toJson(id.disturbance)},
-          {"rank_threshold", id.rank_threshold}};
+  QJsonObject json{{"reference", toJson(id.reference ? *id.reference : reference)},
+                   {"design", designName(id.design)},
+                   {"samples", samples},
+                   {"repetitions", id.repetitions},
+                   {"disturbance", toJson(id.disturbance)},
+                   {"rank_threshold", id.rank_threshold},
+                   {"regularisation", toJson(id.regularisation)}};
+  if (id.design == Design::shifted) {
+    json.insert("settle", id.settle);
+    json.insert("derivatives", derivativeSourceName(id.derivatives));
+  }
+  return json;
 }
 
 QJsonObject toJson(const TrackingSpec& t) {
-  return {{"horizon", t.horizon},
-          {"divergence_bound", t.divergence_bound},
-          {"disturbance", toJson(t.disturbance)},
-          {"window", QJsonArray{t.window_begin, t.window_end}}};
+  QJsonObject json{{"horizon", t.horizon},
+                   {"divergence_bound", t.divergence_bound},
+                   {"disturbance", toJson(t.disturbance)},
+                   {"window", QJsonArray{t.window_begin, t.window_end}}};
+  if (!t.references.empty()) {
+    QJsonArray references;
+    for (const TestReference& test : t.references)
+      references.append(QJsonObject{{"label", QString::fromStdString(test.label)},
+                                    {"reference", toJson(test.reference)},
+                                    {"window", QJsonArray{test.window_begin, test.window_end}}});
+    json.insert("references", references);
+  }
+  return json;
 }
 
 // ---- The sections of a case
@@ -338,6 +375,7 @@ SineComponent sineComponent(const Node& node) {
 Reference readReference(const Node& node, int relativeDegree) {
   if (!node.value.isObject()) reject(node, QStringLiteral("an object"));
   const std::vector<ReferenceKind> kinds = {ReferenceKind::sine, ReferenceKind::multisine,
+                                            ReferenceKind::schroeder_multisine,
                                             ReferenceKind::smooth_step};
   QStringList names;
   for (ReferenceKind kind : kinds) names.append(QString::fromStdString(referenceKindName(kind)));
@@ -359,6 +397,19 @@ Reference readReference(const Node& node, int relativeDegree) {
         components.push_back(sineComponent(component));
       }
       return Reference::multisine(std::move(components));
+    }
+    case ReferenceKind::schroeder_multisine: {
+      object(node, {"kind", "band", "tones", "amplitude"});
+      const Node bandNode = node.field("band");
+      const Eigen::VectorXd band = vector(bandNode, 2, QStringLiteral("[w_min, w_max] in rad/s"));
+      const int tones = positiveInteger(node.field("tones"));
+      if (!(band(0) >= 0.0 && (band(1) > band(0) || (tones == 1 && band(1) == band(0)))))
+        reject(bandNode, QStringLiteral("[w_min, w_max] with 0 <= w_min < w_max (rad/s)"));
+      constexpr int kMostTones = 100000;
+      if (tones > kMostTones)
+        reject(node.field("tones"), QStringLiteral("at most %1 tones").arg(kMostTones));
+      return Reference::schroederMultisine(band(0), band(1), tones,
+                                           number(node.field("amplitude"), Range::positive));
     }
     case ReferenceKind::smooth_step: {
       object(node, {"kind", "from", "to", "start", "end"});
@@ -407,12 +458,75 @@ Disturbance readDisturbance(const Node& node) {
           number(node.field("hold"), Range::positive, defaults.hold)};
 }
 
-IdentificationSpec readIdentification(const Node& node) {
+RegularisationSpec readRegularisation(const Node& node) {
+  RegularisationSpec spec;
+  if (node.missing()) return spec;
+  if (!node.value.isObject()) reject(node, QStringLiteral("an object such as {\"kind\": \"ridge\", \"lambda\": \"gcv\"}"));
+  const Node kindNode = node.field("kind");
+  if (choice(kindNode, {QStringLiteral("none"), QStringLiteral("ridge")}) == 0) {
+    object(node, {"kind"});
+    return spec;
+  }
+  object(node, {"kind", "lambda", "holdout_every"});
+  spec.ridge = true;
+  const Node lambdaNode = node.field("lambda");
+  const QString expected = QStringLiteral("a positive number (relative to s_1^2), \"gcv\" or \"holdout\"");
+  if (lambdaNode.value.isString()) {
+    const QString text = lambdaNode.value.toString();
+    if (text == QStringLiteral("gcv")) spec.choice = LambdaChoice::gcv;
+    else if (text == QStringLiteral("holdout")) spec.choice = LambdaChoice::holdout;
+    else reject(lambdaNode, expected);
+  } else {
+    const double lambda = lambdaNode.value.toDouble();
+    if (!lambdaNode.value.isDouble() || !std::isfinite(lambda) || !(lambda > 0.0)) reject(lambdaNode, expected);
+    spec.lambda = lambda;
+  }
+  const Node everyNode = node.field("holdout_every");
+  if (!everyNode.missing()) {
+    if (spec.choice != LambdaChoice::holdout)
+      throw InputError(everyNode.path, QStringLiteral("applies to \"lambda\": \"holdout\" only, got lambda %1")
+                                           .arg(compact(lambdaNode.value)));
+    const int every = positiveInteger(everyNode);
+    if (every < 2) reject(everyNode, QStringLiteral("an integer >= 2 (every k-th sample is held out)"));
+    spec.holdout_every = every;
+  }
+  return spec;
+}
+
+IdentificationSpec readIdentification(const Node& node, int relativeDegree,
+                                      std::vector<std::string>& warnings) {
   const IdentificationSpec defaults;
-  object(node, {"samples", "repetitions", "disturbance", "rank_threshold"});
+  object(node, {"reference", "design", "settle", "derivatives", "samples", "repetitions",
+                "disturbance", "rank_threshold", "regularisation"});
   const Node samplesNode = node.field("samples");
   object(samplesNode, {"first", "step", "count"});
   IdentificationSpec id;
+  const Node referenceNode = node.field("reference");
+  if (!referenceNode.missing()) id.reference = readReference(referenceNode, relativeDegree);
+  const Node designNode = node.field("design");
+  if (!designNode.missing())
+    id.design = choice(designNode, {QString::fromUtf8(designName(Design::per_basis)),
+                                    QString::fromUtf8(designName(Design::shifted))}) == 0
+                    ? Design::per_basis
+                    : Design::shifted;
+  const Node settleNode = node.field("settle");
+  const Node derivativesNode = node.field("derivatives");
+  if (id.design == Design::shifted) {
+    if (settleNode.missing())
+      reject(settleNode, QStringLiteral("the length in seconds of the plant's start transient, which the shifted "
+                                        "design must skip (the method knows no model to compute it)"));
+    id.settle = number(settleNode, Range::nonNegative);
+    if (!derivativesNode.missing())
+      id.derivatives = choice(derivativesNode, {QString::fromUtf8(derivativeSourceName(DerivativeSource::experiments)),
+                                                QString::fromUtf8(derivativeSourceName(DerivativeSource::finite_difference))}) == 0
+                           ? DerivativeSource::experiments
+                           : DerivativeSource::finite_difference;
+  } else {
+    if (!settleNode.missing()) number(settleNode, Range::nonNegative);
+    if (!derivativesNode.missing())
+      warnings.push_back(derivativesNode.path.toStdString() +
+                         ": applies to the shifted design only; ignored with design per-basis");
+  }
   id.samples = {number(samplesNode.field("first"), Range::nonNegative),
                 number(samplesNode.field("step"), Range::positive),
                 positiveInteger(samplesNode.field("count"))};
@@ -420,12 +534,32 @@ IdentificationSpec readIdentification(const Node& node) {
   id.disturbance = readDisturbance(node.field("disturbance"));
   id.rank_threshold =
       number(node.field("rank_threshold"), Range::unitInterval, defaults.rank_threshold);
+  id.regularisation = readRegularisation(node.field("regularisation"));
+  if (id.regularisation.ridge && id.regularisation.choice == LambdaChoice::holdout &&
+      id.samples.count < id.regularisation.holdout_every)
+    throw InputError(node.field("regularisation").field("holdout_every").path,
+                     QStringLiteral("expected at most identification.samples.count (%1) so that a sample is held out, got %2")
+                         .arg(id.samples.count)
+                         .arg(id.regularisation.holdout_every));
+  if (id.design == Design::shifted && id.derivatives == DerivativeSource::finite_difference &&
+      id.disturbance.active())
+    warnings.push_back(derivativesNode.path.toStdString() +
+                       ": finite differences of a noisy response amplify the noise by about step^-k in the k-th "
+                       "derivative row; use \"experiments\" with a disturbance");
   return id;
 }
 
-TrackingSpec readTracking(const Node& node, const SampleSpec& samples) {
+/// The window [begin, end] at `node`, within the horizon.
+std::pair<double, double> readWindow(const Node& node, double horizon) {
+  const Eigen::VectorXd window = vector(node, 2);
+  if (!(0.0 <= window(0) && window(0) < window(1) && window(1) <= horizon))
+    reject(node, "[begin, end] with 0 <= begin < end <= horizon (" + compact(horizon) + ")");
+  return {window(0), window(1)};
+}
+
+TrackingSpec readTracking(const Node& node, const SampleSpec& samples, int relativeDegree) {
   const TrackingSpec defaults;
-  object(node, {"horizon", "divergence_bound", "disturbance", "window"});
+  object(node, {"horizon", "divergence_bound", "disturbance", "window", "references"});
   TrackingSpec tracking;
   const Node horizonNode = node.field("horizon");
   tracking.horizon = number(horizonNode, Range::positive);
@@ -440,12 +574,33 @@ TrackingSpec readTracking(const Node& node, const SampleSpec& samples) {
     tracking.window_begin = samples.first;
     tracking.window_end = tracking.horizon;
   } else {
-    const Eigen::VectorXd window = vector(windowNode, 2);
-    if (!(0.0 <= window(0) && window(0) < window(1) && window(1) <= tracking.horizon))
-      reject(windowNode, "[begin, end] with 0 <= begin < end <= horizon (" +
-                             compact(tracking.horizon) + ")");
-    tracking.window_begin = window(0);
-    tracking.window_end = window(1);
+    std::tie(tracking.window_begin, tracking.window_end) = readWindow(windowNode, tracking.horizon);
+  }
+  const Node referencesNode = node.field("references");
+  if (!referencesNode.missing()) {
+    if (!referencesNode.value.isArray() || referencesNode.value.toArray().isEmpty())
+      reject(referencesNode, QStringLiteral("a non-empty array of {\"label\", \"reference\", \"window\"}"));
+    QStringList labels;
+    for (qsizetype q = 0; q < referencesNode.value.toArray().size(); ++q) {
+      const Node entry = referencesNode.element(q);
+      object(entry, {"label", "reference", "window"});
+      TestReference test;
+      const Node labelNode = entry.field("label");
+      const QString label = nonEmptyString(labelNode);
+      if (const qsizetype j = labels.indexOf(label); j >= 0)
+        reject(labelNode, QStringLiteral("a unique label (references[%1] has it too)").arg(j));
+      labels.append(label);
+      test.label = label.toStdString();
+      test.reference = readReference(entry.field("reference"), relativeDegree);
+      const Node testWindow = entry.field("window");
+      if (testWindow.missing()) {
+        test.window_begin = tracking.window_begin;
+        test.window_end = tracking.window_end;
+      } else {
+        std::tie(test.window_begin, test.window_end) = readWindow(testWindow, tracking.horizon);
+      }
+      tracking.references.push_back(std::move(test));
+    }
   }
   return tracking;
 }
@@ -461,7 +616,8 @@ InputError gridError(const std::string& problem) {
 struct CaseReading {
   CaseSpec spec;
   QJsonObject json;  ///< the case's fields, explicit
-  std::vector<std::string> warnings;
+  std::vector<std::string> warnings;       ///< about the plant, without a path
+  std::vector<std::string> fieldWarnings;  ///< "path: reason"
 };
 
 /// The case fields of `document` (a study, or a study with a case merged in).
@@ -470,6 +626,13 @@ CaseReading readCase(const QJsonObject& document, const QString& label) {
   CaseReading reading;
   CaseSpec& spec = reading.spec;
   spec.label = label.toStdString();
+  const Node methodNode = root.field("method");
+  if (!methodNode.missing()) {
+    const std::vector<Method> methods = {Method::koopman, Method::stable_inverse, Method::causal_inverse};
+    QStringList names;
+    for (const Method m : methods) names.append(QString::fromUtf8(methodName(m)));
+    spec.method = methods[static_cast<std::size_t>(choice(methodNode, names))];
+  }
   const Node plantNode = root.field("plant");
   const PlantReading plant = readPlant(plantNode);
   spec.plant = plant.plant;
@@ -478,19 +641,40 @@ CaseReading readCase(const QJsonObject& document, const QString& label) {
   spec.reference = readReference(root.field("reference"), spec.relative_degree);
   spec.op = readOperator(root.field("operator"));
   spec.simulation = readSimulation(root.field("simulation"));
-  spec.identification = readIdentification(root.field("identification"));
-  spec.tracking = readTracking(root.field("tracking"), spec.identification.samples);
+  std::vector<std::string> identificationWarnings;
+  spec.identification = readIdentification(root.field("identification"), spec.relative_degree,
+                                           identificationWarnings);
+  spec.tracking = readTracking(root.field("tracking"), spec.identification.samples, spec.relative_degree);
 
   reading.warnings = checkPlant(spec.plant, plantNode, spec.relative_degree, relativeDegreeNode);
+  if (spec.method == Method::koopman) {
+    reading.fieldWarnings = identificationWarnings;
+    const Reference& training = trainingReference(spec);
+    // A training multisine that stops short of the Nyquist-like frequency pi/dt of the shifts
+    // leaves O with singular values that decay into the noise: the fit then swings by orders
+    // of magnitude with the rank threshold.
+    const double reach = std::numbers::pi / spec.op.dt;
+    if (training.kind == ReferenceKind::schroeder_multisine && training.band_max < 0.9 * reach) {
+      const QString field = root.field("identification").field("reference").missing()
+                                ? QStringLiteral("reference.band")
+                                : QStringLiteral("identification.reference.band");
+      reading.fieldWarnings.push_back(
+          QStringLiteral("%1: the training band ends at %2 rad/s, short of pi/dt = %3 rad/s; K then depends "
+                         "strongly on identification.rank_threshold")
+              .arg(field, compact(training.band_max), QString::number(reach, 'g', 4))
+              .toStdString());
+    }
+  }
   if (const std::vector<std::string> problems = gridProblems(spec); !problems.empty())
     throw gridError(problems.front());
 
-  reading.json = {{"plant", plant.json},
+  reading.json = {{"method", methodName(spec.method)},
+                  {"plant", plant.json},
                   {"relative_degree", spec.relative_degree},
                   {"reference", toJson(spec.reference)},
                   {"operator", QJsonObject{{"N", spec.op.N}, {"dt", spec.op.dt}}},
                   {"simulation", toJson(spec.simulation)},
-                  {"identification", toJson(spec.identification)},
+                  {"identification", toJson(spec.identification, spec.reference)},
                   {"tracking", toJson(spec.tracking)}};
   return reading;
 }
@@ -687,6 +871,23 @@ LoadedStudy parseStudy(const QByteArray& json, const QString& source) {
     if (!seed || *seed < 0) reject(seedNode, QStringLiteral("a non-negative integer"));
     study.seed = static_cast<std::uint64_t>(*seed);
   }
+  const Node seedsNode = root.field("seeds");
+  if (!seedsNode.missing()) {
+    if (!seedNode.missing())
+      throw InputError(seedsNode.path, QStringLiteral("expected either seed or seeds, got both"));
+    if (!seedsNode.value.isArray() || seedsNode.value.toArray().isEmpty())
+      reject(seedsNode, QStringLiteral("a non-empty array of distinct non-negative integers"));
+    for (qsizetype i = 0; i < seedsNode.value.toArray().size(); ++i) {
+      const Node entry = seedsNode.element(i);
+      const std::optional<qint64> seed = integral(entry.value);
+      if (!seed || *seed < 0) reject(entry, QStringLiteral("a non-negative integer"));
+      const auto value = static_cast<std::uint64_t>(*seed);
+      if (std::find(study.seeds.begin(), study.seeds.end(), value) != study.seeds.end())
+        reject(entry, QStringLiteral("a seed not listed before"));
+      study.seeds.push_back(value);
+    }
+    study.seed = study.seeds.front();
+  }
 
   const CaseReading base = readCase(top, kDefaultLabel);
 
@@ -732,6 +933,10 @@ LoadedStudy parseStudy(const QByteArray& json, const QString& source) {
       const QString warningPath = override.contains("plant") ? entry.path + ".plant" : "plant";
       for (const std::string& warning : reading.warnings)
         addUnique(loaded.warnings, warningPath.toStdString() + ": " + warning);
+      for (const std::string& warning : reading.fieldWarnings) {
+        const QString path = QString::fromStdString(warning).section(QStringLiteral(": "), 0, 0);
+        addUnique(loaded.warnings, (fromOverride(override, path) ? entry.path.toStdString() + "." : std::string()) + warning);
+      }
       if (!swept) {
         QJsonObject resolvedCase = merged(written, difference(reading.json, base.json));
         resolvedCase.insert("label", caseLabel);
@@ -747,13 +952,17 @@ LoadedStudy parseStudy(const QByteArray& json, const QString& source) {
     // A sweep study is stored as written (with its seed): its hundreds of cases are derived
     // from it, and parsing it again gives the same cases.
     loaded.resolved = top;
-    loaded.resolved.insert("seed", static_cast<qint64>(study.seed));
+    if (study.seeds.empty()) loaded.resolved.insert("seed", static_cast<qint64>(study.seed));
     return loaded;
   }
   loaded.resolved = base.json;
   loaded.resolved.insert("name", name);
   loaded.resolved.insert("description", description);
-  loaded.resolved.insert("seed", static_cast<qint64>(study.seed));
+  if (study.seeds.empty()) {
+    loaded.resolved.insert("seed", static_cast<qint64>(study.seed));
+  } else {
+    loaded.resolved.insert("seeds", root.field("seeds").value);
+  }
   loaded.resolved.insert("cases", resolvedCases);
   if (!root.field("store_series").missing()) loaded.resolved.insert("store_series", root.field("store_series").value);
   return loaded;

@@ -42,7 +42,7 @@ void paperStudy(benchmark::State& state) {
     cases.insert(cases.end(), loaded.study.cases.begin(), loaded.study.cases.end());
   }
   for (auto _ : state)
-    for (const CaseSpec& c : cases) benchmark::DoNotOptimize(runCase(c, 1).fit.K.data());
+    for (const CaseSpec& c : cases) benchmark::DoNotOptimize(runCase(c, 1).front().fit.K.data());
 }
 BENCHMARK(paperStudy)->Unit(benchmark::kMillisecond);
 

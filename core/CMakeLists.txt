@@ -8,6 +8,8 @@ add_library(koopinv_core STATIC
   identification.cpp
   tracking.cpp
   study.cpp
+  model_inverse.cpp
+  regularisation.cpp
 )
 target_include_directories(koopinv_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(koopinv_core PUBLIC Eigen3::Eigen)

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "core/identification.h"
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 
@@ -32,36 +34,158 @@ OperatorFit fitOperator(const Eigen::MatrixXd& O, const Eigen::RowVectorXd& Od,
   return fit;
 }
 
+const char* designName(Design design) {
+  switch (design) {
+    case Design::per_basis: return "per-basis";
+    case Design::shifted: return "shifted";
+  }
+  return "unknown";
+}
+
+const char* derivativeSourceName(DerivativeSource source) {
+  switch (source) {
+    case DerivativeSource::experiments: return "experiments";
+    case DerivativeSource::finite_difference: return "finite-difference";
+  }
+  return "unknown";
+}
+
+int ExperimentPlan::experiments() const {
+  if (design == Design::per_basis) return shape.size();
+  return derivatives == DerivativeSource::experiments ? 1 + shape.r : 1;
+}
+
+Eigen::Index ExperimentPlan::lastStep() const {
+  if (sampleSteps.empty()) throw std::invalid_argument("ExperimentPlan: no samples");
+  if (design == Design::per_basis) return sampleSteps.back();
+  const Eigen::Index shifted = sampleSteps.back() + (shape.N - 1) * dtSteps;
+  // Finite differences read up to (r + 1) / 2 steps past t_J.
+  const Eigen::Index differences =
+      derivatives == DerivativeSource::finite_difference ? sampleSteps.back() + (shape.r + 1) / 2 : 0;
+  return std::max(shifted, differences);
+}
+
+Eigen::MatrixXd experimentInputs(const Reference& training, const ExperimentPlan& plan) {
+  const Eigen::Index last = plan.lastStep();
+  if (plan.design == Design::per_basis)
+    return basisOnGrid(training, plan.shape, plan.step, plan.dtSteps, last);  // Eq. (25): u = phi_i
+  const int orders = plan.derivatives == DerivativeSource::experiments ? plan.shape.r : 0;
+  return referenceOnGrid(training, plan.step, 0, last, orders);  // y_d, y_d', ..., y_d^(r)
+}
+
+std::vector<double> centralDifferenceWeights(int order) {
+  if (order < 1) throw std::invalid_argument("centralDifferenceWeights: expected order >= 1");
+  const int m = (order + 1) / 2;
+  const int n = 2 * m + 1;
+  // Fornberg (1988): weights c[j][k] of the k-th derivative at 0 on the nodes x_0..x_(n-1).
+  std::vector<double> x(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) x[static_cast<std::size_t>(i)] = i - m;
+  std::vector<std::vector<double>> c(static_cast<std::size_t>(n), std::vector<double>(static_cast<std::size_t>(order) + 1, 0.0));
+  c[0][0] = 1.0;
+  double c1 = 1.0;
+  for (int i = 1; i < n; ++i) {
+    double c2 = 1.0;
+    const int top = std::min(i, order);
+    for (int j = 0; j < i; ++j) {
+      const double c3 = x[static_cast<std::size_t>(i)] - x[static_cast<std::size_t>(j)];
+      c2 *= c3;
+      for (int k = top; k >= 0; --k) {
+        const auto sj = static_cast<std::size_t>(j), si = static_cast<std::size_t>(i), sk = static_cast<std::size_t>(k);
+        if (j == i - 1) {
+          const double previous = k > 0 ? c[static_cast<std::size_t>(i - 1)][sk - 1] : 0.0;
+          c[si][sk] = c1 * (k * previous - x[static_cast<std::size_t>(i - 1)] * c[static_cast<std::size_t>(i - 1)][sk]) / c2;
+        }
+        c[sj][sk] = (x[si] * c[sj][sk] - (k > 0 ? k * c[sj][sk - 1] : 0.0)) / c3;
+      }
+    }
+    c1 = c2;
+  }
+  std::vector<double> weights(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) weights[static_cast<std::size_t>(i)] = c[static_cast<std::size_t>(i)][static_cast<std::size_t>(order)];
+  return weights;
+}
+
 Eigen::MatrixXd measureOutputs(const Plant& plant, const Discretisation& discretisation,
-                               const Eigen::MatrixXd& basis, const ExperimentPlan& plan,
+                               const Eigen::MatrixXd& inputs, const ExperimentPlan& plan,
                                std::uint64_t seed, int repetition) {
+  const OperatorShape& shape = plan.shape;
+  const Eigen::Index J = static_cast<Eigen::Index>(plan.sampleSteps.size());
+  if (inputs.rows() != plan.experiments() || inputs.cols() <= plan.lastStep())
+    throw std::invalid_argument("measureOutputs: the inputs do not match the plan");
+  // The row of O each experiment stands for, which names its stream.
+  std::vector<std::uint64_t> streamRows;
+  if (plan.design == Design::per_basis) {
+    for (int i = 0; i < shape.size(); ++i) streamRows.push_back(static_cast<std::uint64_t>(i));
+  } else {
+    streamRows.push_back(0);
+    for (int k = 1; k < plan.experiments(); ++k) streamRows.push_back(static_cast<std::uint64_t>(2 * shape.N + k - 1));
+  }
   BatchRequest request;
-  request.inputs = &basis;
-  request.steps = plan.sampleSteps.back();  // each experiment runs from x0 to the last sample
-  request.recordAt = plan.sampleSteps;
+  request.inputs = &inputs;
+  request.steps = plan.lastStep();  // each experiment runs from x0 to its last reading
   request.disturbance = plan.disturbance;
   request.divergenceBound = std::numeric_limits<double>::infinity();
-  if (plan.disturbance.active()) {
-    for (Eigen::Index i = 0; i < basis.rows(); ++i)
-      request.streams.push_back(streamKey(seed, Phase::identification,
-                                          static_cast<std::uint64_t>(repetition),
-                                          static_cast<std::uint64_t>(i)));
+  if (plan.disturbance.active())
+    for (const std::uint64_t row : streamRows)
+      request.streams.push_back(streamKey(seed, Phase::identification, static_cast<std::uint64_t>(repetition), row));
+
+  if (plan.design == Design::per_basis) {
+    request.recordAt = plan.sampleSteps;
+    return simulateBatch(plant, discretisation, request).measured;  // Eq. (25)-(26): one row per phi_i
   }
-  return simulateBatch(plant, discretisation, request).measured;  // Eq. (25)-(26): one row per phi_i
+
+  // Shifted: the grid indices read, t_j - d dt for every shift (and, for finite differences,
+  // the neighbours of each t_j), sorted and unique; `at` maps an index to its column.
+  std::vector<int> orders;
+  if (plan.derivatives == DerivativeSource::finite_difference)
+    for (int k = 1; k <= shape.r; ++k) orders.push_back(k);
+  std::vector<Eigen::Index> read;
+  for (const Eigen::Index k : plan.sampleSteps) {
+    for (int i = 0; i < 2 * shape.N; ++i) read.push_back(k - shape.shiftOf(i) * plan.dtSteps);
+    for (const int order : orders)
+      for (int o = -(order + 1) / 2; o <= (order + 1) / 2; ++o) read.push_back(k + o);
+  }
+  std::sort(read.begin(), read.end());
+  read.erase(std::unique(read.begin(), read.end()), read.end());
+  if (read.front() < 0) throw std::invalid_argument("measureOutputs: a shifted sample time lies before t = 0");
+  request.recordAt = read;
+  const Eigen::MatrixXd y = simulateBatch(plant, discretisation, request).measured;
+  const auto column = [&](Eigen::Index k) {
+    return static_cast<Eigen::Index>(std::lower_bound(read.begin(), read.end(), k) - read.begin());
+  };
+
+  Eigen::MatrixXd O(shape.size(), J);
+  for (Eigen::Index j = 0; j < J; ++j) {
+    const Eigen::Index k = plan.sampleSteps[static_cast<std::size_t>(j)];
+    for (int i = 0; i < 2 * shape.N; ++i) O(i, j) = y(0, column(k - shape.shiftOf(i) * plan.dtSteps));
+    for (int order = 1; order <= shape.r; ++order) {
+      double value = 0.0;
+      if (plan.derivatives == DerivativeSource::experiments) {
+        value = y(order, column(k));  // the response to y_d^(order)
+      } else {
+        const std::vector<double> w = centralDifferenceWeights(order);
+        const int m = (order + 1) / 2;
+        for (int o = -m; o <= m; ++o) value += w[static_cast<std::size_t>(o + m)] * y(0, column(k + o));
+        value /= std::pow(plan.step, order);
+      }
+      O(2 * shape.N + order - 1, j) = value;
+    }
+  }
+  return O;
 }
 
 Eigen::MatrixXd averagedOutputs(const Plant& plant, const Discretisation& disc,
-                                const Eigen::MatrixXd& basis, const ExperimentPlan& plan,
+                                const Eigen::MatrixXd& inputs, const ExperimentPlan& plan,
                                 std::uint64_t seed) {
   if (plan.sampleSteps.empty() || plan.repetitions < 1)
     throw std::invalid_argument("averagedOutputs: expected samples and at least one repetition");
   if (disc.method != plan.method || disc.step != plan.step)
     throw std::invalid_argument("averagedOutputs: the discretisation does not match the plan");
-  Eigen::MatrixXd O = measureOutputs(plant, disc, basis, plan, seed, 0);
+  Eigen::MatrixXd O = measureOutputs(plant, disc, inputs, plan, seed, 0);
   // Without disturbance every repetition is the same experiment: averaging would change
   // nothing but round-off.
   if (!plan.disturbance.active()) return O;
-  for (int m = 1; m < plan.repetitions; ++m) O += measureOutputs(plant, disc, basis, plan, seed, m);
+  for (int m = 1; m < plan.repetitions; ++m) O += measureOutputs(plant, disc, inputs, plan, seed, m);
   O /= static_cast<double>(plan.repetitions);  // Theorem 2: the Monte Carlo mean
   return O;
 }

@@ -2,6 +2,7 @@
 #include "core/reference.h"
 
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 namespace koopinv {
@@ -68,6 +69,7 @@ std::string referenceKindName(ReferenceKind kind) {
   switch (kind) {
     case ReferenceKind::sine: return "sine";
     case ReferenceKind::multisine: return "multisine";
+    case ReferenceKind::schroeder_multisine: return "schroeder-multisine";
     case ReferenceKind::smooth_step: return "smooth-step";
   }
   return "unknown";
@@ -87,6 +89,26 @@ Reference Reference::multisine(std::vector<SineComponent> components) {
   return r;
 }
 
+Reference Reference::schroederMultisine(double bandMin, double bandMax, int tones,
+                                        double amplitude) {
+  if (tones < 1 || !(bandMin >= 0.0) || !(bandMax >= bandMin) || (tones > 1 && !(bandMax > bandMin)))
+    throw std::invalid_argument("schroeder-multisine: expected 0 <= w_min < w_max and tones >= 1");
+  Reference r;
+  r.kind = ReferenceKind::schroeder_multisine;
+  r.band_min = bandMin;
+  r.band_max = bandMax;
+  r.tones = tones;
+  r.amplitude = amplitude;
+  const double pi = std::numbers::pi;
+  for (int k = 1; k <= tones; ++k) {
+    const double w = tones > 1 ? bandMin + (k - 1) * (bandMax - bandMin) / (tones - 1) : bandMin;
+    // Schroeder's phases, reduced mod 2 pi so that sin(w t + p) loses nothing to a huge p.
+    const double phase = std::remainder(-pi * k * (k - 1.0) / tones, 2.0 * pi);
+    r.components.push_back(SineComponent{amplitude, w, phase});
+  }
+  return r;
+}
+
 Reference Reference::smoothStep(double from, double to, double start, double end,
                                 int relativeDegree) {
   if (!(end > start)) throw std::invalid_argument("smooth-step: expected end > start");
@@ -103,7 +125,8 @@ Reference Reference::smoothStep(double from, double to, double start, double end
 double referenceValue(const Reference& reference, double t, int order) {
   switch (reference.kind) {
     case ReferenceKind::sine:
-    case ReferenceKind::multisine: {
+    case ReferenceKind::multisine:
+    case ReferenceKind::schroeder_multisine: {
       double sum = 0.0;
       for (const SineComponent& c : reference.components) sum += sineDerivative(c, t, order);
       return sum;

@@ -7,6 +7,12 @@
 /// Kinds:
 /// - sine:        y_d = a sin(w t + p),             y_d^(i) = a w^i sin(w t + p + i pi/2)
 /// - multisine:   the sum of sine components
+/// - schroeder-multisine: `tones` sines of equal amplitude a at frequencies linearly spaced over
+///                [w_min, w_max] (w_k = w_min + (k - 1)(w_max - w_min)/(tones - 1); the single
+///                tone is at w_min), with Schroeder's phases p_k = -pi k (k - 1) / tones,
+///                which keep the crest factor low (Schroeder 1970). A training signal: it
+///                excites every frequency of the band, so O has full rank when the band
+///                reaches about pi/dt.
 /// - smooth-step: from `from` to `to` between `start` and `end` by the polynomial of degree
 ///                2q + 1 in tau = (t - start) / (end - start),
 ///                    s(tau) = tau^(q+1) sum_(j=0..q) binom(q+j, j) (1 - tau)^j,
@@ -26,20 +32,26 @@ struct SineComponent {
   double phase = 0.0;      ///< rad
 };
 
-enum class ReferenceKind { sine, multisine, smooth_step };
+enum class ReferenceKind { sine, multisine, schroeder_multisine, smooth_step };
 
-/// The name used in study files: "sine", "multisine", "smooth-step".
+/// The name used in study files: "sine", "multisine", "schroeder-multisine", "smooth-step".
 std::string referenceKindName(ReferenceKind kind);
 
 /// A desired output. Plain value; the fields that apply depend on `kind`.
 struct Reference {
   ReferenceKind kind = ReferenceKind::sine;
-  std::vector<SineComponent> components;  ///< sine (one) and multisine
+  std::vector<SineComponent> components;  ///< sine (one), multisine, schroeder-multisine
+  double band_min = 0.0, band_max = 0.0;  ///< schroeder-multisine: the band, rad/s
+  int tones = 0;                          ///< schroeder-multisine
+  double amplitude = 0.0;                 ///< schroeder-multisine: per tone
   double from = 0.0, to = 1.0, start = 0.0, end = 1.0;  ///< smooth-step
   int smoothness = 3;  ///< smooth-step: q, the number of derivatives that vanish at the ends
 
   static Reference sine(double amplitude, double frequency, double phase);
   static Reference multisine(std::vector<SineComponent> components);
+  /// Requires 0 <= w_min <= w_max and tones >= 1 (w_min < w_max when tones > 1).
+  static Reference schroederMultisine(double bandMin, double bandMax, int tones,
+                                      double amplitude);
   /// q = max(3, relativeDegree).
   static Reference smoothStep(double from, double to, double start, double end,
                               int relativeDegree);

@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "core/study.h"
 
+#include "core/model_inverse.h"
 #include "core/number_text.h"
+#include "core/random_stream.h"
 
 #include <algorithm>
 #include <cmath>
@@ -55,12 +57,30 @@ std::vector<std::string> gridProblems(const CaseSpec& spec) {
   }
   if (wholeSteps(spec.tracking.horizon, step) < 1)
     problems.push_back(notOnGrid("tracking.horizon", spec.tracking.horizon, step));
-  const Eigen::Index a = windowIndex(spec.tracking.window_begin, step, true);
-  const Eigen::Index b = windowIndex(spec.tracking.window_end, step, false);
-  if (a > b) {
-    problems.push_back("tracking.window: expected at least one grid point inside [" +
-                       numberText(spec.tracking.window_begin) + ", " + numberText(spec.tracking.window_end) +
-                       "], got none");
+  const std::vector<TestReference> tests = testReferences(spec);
+  for (std::size_t q = 0; q < tests.size(); ++q) {
+    const Eigen::Index a = windowIndex(tests[q].window_begin, step, true);
+    const Eigen::Index b = windowIndex(tests[q].window_end, step, false);
+    if (a > b) {
+      const std::string field = spec.tracking.references.empty()
+                                    ? "tracking.window"
+                                    : "tracking.references[" + std::to_string(q) + "].window";
+      problems.push_back(field + ": expected at least one grid point inside [" +
+                         numberText(tests[q].window_begin) + ", " + numberText(tests[q].window_end) +
+                         "], got none");
+    }
+  }
+  const IdentificationSpec& id = spec.identification;
+  if (spec.method == Method::koopman && id.design == Design::shifted && s.count > 0) {
+    // The long experiment is read at t_j - d dt for d up to N: the earliest, t_1 - N dt, must
+    // lie past the start transient, or the shifted readings are not shifted responses.
+    const double earliest = s.first - spec.op.N * spec.op.dt;
+    if (earliest < id.settle * (1.0 - 1e-12)) {
+      problems.push_back("identification.samples.first: the shifted design reads the long experiment at t_1 - N dt = " +
+                         numberText(earliest) + ", inside the start transient (identification.settle = " +
+                         numberText(id.settle) + "); expected t_1 >= settle + N dt = " +
+                         numberText(id.settle + spec.op.N * spec.op.dt) + ", got " + numberText(s.first));
+    }
   }
   return problems;
 }
@@ -74,50 +94,120 @@ ExperimentPlan experimentPlan(const CaseSpec& spec) {
   plan.repetitions = spec.identification.repetitions;
   plan.disturbance = spec.identification.disturbance;
   plan.method = spec.simulation.identify_with;
+  plan.design = spec.identification.design;
+  plan.derivatives = spec.identification.derivatives;
   return plan;
 }
 
-CaseResult runCase(const CaseSpec& spec, std::uint64_t seed) {
+const char* methodName(Method method) {
+  switch (method) {
+    case Method::koopman: return "koopman";
+    case Method::stable_inverse: return "stable-inverse";
+    case Method::causal_inverse: return "causal-inverse";
+  }
+  return "unknown";
+}
+
+const Reference& trainingReference(const CaseSpec& spec) {
+  return spec.identification.reference ? *spec.identification.reference : spec.reference;
+}
+
+std::vector<TestReference> testReferences(const CaseSpec& spec) {
+  if (!spec.tracking.references.empty()) return spec.tracking.references;
+  return {TestReference{std::string(), spec.reference, spec.tracking.window_begin, spec.tracking.window_end}};
+}
+
+std::string entryLabel(const CaseSpec& spec, const TestReference& test) {
+  return test.label.empty() ? spec.label : spec.label + " / " + test.label;
+}
+
+CaseSpec entrySpec(const CaseSpec& spec, std::size_t q) {
+  const std::vector<TestReference> tests = testReferences(spec);
+  if (q >= tests.size()) throw std::invalid_argument("entrySpec: no such test reference");
+  CaseSpec entry = spec;
+  entry.identification.reference = trainingReference(spec);
+  entry.reference = tests[q].reference;
+  entry.tracking.window_begin = tests[q].window_begin;
+  entry.tracking.window_end = tests[q].window_end;
+  entry.tracking.references.clear();
+  entry.label = entryLabel(spec, tests[q]);
+  return entry;
+}
+
+std::vector<CaseResult> runCase(const CaseSpec& spec, std::uint64_t seed) {
   const std::vector<std::string> problems = gridProblems(spec);
   if (!problems.empty()) throw std::invalid_argument(problems.front());
   const double step = spec.simulation.step;
-  const ExperimentPlan experiments = experimentPlan(spec);
-  const OperatorShape& shape = experiments.shape;
-
-  CaseResult result;
-  result.label = spec.label;
-  result.experiments = experiments.repetitions * shape.size();
-
-  // The basis functions are the method's only knowledge: computed once, for the experiments
-  // (to the last sample time) and the tracking run (to the horizon).
+  const ExperimentPlan plan = experimentPlan(spec);
+  const OperatorShape& shape = plan.shape;
   const Eigen::Index horizonSteps = wholeSteps(spec.tracking.horizon, step);
-  const Eigen::MatrixXd basis = basisOnGrid(spec.reference, shape, step, experiments.dtSteps,
-                                            std::max(experiments.sampleSteps.back(), horizonSteps));
-  // The step-invariant matrices, once per (plant, step, method) of the case.
-  const Discretisation identifyWith = discretise(spec.plant, step, spec.simulation.identify_with);
-  const Discretisation trackWith = spec.simulation.track_with == spec.simulation.identify_with
-                                       ? identifyWith
-                                       : discretise(spec.plant, step, spec.simulation.track_with);
-  const Eigen::MatrixXd O = averagedOutputs(spec.plant, identifyWith, basis, experiments, seed);
-  Eigen::RowVectorXd Od(static_cast<Eigen::Index>(experiments.sampleSteps.size()));
-  for (Eigen::Index j = 0; j < Od.size(); ++j)  // Eq. (27), at the grid times of the samples
-    Od(j) = referenceValue(spec.reference, static_cast<double>(experiments.sampleSteps[static_cast<std::size_t>(j)]) * step, 0);
-  result.fit = fitOperator(O, Od, spec.identification.rank_threshold);
 
-  TrackingPlan tracking;
-  tracking.step = step;
-  tracking.horizonSteps = horizonSteps;
-  tracking.dtSteps = experiments.dtSteps;
-  tracking.windowBegin = windowIndex(spec.tracking.window_begin, step, true);
-  tracking.windowEnd = std::min(windowIndex(spec.tracking.window_end, step, false), tracking.horizonSteps);
-  tracking.sampleSteps = experiments.sampleSteps;
-  tracking.disturbance = spec.tracking.disturbance;
-  tracking.divergenceBound = spec.tracking.divergence_bound;
-  tracking.method = spec.simulation.track_with;
-  result.tracking =
-      trackReference(spec.plant, trackWith, spec.reference, basis, result.fit.K, tracking, seed);
-  result.status = result.tracking.diverged ? CaseStatus::diverged : CaseStatus::ok;
-  return result;
+  // The step-invariant matrices, once per (plant, step, method) of the case.
+  const Discretisation trackWith = discretise(spec.plant, step, spec.simulation.track_with);
+  OperatorFit fit;
+  int experiments = 0;
+  if (spec.method == Method::koopman) {
+    // The experiments' inputs are the method's only knowledge besides the measured outputs.
+    const Reference& training = trainingReference(spec);
+    const Eigen::MatrixXd inputs = experimentInputs(training, plan);
+    const Discretisation identifyWith = spec.simulation.identify_with == spec.simulation.track_with
+                                            ? trackWith
+                                            : discretise(spec.plant, step, spec.simulation.identify_with);
+    const Eigen::MatrixXd O = averagedOutputs(spec.plant, identifyWith, inputs, plan, seed);
+    Eigen::RowVectorXd Od(static_cast<Eigen::Index>(plan.sampleSteps.size()));
+    for (Eigen::Index j = 0; j < Od.size(); ++j)  // Eq. (27), at the grid times of the samples
+      Od(j) = referenceValue(training, static_cast<double>(plan.sampleSteps[static_cast<std::size_t>(j)]) * step, 0);
+    const IdentificationSpec& id = spec.identification;
+    fit = id.regularisation.ridge ? ridgeFit(O, Od, id.rank_threshold, id.regularisation)
+                                  : fitOperator(O, Od, id.rank_threshold);
+    experiments = plan.repetitions * plan.experiments();
+  }
+
+  std::vector<CaseResult> entries;
+  const std::vector<TestReference> tests = testReferences(spec);
+  for (std::size_t q = 0; q < tests.size(); ++q) {
+    const TestReference& test = tests[q];
+    CaseResult result;
+    result.label = entryLabel(spec, test);
+    result.caseLabel = spec.label;
+    result.reference = test.label;
+    result.method = spec.method;
+    result.design = spec.identification.design;
+    result.fit = fit;
+    result.experiments = experiments;
+
+    TrackingPlan tracking;
+    tracking.step = step;
+    tracking.horizonSteps = horizonSteps;
+    tracking.dtSteps = plan.dtSteps;
+    tracking.windowBegin = windowIndex(test.window_begin, step, true);
+    tracking.windowEnd = std::min(windowIndex(test.window_end, step, false), horizonSteps);
+    tracking.sampleSteps = plan.sampleSteps;
+    tracking.disturbance = spec.tracking.disturbance;
+    tracking.divergenceBound = spec.tracking.divergence_bound;
+    tracking.method = spec.simulation.track_with;
+    const std::uint64_t stream = streamKey(seed, Phase::tracking, 0, static_cast<std::uint64_t>(q));
+    switch (spec.method) {
+      case Method::koopman: {
+        const Eigen::MatrixXd basis = basisOnGrid(test.reference, shape, step, plan.dtSteps, horizonSteps);
+        result.tracking = trackReference(spec.plant, trackWith, test.reference, basis, fit.K, tracking, stream);
+        break;
+      }
+      case Method::stable_inverse:
+        result.tracking = trackInput(spec.plant, trackWith, test.reference,
+                                     stableInverseInput(spec.plant, spec.relative_degree, test.reference, step, horizonSteps),
+                                     tracking, stream);
+        break;
+      case Method::causal_inverse:
+        result.tracking = trackInput(spec.plant, trackWith, test.reference,
+                                     causalInverseInput(spec.plant, spec.relative_degree, test.reference, step, horizonSteps),
+                                     tracking, stream);
+        break;
+    }
+    result.status = result.tracking.diverged ? CaseStatus::diverged : CaseStatus::ok;
+    entries.push_back(std::move(result));
+  }
+  return entries;
 }
 
 }  // namespace koopinv

@@ -6,22 +6,35 @@
 /// (README, "Study files"); app/ reads and validates the file, core computes.
 ///
 ///     study = name, seed, cases
-///     case  = plant, relative_degree, reference, operator {N, dt}, simulation {step,
-///             identify_with, track_with}, identification {samples, repetitions, disturbance,
-///             rank_threshold}, tracking {horizon, divergence_bound, disturbance, window}
+///     case  = method, plant, relative_degree, reference, operator {N, dt}, simulation {step,
+///             identify_with, track_with}, identification {reference, design, settle,
+///             derivatives, samples, repetitions, disturbance, rank_threshold,
+///             regularisation}, tracking {horizon, divergence_bound, disturbance, window,
+///             references [{label, reference, window}]}
 ///
-///     runCase(case, seed):
-///         O   = averagedOutputs(...)            // M repetitions of 2N + r experiments
-///         fit = fitOperator(O, O_d, threshold)  // Eq. (29)
-///         trk = trackReference(K, ...)          // Eq. (9), metrics on the window
+///     runCase(case, seed):                      // one entry per test reference
+///         if method is koopman:
+///             O   = averagedOutputs(...)        // M repetitions of the design's experiments,
+///                                               //   driven by the training reference
+///             fit = fitOperator(O, O_d, ...)    // Eq. (29), or ridgeFit (regularisation.h)
+///         for each test reference q:
+///             u   = <K, Phi_q> (Eq. (9)), or the stable / causal inverse (model_inverse.h)
+///             trk = trackInput(u, ...)          // stream (seed, tracking, 0, q), metrics on
+///                                               //   the reference's window
+///
+/// The training reference defaults to the case's `reference`; the test references default to
+/// that reference with the tracking window (one entry, labelled by the case alone). With test
+/// references, entry q is labelled "<case> / <label_q>".
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "core/identification.h"
 #include "core/plant.h"
 #include "core/reference.h"
+#include "core/regularisation.h"
 #include "core/simulation.h"
 #include "core/tracking.h"
 
@@ -48,10 +61,24 @@ struct SampleSpec {
 };
 
 struct IdentificationSpec {
+  /// The training reference whose basis functions (or itself, shifted design) drive the
+  /// experiments; absent: the case's reference.
+  std::optional<Reference> reference;
+  Design design = Design::per_basis;
+  double settle = 0.0;  ///< shifted design: the length of the start transient, seconds
+  DerivativeSource derivatives = DerivativeSource::experiments;
   SampleSpec samples;
   int repetitions = 1;  ///< M
   Disturbance disturbance;
   double rank_threshold = 1e-8;
+  RegularisationSpec regularisation;
+};
+
+/// A reference the identified operator is tested on, with its evaluation window.
+struct TestReference {
+  std::string label;
+  Reference reference;
+  double window_begin = 0.0, window_end = 0.0;
 };
 
 struct TrackingSpec {
@@ -59,11 +86,21 @@ struct TrackingSpec {
   double divergence_bound = 1e6;  ///< times max |y_d|
   Disturbance disturbance;
   double window_begin = 0.0, window_end = 0.0;
+  /// The test references; empty: the case's reference on [window_begin, window_end].
+  std::vector<TestReference> references;
 };
+
+/// How a case computes its input: the data-driven operator, or a model-based baseline that
+/// reads A, B, C (for comparison only; no identification).
+enum class Method { koopman, stable_inverse, causal_inverse };
+
+/// The study-file names: "koopman", "stable-inverse", "causal-inverse".
+const char* methodName(Method method);
 
 /// One fully resolved case: the study with the case's overrides merged in.
 struct CaseSpec {
   std::string label;
+  Method method = Method::koopman;
   Plant plant;
   int relative_degree = 0;
   Reference reference;
@@ -77,33 +114,58 @@ struct Study {
   std::string name;
   std::string description;
   std::uint64_t seed = 1;
+  /// The seeds of one invocation when none is asked for: one run per seed (a study of spreads
+  /// over seeds, such as noise-sweep); empty: {seed}.
+  std::vector<std::uint64_t> seeds;
   std::vector<CaseSpec> cases;
 };
 
 enum class CaseStatus { ok, diverged };
 
-/// The outcome of one case. Plain value.
+/// The training reference of a case: identification.reference, else the case's reference.
+const Reference& trainingReference(const CaseSpec& spec);
+
+/// The test references of a case, resolved: tracking.references, else one unlabelled entry
+/// with the case's reference and window.
+std::vector<TestReference> testReferences(const CaseSpec& spec);
+
+/// The label of entry q: the case's label, or "<case> / <reference>" for a labelled test
+/// reference.
+std::string entryLabel(const CaseSpec& spec, const TestReference& test);
+
+/// The case as seen by entry q alone: its test reference as the case's reference and window,
+/// no other test references, labelled by entryLabel. What a report needs beside the entry's
+/// result.
+CaseSpec entrySpec(const CaseSpec& spec, std::size_t q);
+
+/// The outcome of one entry (case, test reference). Plain value. K is repeated in every entry
+/// of a case; it is empty for a baseline, whose rank and singular values are then undefined.
 struct CaseResult {
-  std::string label;
-  std::string method = "koopman";
+  std::string label;      ///< entryLabel
+  std::string caseLabel;  ///< the case's label
+  std::string reference;  ///< the test reference's label, empty for the default
+  Method method = Method::koopman;
+  Design design = Design::per_basis;
   CaseStatus status = CaseStatus::ok;
   OperatorFit fit;
   Tracking tracking;
-  int experiments = 0;  ///< plant experiments the identification took (M (2N + r))
+  int experiments = 0;  ///< plant experiments the identification took (M per repetition count)
 };
 
 /// Validates the grid relations of a case: dt, the hold of an active disturbance, the sample
 /// times and the horizon lie on the simulation grid (within 1e-9 relative of a whole number of
 /// steps: they are rejected, not rounded); the window holds at least one grid point. Metrics use
 /// the grid points inside the window. Returns one message per violated relation, naming the
-/// study-file field; empty when the case can run.
+/// study-file field; empty when the case can run. Every test reference's window must hold a grid
+/// point. The shifted design needs t_1 - N dt >= identification.settle.
 std::vector<std::string> gridProblems(const CaseSpec& spec);
 
 /// The identification experiments of a case: its operator, grid, samples, repetitions,
 /// disturbance and method. Requires gridProblems(spec) to be empty.
 ExperimentPlan experimentPlan(const CaseSpec& spec);
 
-/// Identification then tracking. Throws std::invalid_argument when gridProblems is not empty.
-CaseResult runCase(const CaseSpec& spec, std::uint64_t seed);
+/// Identification then tracking of every test reference: one entry per test reference, in
+/// order. Throws std::invalid_argument when gridProblems is not empty.
+std::vector<CaseResult> runCase(const CaseSpec& spec, std::uint64_t seed);
 
 }  // namespace koopinv

@@ -6,18 +6,26 @@
 #include <limits>
 #include <stdexcept>
 
-#include "core/random_stream.h"
 
 namespace koopinv {
 
 Tracking trackReference(const Plant& plant, const Discretisation& disc,
                         const Reference& reference, const Eigen::MatrixXd& basis,
-                        const Eigen::VectorXd& K, const TrackingPlan& plan, std::uint64_t seed) {
+                        const Eigen::VectorXd& K, const TrackingPlan& plan, std::uint64_t stream) {
   const Eigen::Index steps = plan.horizonSteps;
   if (basis.cols() <= steps) throw std::invalid_argument("trackReference: the basis is shorter than the horizon");
+  const Eigen::RowVectorXd u = operatorInput(K, basis.leftCols(steps + 1));  // 1 x (K+1), Eq. (9)
+  return trackInput(plant, disc, reference, u, plan, stream);
+}
+
+Tracking trackInput(const Plant& plant, const Discretisation& disc, const Reference& reference,
+                    const Eigen::RowVectorXd& input, const TrackingPlan& plan,
+                    std::uint64_t stream) {
+  const Eigen::Index steps = plan.horizonSteps;
+  if (input.size() <= steps) throw std::invalid_argument("trackInput: the input is shorter than the horizon");
   if (disc.method != plan.method || disc.step != plan.step)
-    throw std::invalid_argument("trackReference: the discretisation does not match the plan");
-  const Eigen::MatrixXd u = operatorInput(K, basis.leftCols(steps + 1));  // 1 x (K+1), Eq. (9)
+    throw std::invalid_argument("trackInput: the discretisation does not match the plan");
+  const Eigen::MatrixXd u = input.head(steps + 1);
 
   Eigen::RowVectorXd t(steps + 1);
   for (Eigen::Index k = 0; k <= steps; ++k) t(k) = static_cast<double>(k) * plan.step;
@@ -30,7 +38,7 @@ Tracking trackReference(const Plant& plant, const Discretisation& disc,
   request.recordAt.resize(static_cast<std::size_t>(steps + 1));
   for (Eigen::Index k = 0; k <= steps; ++k) request.recordAt[static_cast<std::size_t>(k)] = k;
   request.disturbance = plan.disturbance;
-  request.streams = {streamKey(seed, Phase::tracking, 0, 0)};
+  request.streams = {stream};
   request.divergenceBound = plan.divergenceBound * (scale > 0.0 ? scale : 1.0);
   const BatchResult sim = simulateBatch(plant, disc, request);
 

@@ -88,11 +88,18 @@ inline constexpr std::array<SeriesField, 5> kTrackingSeries{{
     {"y_clean", &Tracking::yClean},
 }};
 
-/// Applies u = <K, Phi> to the plant (stream (seed, tracking, 0, 0)). `basis` is
-/// basisOnGrid(reference, shape, ...) over at least 0..horizonSteps.
+/// Applies u = <K, Phi> to the plant (disturbance stream `stream`, by default
+/// (seed, tracking, 0, 0)). `basis` is basisOnGrid(reference, shape, ...) over at least
+/// 0..horizonSteps.
 Tracking trackReference(const Plant& plant, const Discretisation& discretisation,
                         const Reference& reference, const Eigen::MatrixXd& basis,
-                        const Eigen::VectorXd& K, const TrackingPlan& plan, std::uint64_t seed);
+                        const Eigen::VectorXd& K, const TrackingPlan& plan, std::uint64_t stream);
+
+/// Applies the given input u (1 x at least horizonSteps + 1) to the plant: the common part of
+/// every method (the operator's input, or a model-based baseline's).
+Tracking trackInput(const Plant& plant, const Discretisation& discretisation,
+                    const Reference& reference, const Eigen::RowVectorXd& u,
+                    const TrackingPlan& plan, std::uint64_t stream);
 
 /// The metrics of the table above from series on the grid.
 TrackingMetrics trackingMetrics(const Tracking& tracking, Eigen::Index windowBegin,

@@ -39,8 +39,8 @@ struct ReportRun {
   bool codeDirty = false;
   QString eigenVersion, qtVersion, sqliteVersion, compiler, host;
   std::vector<std::pair<QString, QString>> settings;  ///< the resolved study, by JSON path
-  std::vector<CaseSpec> specs;      ///< per case, as resolved
-  std::vector<CaseResult> results;  ///< per case, with the series
+  std::vector<CaseSpec> specs;      ///< per entry (case, test reference): entrySpec
+  std::vector<CaseResult> results;  ///< per entry, with the series
 };
 
 struct Report {

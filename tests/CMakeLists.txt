@@ -10,6 +10,8 @@ add_executable(koopinv_core_tests
   core/test_identification.cpp
   core/test_tracking.cpp
   core/test_paper_numbers.cpp
+  core/test_model_inverse.cpp
+  core/test_regularisation.cpp
 )
 target_link_libraries(koopinv_core_tests PRIVATE koopinv_core GTest::gtest_main)
 gtest_discover_tests(koopinv_core_tests DISCOVERY_TIMEOUT 60)

@@ -80,7 +80,7 @@ StoredRun computedRun(const QString& name, std::uint64_t seed) {
   run.provenance.finished = utc(1765541595001);
   const QJsonArray cases = loaded.resolved[QStringLiteral("cases")].toArray();
   for (std::size_t i = 0; i < loaded.study.cases.size(); ++i)
-    run.cases.push_back({cases[static_cast<qsizetype>(i)].toObject(), runCase(loaded.study.cases[i], seed)});
+    run.cases.push_back({cases[static_cast<qsizetype>(i)].toObject(), runCase(loaded.study.cases[i], seed).front()});
   return run;
 }
 
@@ -287,7 +287,7 @@ TEST_F(RunDatabaseTest, ANewerSchemaIsRefused) {
   }
   ASSERT_EQ(RunDatabase::kApplicationId, 1263488848);
   for (const RunDatabase::Access access : kBothAccesses)
-    expectRefused(file(), access, QStringLiteral("schema version 99 is newer than this koopinv's (1): use a newer koopinv"));
+    expectRefused(file(), access, QStringLiteral("schema version 99 is newer than this koopinv's (2): use a newer koopinv"));
 }
 
 TEST_F(RunDatabaseTest, AFileThatIsNotSqliteIsRefused) {
@@ -337,7 +337,7 @@ TEST_F(RunDatabaseTest, ANewFileGetsTheSchemaAndItsMarks) {
   EXPECT_EQ(raw.integer("SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name IN ('runs', 'cases', 'metrics', 'series')"), 4);
   const DatabaseCheck check = RunDatabase(file(), RunDatabase::Access::existing).check();
   EXPECT_TRUE(check.ok()) << check.integrity.toStdString();
-  EXPECT_EQ(check.schemaVersion, 1);
+  EXPECT_EQ(check.schemaVersion, RunDatabase::kSchemaVersion);
   EXPECT_EQ(check.runs, 0);
 }
 

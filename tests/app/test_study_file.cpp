@@ -150,7 +150,8 @@ QJsonObject minimalStudy() {
 
 TEST(BuiltinStudies, NamesAreSortedAndTheAliasExpands) {
   EXPECT_EQ(builtinStudyNames(),
-            QStringList({"paper-disturbed", "paper-monte-carlo", "paper-nominal", "paper-sweep"}));
+            QStringList({"generalization", "generalization-n40", "noise-sweep", "paper-disturbed",
+                         "paper-monte-carlo", "paper-nominal", "paper-sweep"}));
   EXPECT_EQ(expandStudyName("paper"),
             QStringList({"paper-nominal", "paper-disturbed", "paper-monte-carlo"}));
   EXPECT_EQ(expandStudyName("paper-nominal"), QStringList({"paper-nominal"}));
@@ -373,7 +374,7 @@ const BadInput kBadInputs[] = {
   {"DescriptionNotString", "description", "3", "description: expected a string, got 3"},
   {"NegativeSeed", "seed", "-1", "seed: expected a non-negative integer, got -1"},
   {"FractionalSeed", "seed", "1.5", "seed: expected a non-negative integer, got 1.5"},
-  {"UnknownTopLevelKey", "nme", R"("x")", "nme: unknown key (expected one of name, description, seed, plant, relative_degree, reference, operator, simulation, identification, tracking, cases, sweep, store_series)"},
+  {"UnknownTopLevelKey", "nme", R"("x")", "nme: unknown key (expected one of name, description, seed, seeds, method, plant, relative_degree, reference, operator, simulation, identification, tracking, cases, sweep, store_series)"},
 
   {"MissingPlant", "plant", nullptr, "plant: required field is missing (expected an object)"},
   {"PlantNotObject", "plant", "[1, 2]", "plant: expected an object, got [1,2]"},
@@ -399,8 +400,8 @@ const BadInput kBadInputs[] = {
   {"WrongRelativeDegree", "relative_degree", "3", "relative_degree: expected 2 (the relative degree computed from the plant), got 3"},
 
   {"MissingReference", "reference", nullptr, "reference: required field is missing (expected an object)"},
-  {"MissingReferenceKind", "reference.kind", nullptr, "reference.kind: required field is missing (expected one of sine, multisine, smooth-step)"},
-  {"UnknownReferenceKind", "reference.kind", R"("cosine")", R"(reference.kind: expected one of sine, multisine, smooth-step, got "cosine")"},
+  {"MissingReferenceKind", "reference.kind", nullptr, "reference.kind: required field is missing (expected one of sine, multisine, schroeder-multisine, smooth-step)"},
+  {"UnknownReferenceKind", "reference.kind", R"("cosine")", R"(reference.kind: expected one of sine, multisine, schroeder-multisine, smooth-step, got "cosine")"},
   {"UnknownSineKey", "reference.components", "[]", "reference.components: unknown key (expected one of kind, amplitude, frequency, phase)"},
   {"MissingAmplitude", "reference.amplitude", nullptr, "reference.amplitude: required field is missing (expected a number)"},
   {"FrequencyNotNumber", "reference.frequency", R"("0.1")", R"(reference.frequency: expected a number, got "0.1")"},
@@ -441,7 +442,7 @@ const BadInput kBadInputs[] = {
 
   {"MissingTracking", "tracking", nullptr, "tracking: required field is missing (expected an object)"},
   {"MissingHorizon", "tracking.horizon", nullptr, "tracking.horizon: required field is missing (expected a positive number)"},
-  {"UnknownTrackingKey", "tracking.horizn", "100", "tracking.horizn: unknown key (expected one of horizon, divergence_bound, disturbance, window)"},
+  {"UnknownTrackingKey", "tracking.horizn", "100", "tracking.horizn: unknown key (expected one of horizon, divergence_bound, disturbance, window, references)"},
   {"HorizonOffGrid", "tracking.horizon", "100.005", "tracking.horizon: expected a whole multiple of simulation.step (0.01), got 100.005"},
   {"ZeroDivergenceBound", "tracking.divergence_bound", "0", "tracking.divergence_bound: expected a positive number, got 0"},
   {"WindowWrongLength", "tracking.window", "[50]", "tracking.window: expected an array of 2 numbers, got [50]"},
@@ -452,11 +453,11 @@ const BadInput kBadInputs[] = {
   {"CasesNotArray", "cases", "{}", "cases: expected a non-empty array of objects, got {}"},
   {"NoCases", "cases", "[]", "cases: expected a non-empty array of objects, got []"},
   {"CaseNotObject", "cases", R"(["M=1"])", R"(cases[0]: expected an object, got "M=1")"},
-  {"UnknownCaseKey", "cases", R"([{"label": "a", "seed": 2}])", "cases[0].seed: unknown key (expected one of label, plant, relative_degree, reference, operator, simulation, identification, tracking)"},
+  {"UnknownCaseKey", "cases", R"([{"label": "a", "seed": 2}])", "cases[0].seed: unknown key (expected one of label, method, plant, relative_degree, reference, operator, simulation, identification, tracking)"},
   {"MissingLabel", "cases", R"([{"operator": {"N": 10}}])", "cases[0].label: required field is missing (expected a non-empty string)"},
   {"DuplicateLabel", "cases", R"([{"label": "a"}, {"label": "b"}, {"label": "a"}])", R"(cases[2].label: expected a unique label (cases[0] has it too), got "a")"},
   {"CaseOverrideOutOfRange", "cases", R"([{"label": "M=1"}, {"label": "M=0", "identification": {"repetitions": 0}}])", "cases[1].identification.repetitions: expected a positive integer, got 0"},
-  {"CaseOverrideUnknownKey", "cases", R"([{"label": "a", "tracking": {"horizn": 50}}])", "cases[0].tracking.horizn: unknown key (expected one of horizon, divergence_bound, disturbance, window)"},
+  {"CaseOverrideUnknownKey", "cases", R"([{"label": "a", "tracking": {"horizn": 50}}])", "cases[0].tracking.horizn: unknown key (expected one of horizon, divergence_bound, disturbance, window, references)"},
   {"CaseOverrideWrongType", "cases", R"([{"label": "a", "tracking": 5}])", "cases[0].tracking: expected an object, got 5"},
   {"CaseOverrideOffGrid", "cases", R"([{"label": "a", "operator": {"dt": 0.505}}])", "cases[0].operator.dt: expected a whole multiple of simulation.step (0.01), got 0.505"},
   {"CaseOverridePlantCheck", "cases", R"([{"label": "a", "relative_degree": 1}])", "cases[0].relative_degree: expected 2 (the relative degree computed from the plant), got 1"},
@@ -499,8 +500,8 @@ TEST(BadStudyFile, TopLevelNotAnObject) {
 
 TEST(BadStudyFile, UnknownStudyName) {
   EXPECT_EQ(loadErrorOf("no-such-study"),
-            "study: no built-in study or file named 'no-such-study' (built-in studies: paper, "
-            "paper-disturbed, paper-monte-carlo, paper-nominal, paper-sweep)");
+            "study: no built-in study or file named 'no-such-study' (built-in studies: generalization, "
+            "generalization-n40, noise-sweep, paper, paper-disturbed, paper-monte-carlo, paper-nominal, paper-sweep)");
 }
 
 TEST(BadStudyFile, AliasIsNotOneStudy) {

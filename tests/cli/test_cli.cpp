@@ -225,7 +225,7 @@ const std::vector<BadInput>& badInputs() {
       {"seeds not a range", [](const QTemporaryDir&) { return QStringList{QStringLiteral("run"), QStringLiteral("--seeds"), QStringLiteral("1..3")}; },
        "--seeds: expected a range A-B of non-negative integers, got '1..3'"},
       {"studies show unknown", [](const QTemporaryDir&) { return QStringList{QStringLiteral("studies"), QStringLiteral("show"), QStringLiteral("x")}; },
-       "studies show: no built-in study named 'x' (built-in studies: paper-disturbed, paper-monte-carlo, paper-nominal, paper-sweep)"},
+       "studies show: no built-in study named 'x' (built-in studies: generalization, generalization-n40, noise-sweep, paper-disturbed, paper-monte-carlo, paper-nominal, paper-sweep)"},
       {"unknown option", [](const QTemporaryDir&) { return QStringList{QStringLiteral("run"), QStringLiteral("--fast")}; },
        "Unknown option 'fast'."},
       {"missing option value", [](const QTemporaryDir&) { return QStringList{QStringLiteral("run"), QStringLiteral("--seed")}; },
@@ -239,7 +239,7 @@ const std::vector<BadInput>& badInputs() {
       {"zero threads", [](const QTemporaryDir&) { return QStringList{QStringLiteral("run"), QStringLiteral("--threads"), QStringLiteral("0")}; },
        "--threads: expected an integer from 1 to 1024, got '0'"},
       {"unknown study", [](const QTemporaryDir&) { return QStringList{QStringLiteral("run"), QStringLiteral("no-such-study")}; },
-       "study: no built-in study or file named 'no-such-study' (built-in studies: paper, paper-disturbed, paper-monte-carlo, paper-nominal, paper-sweep)"},
+       "study: no built-in study or file named 'no-such-study' (built-in studies: generalization, generalization-n40, noise-sweep, paper, paper-disturbed, paper-monte-carlo, paper-nominal, paper-sweep)"},
       {"invalid JSON", [](const QTemporaryDir& dir) {
          const QString path = dir.filePath(QStringLiteral("broken.json"));
          QFile file(path);
@@ -259,7 +259,7 @@ const std::vector<BadInput>& badInputs() {
       {"unknown key", [](const QTemporaryDir& dir) {
          return withStudy(dir, [](QJsonObject& s) { setPath(s, {QStringLiteral("tracking"), QStringLiteral("horizn")}, 100); });
        },
-       "tracking.horizn: unknown key (expected one of horizon, divergence_bound, disturbance, window)"},
+       "tracking.horizn: unknown key (expected one of horizon, divergence_bound, disturbance, window, references)"},
       {"dt off the grid", [](const QTemporaryDir& dir) {
          return withStudy(dir, [](QJsonObject& s) { setPath(s, {QStringLiteral("operator"), QStringLiteral("dt")}, 0.505); });
        },
@@ -280,7 +280,7 @@ const std::vector<BadInput>& badInputs() {
       {"unknown reference kind", [](const QTemporaryDir& dir) {
          return withStudy(dir, [](QJsonObject& s) { setPath(s, {QStringLiteral("reference"), QStringLiteral("kind")}, QStringLiteral("cosine")); });
        },
-       "reference.kind: expected one of sine, multisine, smooth-step, got \"cosine\""},
+       "reference.kind: expected one of sine, multisine, schroeder-multisine, smooth-step, got \"cosine\""},
       {"duplicate case label", [](const QTemporaryDir& dir) {
          return withStudy(dir, [](QJsonObject& s) {
            s[QStringLiteral("cases")] = QJsonArray{QJsonObject{{QStringLiteral("label"), QStringLiteral("a")}},

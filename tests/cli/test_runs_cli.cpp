@@ -158,7 +158,7 @@ class RunsCli : public ::testing::Test {
     EXPECT_EQ(check.exitCode, 0) << check.err.toStdString() << check.out.toStdString();
     const QJsonObject result = parseObject(check.out);
     EXPECT_EQ(result[QStringLiteral("integrity")].toString(), QStringLiteral("ok"));
-    EXPECT_EQ(result[QStringLiteral("schema_version")].toInt(), 1);
+    EXPECT_EQ(result[QStringLiteral("schema_version")].toInt(), 2);  // the current schema
     return result;
   }
 
@@ -659,8 +659,8 @@ constexpr BadUse kBadUses[] = {
      "koopinv: error: {foreign}: not a koopinv database (application_id 0x00000000, expected 0x4b4f4f50); the file is left as it was\n", "{foreign}"},
     {"run into foreign database", "run paper-nominal --db {foreign}", "{foreign}: not a koopinv database (application_id 0x00000000", "{foreign}"},
     {"list newer schema", "runs list --db {newer}",
-     "koopinv: error: {newer}: schema version 99 is newer than this koopinv's (1): use a newer koopinv\n", "{newer}"},
-    {"run into newer schema", "run paper-nominal --db {newer}", "{newer}: schema version 99 is newer than this koopinv's (1)", "{newer}"},
+     "koopinv: error: {newer}: schema version 99 is newer than this koopinv's (2): use a newer koopinv\n", "{newer}"},
+    {"run into newer schema", "run paper-nominal --db {newer}", "{newer}: schema version 99 is newer than this koopinv's (2)", "{newer}"},
     {"run into impossible location", "run paper-nominal --db /proc/x.sqlite",
      "koopinv: error: /proc/x.sqlite: cannot open or create the database here", "/proc/x.sqlite"},
     {"bad since", "runs list --since yesterday --db {db}",

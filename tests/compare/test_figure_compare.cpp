@@ -334,7 +334,7 @@ TEST(FigureFile, PdfPagesAreRasterisedAt100DpiAndDeterministically) {
 const CaseResult& disturbedRun() {
   static const CaseResult result = [] {
     const app::LoadedStudy loaded = app::loadStudy(QStringLiteral("paper-disturbed"));
-    return runCase(loaded.study.cases.at(0), loaded.study.seed);
+    return runCase(loaded.study.cases.at(0), loaded.study.seed).front();
   }();
   return result;
 }

@@ -148,7 +148,7 @@ Eigen::VectorXd analyticMinimumNormK(const CaseSpec& spec) {
 
 TEST(Identification, NoiseFreeIdentificationReproducesAnalyticMinimumNormK) {
   const CaseSpec spec = testing::paperCase();
-  const CaseResult result = runCase(spec, 1);
+  const CaseResult result = runCase(spec, 1).front();
   EXPECT_EQ(result.fit.rank, 2);  // every shifted sine lies in span{sin, cos} (ERRATA)
   EXPECT_EQ(result.experiments, 42);
   const Eigen::VectorXd expected = analyticMinimumNormK(spec);
@@ -169,7 +169,7 @@ TEST(Identification, IdentifiedInputIsInverseOfPlantAtReferenceFrequency) {
   EXPECT_NEAR(amplitude, 0.509272, 5e-7);
   EXPECT_NEAR(phase, -2.694652, 5e-7);
 
-  const CaseResult result = runCase(spec, 1);
+  const CaseResult result = runCase(spec, 1).front();
   const Tracking& tr = result.tracking;
   const Eigen::Index begin = wholeSteps(50.5, 0.01), end = wholeSteps(100.0, 0.01);
   ASSERT_EQ(tr.u.size(), end + 1);
@@ -230,9 +230,9 @@ TEST(Identification, RunCaseReplaysBitForBitAndDependsOnSeed) {
   spec.identification.disturbance = Disturbance{0.05, 0.05, 0.01};
   spec.tracking.disturbance = Disturbance{0.05, 0.05, 0.01};
   spec.identification.repetitions = 2;
-  const CaseResult a = runCase(spec, 3);
-  const CaseResult b = runCase(spec, 3);
-  const CaseResult c = runCase(spec, 4);
+  const CaseResult a = runCase(spec, 3).front();
+  const CaseResult b = runCase(spec, 3).front();
+  const CaseResult c = runCase(spec, 4).front();
   EXPECT_EQ(a.experiments, 84);
   EXPECT_TRUE(testing::sameBits(a.fit.K, b.fit.K));
   EXPECT_TRUE(testing::sameBits(a.fit.singularValues, b.fit.singularValues));

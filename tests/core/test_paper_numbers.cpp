@@ -25,7 +25,7 @@ struct Means {
 Means meansOverSeeds(const CaseSpec& spec) {
   Means m;
   for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) {
-    const CaseResult r = runCase(spec, seed);
+    const CaseResult r = runCase(spec, seed).front();
     EXPECT_EQ(r.status, CaseStatus::ok) << "seed " << seed;
     if (!r.tracking.metrics) continue;
     m.max_abs_error += r.tracking.metrics->max_abs_error / kSeeds;
@@ -36,7 +36,7 @@ Means meansOverSeeds(const CaseSpec& spec) {
 }
 
 TEST(PaperNumbers, NominalTracksToRoundOff) {
-  const CaseResult r = runCase(testing::paperCase(), 1);
+  const CaseResult r = runCase(testing::paperCase(), 1).front();
   ASSERT_TRUE(r.tracking.metrics.has_value());
   EXPECT_EQ(r.fit.rank, 2);
   // Measured 8.7e-12: the transient (e^(-0.5 * 50.5)) and the first-order hold of the sampled
@@ -48,7 +48,7 @@ TEST(PaperNumbers, PartitionIdentifiedFohTrackedIsAbout4e6) {
   CaseSpec spec = testing::paperCase();
   spec.simulation.identify_with = Hold::partition;
   spec.simulation.track_with = Hold::foh;
-  const CaseResult r = runCase(spec, 1);
+  const CaseResult r = runCase(spec, 1).front();
   ASSERT_TRUE(r.tracking.metrics.has_value());
   // ERRATA: the partition method is off by ~4e-6 (measured 4.3e-6, an O(step^2) output error on
   // this relative-degree-2 plant). [1e-6, 1e-5] keeps a factor ~2.5-4 either side.

@@ -237,7 +237,7 @@ TEST(Simulation, PartitionDiffersFromFohByOrderStep) {
   // everywhere gives ~1e-11, ZOH ~1e-3) but not a harmless change in the last digit.
   CaseSpec spec = testing::paperCase();
   spec.simulation.identify_with = Hold::partition;
-  const CaseResult result = runCase(spec, 1);
+  const CaseResult result = runCase(spec, 1).front();
   ASSERT_TRUE(result.tracking.metrics.has_value());
   EXPECT_GE(result.tracking.metrics->max_abs_error, 1e-6);
   EXPECT_LE(result.tracking.metrics->max_abs_error, 2e-5);

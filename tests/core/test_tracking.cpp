@@ -90,7 +90,7 @@ Eigen::MatrixXd paperBasis() {
 
 TEST(Tracking, HugeOperatorDivergesWithTimeAndNoMetrics) {
   const CaseSpec spec = testing::paperCase();
-  const Eigen::VectorXd K = 1e9 * runCase(spec, 1).fit.K;
+  const Eigen::VectorXd K = 1e9 * runCase(spec, 1).front().fit.K;
   const TrackingPlan plan = paperTrackingPlan();
   const Eigen::MatrixXd basis = paperBasis();
   const Discretisation disc = discretise(spec.plant, plan.step, plan.method);
@@ -125,7 +125,7 @@ TEST(Tracking, HugeOperatorDivergesWithTimeAndNoMetrics) {
 TEST(Tracking, DivergedCaseIsAnOutcomeOfRunCase) {
   CaseSpec spec = testing::paperCase();
   spec.tracking.divergence_bound = 0.1;  // |u| ~ 0.5 > 0.1 max|y_d|: stops at once
-  const CaseResult result = runCase(spec, 1);
+  const CaseResult result = runCase(spec, 1).front();
   EXPECT_EQ(result.status, CaseStatus::diverged);
   EXPECT_TRUE(result.tracking.diverged);
   EXPECT_FALSE(result.tracking.metrics.has_value());
@@ -159,10 +159,11 @@ TEST(Tracking, OutputNoiseUsesTheTrackingStream) {
   const CaseSpec spec = testing::paperCase();
   TrackingPlan plan = paperTrackingPlan();
   plan.disturbance = Disturbance{0.0, 0.05, 0.02};
-  const Eigen::VectorXd K = runCase(spec, 1).fit.K;
+  const Eigen::VectorXd K = runCase(spec, 1).front().fit.K;
   const Discretisation disc = discretise(spec.plant, plan.step, plan.method);
   const std::uint64_t seed = 9;
-  const Tracking tr = trackReference(spec.plant, disc, spec.reference, paperBasis(), K, plan, seed);
+  const Tracking tr = trackReference(spec.plant, disc, spec.reference, paperBasis(), K, plan,
+                                     streamKey(seed, Phase::tracking, 0, 0));
   const std::uint64_t key = streamKey(seed, Phase::tracking, 0, 0);
   for (Eigen::Index k = 5000; k <= 5100; ++k) {
     const double ratio = (tr.y(k) - tr.yClean(k)) / (0.05 * std::abs(tr.yClean(k)));
