@@ -19,6 +19,7 @@ gtest_discover_tests(koopinv_core_tests DISCOVERY_TIMEOUT 60)
 add_executable(koopinv_app_tests
   app/test_study_file.cpp
   app/test_run_database.cpp
+  app/test_beyond_paper.cpp
 )
 target_link_libraries(koopinv_app_tests PRIVATE koopinv_app GTest::gtest_main)
 gtest_discover_tests(koopinv_app_tests DISCOVERY_TIMEOUT 60)

@@ -80,7 +80,8 @@ StoredRun computedRun(const QString& name, std::uint64_t seed) {
   run.provenance.finished = utc(1765541595001);
   const QJsonArray cases = loaded.resolved[QStringLiteral("cases")].toArray();
   for (std::size_t i = 0; i < loaded.study.cases.size(); ++i)
-    run.cases.push_back({cases[static_cast<qsizetype>(i)].toObject(), runCase(loaded.study.cases[i], seed).front()});
+    for (CaseResult& entry : runCase(loaded.study.cases[i], seed))
+      run.cases.push_back({cases[static_cast<qsizetype>(i)].toObject(), std::move(entry)});
   return run;
 }
 
@@ -136,7 +137,15 @@ void expectSameRun(const StoredRun& a, const StoredRun& b, bool withSeries) {
     const CaseResult &x = a.cases[i].result, &y = b.cases[i].result;
     EXPECT_EQ(b.cases[i].overrides, a.cases[i].overrides);
     EXPECT_EQ(y.label, x.label);
+    EXPECT_EQ(y.caseLabel, x.caseLabel);
+    EXPECT_EQ(y.reference, x.reference);
     EXPECT_EQ(y.method, x.method);
+    EXPECT_EQ(y.design, x.design);
+    EXPECT_TRUE(sameBits(y.fit.lambda, x.fit.lambda));
+    EXPECT_EQ(y.fit.path.lambda, x.fit.path.lambda);
+    EXPECT_EQ(y.fit.path.criterion, x.fit.path.criterion);
+    EXPECT_EQ(y.fit.path.residual, x.fit.path.residual);
+    EXPECT_EQ(y.fit.path.norm, x.fit.path.norm);
     EXPECT_EQ(y.status, x.status);
     EXPECT_EQ(y.experiments, x.experiments);
     EXPECT_EQ(y.fit.rank, x.fit.rank);
@@ -225,6 +234,115 @@ TEST_F(RunDatabaseTest, EveryStoredFieldComesBackToTheBit) {
   // Without series: the same run, series empty. And a fresh connection reads the same.
   expectSameRun(run, db.loadRun(id, false), false);
   expectSameRun(run, RunDatabase(file(), RunDatabase::Access::existing).loadRun(id, true), true);
+}
+
+// Entries of test references, the shifted design, ridge paths and baselines (K, rank, threshold,
+// residual and singular values NULL in the file) come back as they were.
+TEST_F(RunDatabaseTest, EntriesDesignsRidgePathsAndBaselinesComeBack) {
+  const StoredRun run = computedRun(QStringLiteral("generalization"), 1);
+  ASSERT_EQ(run.cases.size(), 27u);
+  RunDatabase db(file(), RunDatabase::Access::create);
+  const std::int64_t id = db.storeRun(run);
+  const StoredRun loaded = db.loadRun(id, true);
+  expectSameRun(run, loaded, true);
+  RawFile raw(file());
+  EXPECT_EQ(raw.integer("SELECT count(*) FROM cases WHERE method = 'stable-inverse' AND K IS NULL AND rank IS NULL "
+                        "AND singular_values IS NULL AND design IS NULL AND experiments = 0"), 3);
+  EXPECT_EQ(raw.integer("SELECT count(*) FROM cases WHERE method = 'causal-inverse' AND status = 'diverged'"), 3);
+  EXPECT_EQ(raw.integer("SELECT count(*) FROM cases WHERE design = 'shifted' AND experiments = 3"), 6);
+  EXPECT_EQ(raw.integer("SELECT count(*) FROM cases WHERE lambda > 0"), 6);
+  EXPECT_EQ(raw.integer("SELECT count(*) FROM series WHERE name = 'ridge.lambda'"), 6);
+  EXPECT_EQ(raw.integer("SELECT count(*) FROM cases WHERE label = case_label || ' / ' || reference"), 27);
+  // The ridge path is kept without the series too: it belongs to the fit.
+  EXPECT_FALSE(db.loadRun(id, false).cases.at(12).result.fit.path.lambda.empty());
+}
+
+// A file of schema version 1 (before test references, designs and ridge) is migrated when it is
+// opened: its runs read back as single per-basis entries, and new runs are stored beside them.
+TEST_F(RunDatabaseTest, AVersionOneFileIsMigratedAndKeepsItsRuns) {
+  {
+    RawFile v1(file(), true);
+    v1.execute(R"sql(PRAGMA journal_mode = WAL;
+CREATE TABLE runs (
+  id              INTEGER PRIMARY KEY AUTOINCREMENT,
+  study           TEXT    NOT NULL,
+  study_document  TEXT    NOT NULL,   -- the resolved study (JSON): the run can be replayed
+  source          TEXT    NOT NULL,   -- "built-in" or the study file's path
+  seed            INTEGER NOT NULL,
+  status          TEXT    NOT NULL,
+  started_at      TEXT    NOT NULL,   -- ISO 8601, UTC
+  finished_at     TEXT    NOT NULL,
+  wall_seconds    REAL    NOT NULL,
+  compute_seconds REAL    NOT NULL,
+  threads         INTEGER NOT NULL,
+  command         TEXT    NOT NULL,
+  code_version    TEXT    NOT NULL,   -- git describe of the build
+  code_dirty      INTEGER NOT NULL,   -- 1 when the build's tree had uncommitted changes
+  eigen_version   TEXT    NOT NULL,
+  qt_version      TEXT    NOT NULL,
+  sqlite_version  TEXT    NOT NULL,
+  compiler        TEXT    NOT NULL,
+  host            TEXT    NOT NULL
+);
+CREATE INDEX runs_by_study ON runs (study, started_at);
+CREATE TABLE cases (
+  id              INTEGER PRIMARY KEY,
+  run_id          INTEGER NOT NULL REFERENCES runs (id) ON DELETE CASCADE,
+  position        INTEGER NOT NULL,   -- order in the study
+  label           TEXT    NOT NULL,
+  overrides       TEXT    NOT NULL,   -- the case as written in the study (JSON)
+  method          TEXT    NOT NULL,
+  status          TEXT    NOT NULL,   -- ok | diverged
+  experiments     INTEGER NOT NULL,
+  rank            INTEGER,
+  threshold       REAL,
+  residual        REAL,
+  K               BLOB,               -- little-endian IEEE 754 float64, like series.data
+  singular_values BLOB,               -- little-endian IEEE 754 float64
+  diverged_at     REAL,
+  UNIQUE (run_id, position),
+  UNIQUE (run_id, label)
+);
+CREATE TABLE metrics (
+  run_id          INTEGER NOT NULL REFERENCES runs (id) ON DELETE CASCADE,
+  case_id         INTEGER NOT NULL REFERENCES cases (id) ON DELETE CASCADE,
+  name            TEXT    NOT NULL,
+  value           REAL,               -- NULL when the metric does not apply
+  PRIMARY KEY (case_id, name)
+);
+CREATE INDEX metrics_by_run ON metrics (run_id);
+CREATE TABLE series (
+  case_id         INTEGER NOT NULL REFERENCES cases (id) ON DELETE CASCADE,
+  name            TEXT    NOT NULL,   -- t | y_d | u | y | y_clean
+  count           INTEGER NOT NULL,
+  data            BLOB    NOT NULL,   -- count little-endian IEEE 754 float64
+  PRIMARY KEY (case_id, name)
+);
+PRAGMA application_id = 1263488848;
+PRAGMA user_version = 1;
+INSERT INTO runs VALUES (1, 'paper-nominal', '{"name": "paper-nominal"}', 'built-in', 1, 'ok', '2026-12-12T10:00:00.000Z',
+  '2026-12-12T10:00:01.000Z', 1.0, 0.5, 1, 'koopinv run paper-nominal', 'v0.1', 0, '3.4.0', '6.4.2', '3.40.1', 'GCC', 'host');
+INSERT INTO cases VALUES (1, 1, 0, 'default', '{}', 'koopman', 'ok', 42, 2, 1e-8, 1.4e-11, X'000000000000F03F', X'000000000000F03F', NULL);
+INSERT INTO metrics VALUES (1, 1, 'max_abs_error', 8.7e-12);
+)sql");
+  }
+  RunDatabase db(file(), RunDatabase::Access::existing);
+  EXPECT_EQ(db.check().schemaVersion, 2);
+  EXPECT_TRUE(db.check().ok());
+  const StoredRun old = db.loadRun(1, true);
+  ASSERT_EQ(old.cases.size(), 1u);
+  const CaseResult& c = old.cases[0].result;
+  EXPECT_EQ(c.caseLabel, "default");
+  EXPECT_EQ(c.reference, "");
+  EXPECT_EQ(c.design, Design::per_basis);
+  EXPECT_EQ(c.fit.lambda, 0.0);
+  EXPECT_EQ(c.fit.K, Eigen::VectorXd::Ones(1));
+  EXPECT_EQ(c.tracking.metrics->max_abs_error, 8.7e-12);
+  const std::int64_t id = db.storeRun(computedRun(QStringLiteral("paper-nominal"), 1));
+  EXPECT_EQ(id, 2);
+  RawFile raw(file());
+  EXPECT_EQ(raw.integer("PRAGMA user_version"), 2);
+  EXPECT_EQ(raw.integer("SELECT count(*) FROM cases WHERE design = 'per-basis' AND case_label = label"), 2);
 }
 
 // K and the singular values are numbers like the series: -0.0 keeps its sign and a non-finite

@@ -86,8 +86,44 @@ void expectSameDisturbance(const Disturbance& a, const Disturbance& b) {
   EXPECT_EQ(a.hold, b.hold);
 }
 
+void expectSameReference(const Reference& a, const Reference& b) {
+  EXPECT_EQ(a.kind, b.kind);
+  ASSERT_EQ(a.components.size(), b.components.size());
+  for (std::size_t i = 0; i < a.components.size(); ++i) {
+    EXPECT_EQ(a.components[i].amplitude, b.components[i].amplitude);
+    EXPECT_EQ(a.components[i].frequency, b.components[i].frequency);
+    EXPECT_EQ(a.components[i].phase, b.components[i].phase);
+  }
+  EXPECT_EQ(a.from, b.from);
+  EXPECT_EQ(a.to, b.to);
+  EXPECT_EQ(a.start, b.start);
+  EXPECT_EQ(a.end, b.end);
+  EXPECT_EQ(a.smoothness, b.smoothness);
+  EXPECT_EQ(a.band_min, b.band_min);
+  EXPECT_EQ(a.band_max, b.band_max);
+  EXPECT_EQ(a.tones, b.tones);
+  EXPECT_EQ(a.amplitude, b.amplitude);
+}
+
 void expectSameCase(const CaseSpec& a, const CaseSpec& b) {
   EXPECT_EQ(a.label, b.label);
+  EXPECT_EQ(a.method, b.method);
+  expectSameReference(trainingReference(a), trainingReference(b));
+  EXPECT_EQ(a.identification.design, b.identification.design);
+  EXPECT_EQ(a.identification.settle, b.identification.settle);
+  EXPECT_EQ(a.identification.derivatives, b.identification.derivatives);
+  EXPECT_EQ(a.identification.regularisation.ridge, b.identification.regularisation.ridge);
+  EXPECT_EQ(a.identification.regularisation.choice, b.identification.regularisation.choice);
+  EXPECT_EQ(a.identification.regularisation.lambda, b.identification.regularisation.lambda);
+  EXPECT_EQ(a.identification.regularisation.holdout_every, b.identification.regularisation.holdout_every);
+  const std::vector<TestReference> ta = testReferences(a), tb = testReferences(b);
+  ASSERT_EQ(ta.size(), tb.size());
+  for (std::size_t q = 0; q < ta.size(); ++q) {
+    EXPECT_EQ(ta[q].label, tb[q].label);
+    expectSameReference(ta[q].reference, tb[q].reference);
+    EXPECT_EQ(ta[q].window_begin, tb[q].window_begin);
+    EXPECT_EQ(ta[q].window_end, tb[q].window_end);
+  }
   EXPECT_EQ(a.plant.A, b.plant.A);
   EXPECT_EQ(a.plant.B, b.plant.B);
   EXPECT_EQ(a.plant.C, b.plant.C);
@@ -128,6 +164,7 @@ void expectSameStudy(const Study& a, const Study& b) {
   EXPECT_EQ(a.name, b.name);
   EXPECT_EQ(a.description, b.description);
   EXPECT_EQ(a.seed, b.seed);
+  EXPECT_EQ(a.seeds, b.seeds);
   ASSERT_EQ(a.cases.size(), b.cases.size());
   for (std::size_t i = 0; i < a.cases.size(); ++i) expectSameCase(a.cases[i], b.cases[i]);
 }
@@ -281,6 +318,73 @@ TEST(Resolved, ReparsesToTheSameStudy) {
   const Study study = parse(withCases).study;
   EXPECT_EQ(study.cases.at(1).tracking.window_end, 150.0);
   EXPECT_EQ(study.cases.at(2).plant.x0, Eigen::VectorXd::Zero(3));
+}
+
+// ---- Beyond the paper: methods, designs, regularisation, test references
+
+TEST(StudyFile, TheTrainingReferenceDefaultsToTheStudysAndIsWrittenOut) {
+  const LoadedStudy loaded = parse(minimalStudy());
+  const CaseSpec& c = loaded.study.cases.at(0);
+  EXPECT_FALSE(c.identification.reference.has_value());
+  EXPECT_EQ(loaded.resolved["identification"]["reference"], loaded.resolved["reference"]);
+  EXPECT_EQ(loaded.resolved["identification"]["design"], QJsonValue("per-basis"));
+  EXPECT_EQ(loaded.resolved["identification"]["regularisation"], json(R"({"kind": "none"})"));
+  EXPECT_EQ(loaded.resolved["method"], QJsonValue("koopman"));
+  EXPECT_FALSE(loaded.resolved["tracking"].toObject().contains("references"));
+  ASSERT_EQ(testReferences(c).size(), 1u);
+  EXPECT_EQ(testReferences(c).front().label, "");
+  EXPECT_EQ(entryLabel(c, testReferences(c).front()), "default");
+}
+
+TEST(StudyFile, TestReferencesTakeTheTrackingWindowUnlessTheyGiveTheirOwn) {
+  const LoadedStudy loaded = parse(with(minimalStudy(), "tracking.references", json(R"([
+    {"label": "step", "reference": {"kind": "smooth-step", "from": 0, "to": 1, "start": 40, "end": 50}, "window": [0, 100]},
+    {"label": "slow sine", "reference": {"kind": "sine", "amplitude": 1, "frequency": 0.05}}])")));
+  const std::vector<TestReference> tests = testReferences(loaded.study.cases.at(0));
+  ASSERT_EQ(tests.size(), 2u);
+  EXPECT_EQ(tests[0].window_begin, 0.0);
+  EXPECT_EQ(tests[1].window_begin, 50.5);  // the default window: from the first sample
+  EXPECT_EQ(tests[1].window_end, 100.0);
+  EXPECT_EQ(entryLabel(loaded.study.cases.at(0), tests[1]), "default / slow sine");
+  EXPECT_EQ(tests[0].reference.smoothness, 3);  // q = max(3, r)
+}
+
+TEST(StudyFile, ShortTrainingBandAndNeedlessDerivativesAreWarnedAbout) {
+  QJsonObject study = with(minimalStudy(), "identification.reference",
+                           json(R"({"kind": "schroeder-multisine", "band": [0.02, 3], "tones": 20, "amplitude": 0.1})"));
+  study = with(study, "identification.derivatives", QJsonValue("finite-difference"));
+  const LoadedStudy loaded = parse(study);
+  ASSERT_EQ(loaded.warnings.size(), 2u);
+  EXPECT_EQ(loaded.warnings[0], "identification.derivatives: applies to the shifted design only; ignored with design per-basis");
+  EXPECT_EQ(loaded.warnings[1], "identification.reference.band: the training band ends at 3 rad/s, short of pi/dt = 6.283 "
+                                "rad/s; K then depends strongly on identification.rank_threshold");
+  // A band that reaches pi/dt is not warned about, nor is a baseline's (it trains nothing).
+  EXPECT_TRUE(parse(with(with(minimalStudy(), "identification.reference",
+                              json(R"({"kind": "schroeder-multisine", "band": [0.02, 6], "tones": 20, "amplitude": 0.1})")),
+                         "identification.design", QJsonValue("per-basis"))).warnings.empty());
+  EXPECT_EQ(parse(with(study, "method", QJsonValue("stable-inverse"))).warnings.size(), 0u);
+}
+
+TEST(StudyFile, NoisyFiniteDifferencesAreWarnedAbout) {
+  QJsonObject study = with(minimalStudy(), "identification", json(R"({"samples": {"first": 50.5, "step": 0.5, "count": 20},
+    "design": "shifted", "settle": 30, "derivatives": "finite-difference", "disturbance": {"w": 0.05, "h": 0.05}})"));
+  const LoadedStudy loaded = parse(study);
+  ASSERT_EQ(loaded.warnings.size(), 1u);
+  EXPECT_TRUE(QString::fromStdString(loaded.warnings[0]).startsWith("identification.derivatives: finite differences of a noisy response"));
+  EXPECT_EQ(loaded.study.cases.at(0).identification.derivatives, DerivativeSource::finite_difference);
+  EXPECT_EQ(loaded.resolved["identification"]["settle"], QJsonValue(30));
+}
+
+TEST(StudyFile, SeedsListOneRunPerSeed) {
+  QJsonObject study = minimalStudy();
+  study["seeds"] = json("[3, 1, 7]");
+  const LoadedStudy loaded = parse(study);
+  EXPECT_EQ(loaded.study.seeds, (std::vector<std::uint64_t>{3, 1, 7}));
+  EXPECT_EQ(loaded.study.seed, 3u);
+  EXPECT_EQ(loaded.resolved["seeds"], json("[3, 1, 7]"));
+  EXPECT_FALSE(loaded.resolved.contains("seed"));
+  study["seeds"] = json("[3, 3]");
+  EXPECT_EQ(errorOf(QJsonDocument(study).toJson()), "seeds[1]: expected a seed not listed before, got 3");
 }
 
 // ---- Plants
@@ -462,6 +566,29 @@ const BadInput kBadInputs[] = {
   {"CaseOverrideOffGrid", "cases", R"([{"label": "a", "operator": {"dt": 0.505}}])", "cases[0].operator.dt: expected a whole multiple of simulation.step (0.01), got 0.505"},
   {"CaseOverridePlantCheck", "cases", R"([{"label": "a", "relative_degree": 1}])", "cases[0].relative_degree: expected 2 (the relative degree computed from the plant), got 1"},
   {"CaseBreaksStudyField", "cases", R"([{"label": "coarse", "simulation": {"step": 0.25}}])", "identification.disturbance.hold: expected a whole multiple of simulation.step (0.25), got 0.01 (in cases[0])"},
+
+  {"UnknownCaseMethod", "method", R"("inverse")", R"(method: expected one of koopman, stable-inverse, causal-inverse, got "inverse")"},
+  {"UnknownDesign", "identification.design", R"("shift")", R"(identification.design: expected one of per-basis, shifted, got "shift")"},
+  {"ShiftedWithoutSettle", "identification.design", R"("shifted")", "identification.settle: required field is missing (expected the length in seconds of the plant's start transient, which the shifted design must skip (the method knows no model to compute it))"},
+  {"NegativeSettle", "identification.settle", "-1", "identification.settle: expected a non-negative number, got -1"},
+  {"ShiftedInsideTransient", "identification", R"({"samples": {"first": 50.5, "step": 0.5, "count": 100}, "repetitions": 1, "disturbance": {"w": 0.05, "h": 0.05, "hold": 0.01}, "rank_threshold": 1e-08, "design": "shifted", "settle": 45})", "identification.samples.first: the shifted design reads the long experiment at t_1 - N dt = 40.5, inside the start transient (identification.settle = 45); expected t_1 >= settle + N dt = 55, got 50.5"},
+  {"UnknownDerivatives", "identification", R"({"samples": {"first": 50.5, "step": 0.5, "count": 100}, "repetitions": 1, "disturbance": {"w": 0.05, "h": 0.05, "hold": 0.01}, "rank_threshold": 1e-08, "design": "shifted", "settle": 30, "derivatives": "spline"})", R"(identification.derivatives: expected one of experiments, finite-difference, got "spline")"},
+  {"UnknownRegularisation", "identification.regularisation", R"({"kind": "lasso"})", R"(identification.regularisation.kind: expected one of none, ridge, got "lasso")"},
+  {"MissingLambda", "identification.regularisation", R"({"kind": "ridge"})", R"(identification.regularisation.lambda: required field is missing (expected a positive number (relative to s_1^2), "gcv" or "holdout"))"},
+  {"UnknownLambdaRule", "identification.regularisation", R"({"kind": "ridge", "lambda": "aic"})", R"(identification.regularisation.lambda: expected a positive number (relative to s_1^2), "gcv" or "holdout", got "aic")"},
+  {"NegativeLambda", "identification.regularisation", R"({"kind": "ridge", "lambda": -1})", R"(identification.regularisation.lambda: expected a positive number (relative to s_1^2), "gcv" or "holdout", got -1)"},
+  {"HoldoutEveryWithGcv", "identification.regularisation", R"({"kind": "ridge", "lambda": "gcv", "holdout_every": 3})", R"(identification.regularisation.holdout_every: applies to "lambda": "holdout" only, got lambda "gcv")"},
+  {"HoldoutEveryOne", "identification.regularisation", R"({"kind": "ridge", "lambda": "holdout", "holdout_every": 1})", "identification.regularisation.holdout_every: expected an integer >= 2 (every k-th sample is held out), got 1"},
+  {"RidgeKeyWithNone", "identification.regularisation", R"({"kind": "none", "lambda": 0.1})", "identification.regularisation.lambda: unknown key (expected one of kind)"},
+  {"SchroederBandReversed", "identification.reference", R"({"kind": "schroeder-multisine", "band": [6, 0.02], "tones": 10, "amplitude": 0.1})", "identification.reference.band: expected [w_min, w_max] with 0 <= w_min < w_max (rad/s), got [6,0.02]"},
+  {"SchroederNoTones", "identification.reference", R"({"kind": "schroeder-multisine", "band": [0.02, 6], "tones": 0, "amplitude": 0.1})", "identification.reference.tones: expected a positive integer, got 0"},
+  {"SchroederZeroAmplitude", "identification.reference", R"({"kind": "schroeder-multisine", "band": [0.02, 6], "tones": 10, "amplitude": 0})", "identification.reference.amplitude: expected a positive number, got 0"},
+  {"NoTestReferences", "tracking.references", "[]", R"(tracking.references: expected a non-empty array of {"label", "reference", "window"}, got [])"},
+  {"TestReferenceWithoutLabel", "tracking.references", R"([{"reference": {"kind": "sine", "amplitude": 1, "frequency": 0.2}}])", "tracking.references[0].label: required field is missing (expected a non-empty string)"},
+  {"DuplicateTestReference", "tracking.references", R"([{"label": "a", "reference": {"kind": "sine", "amplitude": 1, "frequency": 0.2}}, {"label": "a", "reference": {"kind": "sine", "amplitude": 1, "frequency": 0.3}}])", R"(tracking.references[1].label: expected a unique label (references[0] has it too), got "a")"},
+  {"TestWindowBeyondHorizon", "tracking.references", R"([{"label": "a", "reference": {"kind": "sine", "amplitude": 1, "frequency": 0.2}, "window": [50, 120]}])", "tracking.references[0].window: expected [begin, end] with 0 <= begin < end <= horizon (100), got [50,120]"},
+  {"TestReferenceBadKind", "tracking.references", R"([{"label": "a", "reference": {"kind": "ramp"}}])", R"(tracking.references[0].reference.kind: expected one of sine, multisine, schroeder-multisine, smooth-step, got "ramp")"},
+  {"SeedAndSeeds", "seeds", "[1, 2]", "seeds: expected either seed or seeds, got both"},
 };
 // clang-format on
 

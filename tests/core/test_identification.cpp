@@ -255,3 +255,86 @@ TEST(Identification, RunCaseRejectsOffGridCases) {
 
 }  // namespace
 }  // namespace koopinv
+
+namespace koopinv {
+namespace {
+
+TEST(CentralDifferences, WeightsAreTheClassicalStencils) {
+  const std::vector<double> d1 = centralDifferenceWeights(1), d2 = centralDifferenceWeights(2);
+  const std::vector<double> d3 = centralDifferenceWeights(3), d4 = centralDifferenceWeights(4);
+  const auto near = [](const std::vector<double>& a, const std::vector<double>& b) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      if (std::abs(a[i] - b[i]) > 1e-14) return false;  // exact rationals up to round-off
+    return true;
+  };
+  EXPECT_TRUE(near(d1, {-0.5, 0.0, 0.5}));
+  EXPECT_TRUE(near(d2, {1.0, -2.0, 1.0}));
+  EXPECT_TRUE(near(d3, {-0.5, 1.0, 0.0, -1.0, 0.5}));
+  EXPECT_TRUE(near(d4, {1.0, -4.0, 6.0, -4.0, 1.0}));
+  EXPECT_THROW(centralDifferenceWeights(0), std::invalid_argument);
+}
+
+/// The paper's case trained on a rich multisine, so O has full rank.
+CaseSpec richCase() {
+  CaseSpec spec = testing::paperCase();
+  spec.op.N = 5;
+  spec.identification.reference = Reference::schroederMultisine(0.02, 6.0, 40, 0.15);
+  spec.identification.samples = SampleSpec{20.25, 0.25, 120};
+  spec.identification.rank_threshold = 1e-12;
+  return spec;
+}
+
+TEST(ShiftedDesign, RowsAreTheShiftedResponseOfOneLongExperiment) {
+  CaseSpec spec = richCase();
+  spec.identification.design = Design::shifted;
+  const ExperimentPlan plan = experimentPlan(spec);
+  EXPECT_EQ(plan.experiments(), 3);
+  EXPECT_EQ(plan.lastStep(), 2025 + 119 * 25 + 4 * 50);  // t_J + (N - 1) dt
+  const Eigen::MatrixXd inputs = experimentInputs(*spec.identification.reference, plan);
+  ASSERT_EQ(inputs.rows(), 3);  // y_d, y_d', y_d''
+  const Discretisation disc = discretise(spec.plant, plan.step, plan.method);
+  const Eigen::MatrixXd O = measureOutputs(spec.plant, disc, inputs, plan, 1, 0);
+
+  // The long experiment itself, read on the whole grid.
+  BatchRequest request;
+  const Eigen::MatrixXd u = inputs.topRows(1);
+  request.inputs = &u;
+  request.steps = plan.lastStep();
+  for (Eigen::Index k = 0; k <= request.steps; ++k) request.recordAt.push_back(k);
+  request.divergenceBound = std::numeric_limits<double>::infinity();
+  const Eigen::MatrixXd y = simulateBatch(spec.plant, disc, request).measured;
+  for (int i = 0; i < 10; ++i)
+    for (Eigen::Index j = 0; j < 120; ++j)
+      EXPECT_EQ(O(i, j), y(0, plan.sampleSteps[static_cast<std::size_t>(j)] - (i - 4) * 50)) << i << ", " << j;
+
+  // And the per-basis O agrees up to the start transients (e^(-0.5 (20.25 - 5 * 0.5)) ~ 1e-4
+  // of the response at the earliest reading; 1e-3 of max |O| bounds it).
+  CaseSpec perBasis = richCase();
+  const ExperimentPlan basisPlan = experimentPlan(perBasis);
+  EXPECT_EQ(basisPlan.experiments(), 12);
+  const Eigen::MatrixXd reference =
+      measureOutputs(perBasis.plant, disc, experimentInputs(*perBasis.identification.reference, basisPlan), basisPlan, 1, 0);
+  EXPECT_LT((O - reference).cwiseAbs().maxCoeff(), 1e-3 * reference.cwiseAbs().maxCoeff());
+}
+
+TEST(ShiftedDesign, FiniteDifferencesNeedOneExperimentAndApproximateTheDerivativeRows) {
+  CaseSpec spec = richCase();
+  spec.identification.design = Design::shifted;
+  const ExperimentPlan withExperiments = experimentPlan(spec);
+  spec.identification.derivatives = DerivativeSource::finite_difference;
+  const ExperimentPlan withDifferences = experimentPlan(spec);
+  EXPECT_EQ(withDifferences.experiments(), 1);
+  const Discretisation disc = discretise(spec.plant, withExperiments.step, withExperiments.method);
+  const Reference& training = *spec.identification.reference;
+  const Eigen::MatrixXd a = measureOutputs(spec.plant, disc, experimentInputs(training, withExperiments), withExperiments, 1, 0);
+  const Eigen::MatrixXd b = measureOutputs(spec.plant, disc, experimentInputs(training, withDifferences), withDifferences, 1, 0);
+  EXPECT_TRUE(testing::sameBits(a.topRows(10), b.topRows(10)));  // the shift rows are the same readings
+  // Central differences err by ~ (w h)^2 / 6 relative at the top tone w = 6 (h = 0.01): 6e-4
+  // of the row's size for the first, twice that for the second derivative; 5e-3 bounds both.
+  for (int row = 10; row < 12; ++row)
+    EXPECT_LT((a.row(row) - b.row(row)).cwiseAbs().maxCoeff(), 5e-3 * a.row(row).cwiseAbs().maxCoeff()) << row;
+}
+
+}  // namespace
+}  // namespace koopinv

@@ -183,3 +183,47 @@ TEST(Reference, KindNames) {
 
 }  // namespace
 }  // namespace koopinv
+
+namespace koopinv {
+namespace {
+
+TEST(SchroederMultisine, TonesSpanTheBandWithSchroedersPhases) {
+  const Reference r = Reference::schroederMultisine(0.02, 6.0, 120, 0.1);
+  ASSERT_EQ(r.components.size(), 120u);
+  EXPECT_EQ(r.components.front().frequency, 0.02);
+  EXPECT_NEAR(r.components.back().frequency, 6.0, 1e-15);  // w_min + 119 (w_max - w_min)/119
+  const double pi = 3.14159265358979323846;
+  for (int k = 1; k <= 120; ++k) {
+    const SineComponent& c = r.components[static_cast<std::size_t>(k - 1)];
+    EXPECT_EQ(c.amplitude, 0.1);
+    EXPECT_NEAR(c.frequency, 0.02 + (k - 1) * 5.98 / 119, 1e-14);
+    // Reduced to (-pi, pi], equal to -pi k (k - 1) / 120 mod 2 pi (within round-off of ~400).
+    EXPECT_LE(std::abs(c.phase), pi + 1e-12);
+    EXPECT_NEAR(std::remainder(c.phase + pi * k * (k - 1.0) / 120, 2 * pi), 0.0, 1e-12) << k;
+  }
+  EXPECT_EQ(referenceValue(r, 3.7, 1), referenceValue(Reference::multisine(r.components), 3.7, 1));
+}
+
+TEST(SchroederMultisine, CrestFactorIsLowerThanWithZeroPhases) {
+  // Schroeder's phases spread the tones' peaks: the crest factor (peak / rms) of 120 tones stays
+  // near 2, while zero phases pile every tone up at t = 0 (crest sqrt(2 * 120) ~ 15.5).
+  const Reference schroeder = Reference::schroederMultisine(0.02, 6.0, 120, 1.0);
+  Reference aligned = schroeder;
+  for (SineComponent& c : aligned.components) c.phase = 0.5 * 3.14159265358979323846;  // cosines
+  const auto crest = [](const Reference& r) {
+    const Eigen::RowVectorXd y = referenceOnGrid(r, 0.01, 0, 31400, 0);  // one period of 0.02 rad/s
+    return y.cwiseAbs().maxCoeff() / std::sqrt(y.squaredNorm() / static_cast<double>(y.size()));
+  };
+  EXPECT_LT(crest(schroeder), 3.0);
+  EXPECT_GT(crest(aligned), 10.0);
+}
+
+TEST(SchroederMultisine, RejectsAnEmptyBand) {
+  EXPECT_THROW(Reference::schroederMultisine(1.0, 1.0, 2, 1.0), std::invalid_argument);
+  EXPECT_THROW(Reference::schroederMultisine(-1.0, 1.0, 2, 1.0), std::invalid_argument);
+  EXPECT_THROW(Reference::schroederMultisine(0.0, 1.0, 0, 1.0), std::invalid_argument);
+  EXPECT_NO_THROW(Reference::schroederMultisine(1.0, 1.0, 1, 1.0));
+}
+
+}  // namespace
+}  // namespace koopinv

@@ -259,11 +259,12 @@ TEST(Regularisation, RefinementImprovesOnTheGrid) {
     const double grid =
         choice == LambdaChoice::gcv ? gcv(fit.path.lambda[best]) : holdout(fit.path.lambda[best]);
     // The refined lambda is better than the best grid point by more than the ~1e-12 relative
-    // error of the hand computation (observed: OBSERVED_GAIN).
+    // error of the hand computation (observed: 1.4e-4 GCV, 3.2e-4 holdout).
     EXPECT_LT(chosen, grid * (1.0 - 1e-9)) << lambdaChoiceName(choice);
-    // And it is a minimum: 0.01 decade either side is worse (the criterion's curvature makes
-    // that ~1e-5 relative, against 1e-12 round-off). Golden section resolves ~1e-9 decades.
-    for (const double factor : {std::pow(10.0, -0.01), std::pow(10.0, 0.01)}) {
+    // And it is a minimum: 0.001 decade either side is worse (the criterion's curvature,
+    // ~0.07 relative per squared decade here, makes that ~7e-8 relative against ~1e-12
+    // round-off). Golden section resolves ~1e-9 decades.
+    for (const double factor : {std::pow(10.0, -0.001), std::pow(10.0, 0.001)}) {
       const double beside = choice == LambdaChoice::gcv ? gcv(fit.lambda * factor)
                                                         : holdout(fit.lambda * factor);
       EXPECT_GT(beside, chosen) << lambdaChoiceName(choice) << " factor " << factor;
@@ -323,6 +324,11 @@ TEST(Regularisation, GcvOnConsistentDataPicksTheSmallEnd) {
   EXPECT_LE(fit.lambda, fit.path.lambda[1]);  // within the first grid interval
   // lambda / rho_min^2 ~ 1e-13 relative filter error, plus round-off.
   EXPECT_LT((fit.K - K).norm(), 1e-12 * K.norm());
+  // The residual at the smallest lambda is ~ 1e-14 ||c|| / rho_min^2 ~ 1e-13 ||O_d||, and the
+  // path resolves it: the part of O_d outside the kept right singular vectors is formed as a
+  // vector (error ~ eps ||O_d||), not as ||O_d||^2 - ||c||^2 (error ~ sqrt(eps) ||O_d||).
+  EXPECT_LT(fit.path.residual.front(), 1e-12 * Od.norm());
+  EXPECT_LT(fit.residual, 1e-12 * Od.norm());
 }
 
 TEST(Regularisation, ChosenLambdaLiesNextToGridMinimumAndReplaysBitForBit) {
