@@ -191,6 +191,64 @@ TEST(Cli, ADivergingCaseIsAnOutcomeNotACrash) {
   EXPECT_TRUE(c[QStringLiteral("diverged_at")].isDouble());
 }
 
+TEST(Cli, GeneralizationStoresOneEntryPerCaseAndReferenceWithBaselinesAsNulls) {
+  const Outcome run = koopinv({QStringLiteral("run"), QStringLiteral("generalization"), QStringLiteral("--json"),
+                               QStringLiteral("--no-report")});
+  ASSERT_EQ(run.exitCode, 0) << run.err.toStdString();
+  const QJsonObject r = parseObject(run.out)[QStringLiteral("runs")].toArray()[0].toObject();
+  const QJsonArray cases = r[QStringLiteral("cases")].toArray();
+  ASSERT_EQ(cases.size(), 27);  // 9 cases x 3 test references
+  QJsonObject stable, causal, shifted, ridge;
+  for (const QJsonValue& v : cases) {
+    const QJsonObject c = v.toObject();
+    EXPECT_EQ(c[QStringLiteral("label")].toString(),
+              c[QStringLiteral("case")].toString() + QStringLiteral(" / ") + c[QStringLiteral("reference")].toString());
+    const QString label = c[QStringLiteral("label")].toString();
+    if (label == QStringLiteral("stable inverse / smooth step")) stable = c;
+    if (label == QStringLiteral("causal inverse / smooth step")) causal = c;
+    if (label == QStringLiteral("multisine shifted / smooth step")) shifted = c;
+    if (label == QStringLiteral("ridge gcv 5% noise / fast step")) ridge = c;
+  }
+  EXPECT_EQ(stable[QStringLiteral("method")].toString(), QStringLiteral("stable-inverse"));
+  for (const char* key : {"K", "rank", "threshold", "singular_values", "residual", "design", "lambda"})
+    EXPECT_TRUE(stable[QLatin1String(key)].isNull()) << key;
+  EXPECT_EQ(stable[QStringLiteral("experiments")].toInt(), 0);
+  EXPECT_LE(stable[QStringLiteral("metrics")][QStringLiteral("max_abs_error")].toDouble(), 1e-5);
+  EXPECT_EQ(causal[QStringLiteral("status")].toString(), QStringLiteral("diverged"));
+  EXPECT_TRUE(causal[QStringLiteral("metrics")].isNull());
+  EXPECT_EQ(shifted[QStringLiteral("design")].toString(), QStringLiteral("shifted"));
+  EXPECT_EQ(shifted[QStringLiteral("experiments")].toInt(), 3);
+  EXPECT_GT(ridge[QStringLiteral("lambda")].toDouble(), 0.0);
+
+  // Stored, and browsable: runs show names the entries, the baselines and the designs.
+  const QString id = QString::number(r[QStringLiteral("run_id")].toInteger());
+  const Outcome show = koopinv({QStringLiteral("runs"), QStringLiteral("show"), id});
+  ASSERT_EQ(show.exitCode, 0) << show.err.toStdString();
+  EXPECT_TRUE(show.out.contains("case causal inverse / multisine {\"method\":\"causal-inverse\"}: causal-inverse, diverged "
+                                "(model-based baseline, no identification)"))
+      << show.out.toStdString();
+  EXPECT_TRUE(show.out.contains("multisine shifted / smooth step")) << show.out.toStdString();
+  EXPECT_TRUE(show.out.contains("shifted design, 3 experiments")) << show.out.toStdString();
+  EXPECT_TRUE(show.out.contains("ridge lambda")) << show.out.toStdString();
+}
+
+TEST(Cli, AStudysSeedsGiveOneRunEachUnlessASeedIsAsked) {
+  QJsonObject study = builtinStudy(QStringLiteral("paper-disturbed"));
+  study.remove(QStringLiteral("seed"));
+  study[QStringLiteral("seeds")] = QJsonArray{4, 2};
+  QTemporaryDir dir;
+  const QString path = writeStudy(dir, study);
+  const Outcome both = koopinv({QStringLiteral("run"), path, QStringLiteral("--json"), QStringLiteral("--no-store")});
+  ASSERT_EQ(both.exitCode, 0) << both.err.toStdString();
+  const QJsonArray runs = parseObject(both.out)[QStringLiteral("runs")].toArray();
+  ASSERT_EQ(runs.size(), 2);
+  EXPECT_EQ(runs[0].toObject()[QStringLiteral("seed")].toInt(), 4);
+  EXPECT_EQ(runs[1].toObject()[QStringLiteral("seed")].toInt(), 2);
+  const Outcome one = koopinv({QStringLiteral("run"), path, QStringLiteral("--seed"), QStringLiteral("9"), QStringLiteral("--json"),
+                               QStringLiteral("--no-store")});
+  ASSERT_EQ(parseObject(one.out)[QStringLiteral("runs")].toArray().size(), 1);
+}
+
 TEST(Cli, MinimumPhasePlantRunsWithAWarning) {
   QJsonObject study = builtinStudy(QStringLiteral("paper-nominal"));
   // (s + 1)(s + 2) / ((s + 0.5)(s + 1)(s^2 + 2 s + 2)): no right-half-plane zero.
