@@ -13,6 +13,8 @@ add_library(koopinv_app STATIC
   runs_command.cpp
   report_builder.cpp
   compare_command.cpp
+  csv_table.cpp
+  rig_commands.cpp
 )
 set_target_properties(koopinv_app PROPERTIES AUTOMOC OFF)
 target_include_directories(koopinv_app PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)

@@ -22,6 +22,7 @@
 #include "app/compare_command.h"
 #include "app/exit_codes.h"
 #include "app/report_builder.h"
+#include "app/rig_commands.h"
 #include "app/run_database.h"
 #include "app/run_executor.h"
 #include "app/runs_command.h"
@@ -48,6 +49,13 @@ const QString kUsage = QStringLiteral(
     "  db check             check the run database's integrity and schema version\n"
     "  studies              list the built-in studies\n"
     "  studies show NAME    print a built-in study file (a template for your own)\n"
+    "\n"
+    "On a real plant (koopinv COMMAND --help):\n"
+    "  design STUDY --out PLAN           the experiments to apply, as CSV files, with PLAN.txt\n"
+    "  identify PLAN [--measured DIR]    K from the measured outputs, stored as a run\n"
+    "  feedforward RUN --reference REF -o u.csv\n"
+    "                                    the input u = <K, Phi> for a desired trajectory\n"
+    "  simulate-rig STUDY PLAN --out DIR play the rig in simulation (or --apply u.csv -o y.csv)\n"
     "\n"
     "Options:\n"
     "  -h, --help           this help (koopinv COMMAND --help for a command's options)\n"
@@ -410,8 +418,12 @@ int runCli(const QStringList& arguments) {
     if (command == QStringLiteral("db")) return dbCommand(QStringList{arguments.value(0)} + arguments.mid(2));
     if (command == QStringLiteral("report")) return reportCommand(rest);
     if (command == QStringLiteral("compare")) return compareCommand(rest);
+    if (command == QStringLiteral("design")) return designCommand(rest);
+    if (command == QStringLiteral("simulate-rig")) return simulateRigCommand(rest);
+    if (command == QStringLiteral("identify")) return identifyCommand(rest);
+    if (command == QStringLiteral("feedforward")) return feedforwardCommand(rest);
     if (command.isEmpty()) throw UsageError{QStringLiteral("expected a command")};
-    throw UsageError{QStringLiteral("unknown command '%1' (expected run, runs, report, compare, db or studies)").arg(command)};
+    throw UsageError{QStringLiteral("unknown command '%1' (expected run, runs, report, compare, db, studies, design, simulate-rig, identify or feedforward)").arg(command)};
   } catch (const UsageError& error) {
     writeErr(QStringLiteral("koopinv: error: %1\nTry 'koopinv --help'.\n").arg(error.message));
     return kInvalidInput;

@@ -46,6 +46,12 @@ reports::ReportRun reportRun(const StoredRun& stored) {
   QJsonObject settings = stored.document;
   settings.remove(QStringLiteral("name"));
   settings.remove(QStringLiteral("description"));
+  // A training reference that is the study's reference is said once.
+  QJsonObject identification = settings[QStringLiteral("identification")].toObject();
+  if (identification[QStringLiteral("reference")] == settings[QStringLiteral("reference")]) {
+    identification.remove(QStringLiteral("reference"));
+    settings[QStringLiteral("identification")] = identification;
+  }
   for (const auto& [path, value] : jsonLeaves(settings, false)) run.settings.emplace_back(path, compactJson(value));
   for (const StoredCase& c : stored.cases) run.results.push_back(c.result);
   if (run.specs.size() != run.results.size())

@@ -44,7 +44,8 @@ CREATE TABLE runs (
   qt_version      TEXT    NOT NULL,
   sqlite_version  TEXT    NOT NULL,
   compiler        TEXT    NOT NULL,
-  host            TEXT    NOT NULL
+  host            TEXT    NOT NULL,
+  measurement     TEXT                -- koopinv identify: the plan's manifest and the measured files' hashes (JSON); NULL when simulated
 );
 CREATE INDEX runs_by_study ON runs (study, started_at);
 CREATE TABLE cases (
@@ -54,7 +55,7 @@ CREATE TABLE cases (
   label           TEXT    NOT NULL,   -- "<case>" or "<case> / <reference>"
   overrides       TEXT    NOT NULL,   -- the case as written in the study (JSON)
   method          TEXT    NOT NULL,   -- koopman | stable-inverse | causal-inverse
-  status          TEXT    NOT NULL,   -- ok | diverged
+  status          TEXT    NOT NULL,   -- ok | diverged | identified (measured, nothing tracked)
   experiments     INTEGER NOT NULL,
   rank            INTEGER,            -- NULL for a baseline (no identification)
   threshold       REAL,
@@ -95,6 +96,7 @@ ALTER TABLE cases ADD COLUMN reference TEXT;
 ALTER TABLE cases ADD COLUMN design TEXT;
 UPDATE cases SET design = 'per-basis' WHERE method = 'koopman';
 ALTER TABLE cases ADD COLUMN lambda REAL;
+ALTER TABLE runs ADD COLUMN measurement TEXT;
 )sql";
 
 /// The ridge trade-off as series of its case.
@@ -232,12 +234,12 @@ std::int64_t RunDatabase::storeRun(const StoredRun& run) {
   Connection& db = *connection_;
   Transaction transaction(db);
   const RunProvenance& p = run.provenance;
-  db.prepare(
+  Statement insertRun = db.prepare(
         "INSERT INTO runs (study, study_document, source, seed, status, started_at, finished_at, "
         "wall_seconds, compute_seconds, threads, command, code_version, code_dirty, eigen_version, "
-        "qt_version, sqlite_version, compiler, host) "
-        "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18)")
-      .bind(1, run.study)
+        "qt_version, sqlite_version, compiler, host, measurement) "
+        "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19)");
+  insertRun.bind(1, run.study)
       .bind(2, objectText(run.document))
       .bind(3, run.source)
       .bind(4, static_cast<std::int64_t>(run.seed))
@@ -254,8 +256,13 @@ std::int64_t RunDatabase::storeRun(const StoredRun& run) {
       .bind(15, p.qtVersion)
       .bind(16, p.sqliteVersion)
       .bind(17, p.compiler)
-      .bind(18, p.host)
-      .run();
+      .bind(18, p.host);
+  if (run.measurement.isEmpty()) {
+    insertRun.bindNull(19);
+  } else {
+    insertRun.bind(19, objectText(run.measurement));
+  }
+  insertRun.run();
   const std::int64_t runId = db.lastInsertId();
 
   Statement insertCase = db.prepare(
@@ -272,7 +279,7 @@ std::int64_t RunDatabase::storeRun(const StoredRun& run) {
         .bind(3, QString::fromStdString(c.label))
         .bind(4, objectText(run.cases[i].overrides))
         .bind(5, QString::fromUtf8(methodName(c.method)))
-        .bind(6, c.status == CaseStatus::ok ? QStringLiteral("ok") : QStringLiteral("diverged"))
+        .bind(6, QString::fromUtf8(statusName(c.status)))
         .bind(7, static_cast<std::int64_t>(c.experiments))
         .bind(14, QString::fromStdString(c.caseLabel));
     if (c.method == Method::koopman) {
@@ -382,7 +389,7 @@ StoredRun RunDatabase::loadRun(std::int64_t id, bool withSeries) {
   Statement select = db.prepare(
       "SELECT study, study_document, source, seed, status, started_at, finished_at, wall_seconds, "
       "compute_seconds, threads, command, code_version, code_dirty, eigen_version, qt_version, "
-      "sqlite_version, compiler, host FROM runs WHERE id = ?1");
+      "sqlite_version, compiler, host, measurement FROM runs WHERE id = ?1");
   select.bind(1, id);
   if (!select.step()) refuse(QStringLiteral("run %1").arg(id), QStringLiteral("no such run in %1").arg(path_));
   StoredRun run;
@@ -406,6 +413,7 @@ StoredRun RunDatabase::loadRun(std::int64_t id, bool withSeries) {
   p.sqliteVersion = select.text(15);
   p.compiler = select.text(16);
   p.host = select.text(17);
+  if (!select.isNull(18)) run.measurement = objectFromText(select.text(18));
 
   Statement cases = db.prepare(
       "SELECT id, label, overrides, method, status, experiments, rank, threshold, residual, K, "
@@ -424,7 +432,10 @@ StoredRun RunDatabase::loadRun(std::int64_t id, bool withSeries) {
     c.method = method == QLatin1String(methodName(Method::stable_inverse))   ? Method::stable_inverse
                : method == QLatin1String(methodName(Method::causal_inverse)) ? Method::causal_inverse
                                                                              : Method::koopman;
-    c.status = cases.text(4) == QStringLiteral("diverged") ? CaseStatus::diverged : CaseStatus::ok;
+    const QString status = cases.text(4);
+    c.status = status == QLatin1String(statusName(CaseStatus::diverged))     ? CaseStatus::diverged
+               : status == QLatin1String(statusName(CaseStatus::identified)) ? CaseStatus::identified
+                                                                             : CaseStatus::ok;
     c.experiments = static_cast<int>(cases.integer(5));
     c.caseLabel = cases.text(12).toStdString();
     c.reference = cases.isNull(13) ? std::string() : cases.text(13).toStdString();
@@ -449,7 +460,7 @@ StoredRun RunDatabase::loadRun(std::int64_t id, bool withSeries) {
       for (const MetricField& field : kTrackingMetrics)
         if (name == QLatin1String(field.name)) values.*field.value = metrics.real(1);
     }
-    if (!c.tracking.diverged) c.tracking.metrics = values;
+    if (c.status == CaseStatus::ok) c.tracking.metrics = values;
 
     series.reset();
     series.bind(1, caseId);

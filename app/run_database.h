@@ -5,7 +5,7 @@
 ///
 ///     runs     (id, study, study_document, source, seed, status, started_at, finished_at,
 ///               wall_seconds, compute_seconds, threads, command, code_version, code_dirty,
-///               eigen_version, qt_version, sqlite_version, compiler, host)
+///               eigen_version, qt_version, sqlite_version, compiler, host, measurement)
 ///     cases    (id, run_id -> runs.id, position, label, overrides, method, status,
 ///               experiments, rank, threshold, residual, K, singular_values, diverged_at,
 ///               case_label, reference, design, lambda)      one row per (case, reference)
@@ -62,6 +62,9 @@ struct StoredRun {
   std::uint64_t seed = 1;
   QString status = QStringLiteral("ok");
   RunProvenance provenance;
+  /// koopinv identify: the plan's manifest and the measured files with their SHA-256; empty for
+  /// a simulated run.
+  QJsonObject measurement;
   std::vector<StoredCase> cases;
 };
 

@@ -38,7 +38,7 @@ QJsonObject caseJson(const CaseResult& result) {
       result.reference.empty() ? QJsonValue() : QJsonValue(QString::fromStdString(result.reference));
   c[QStringLiteral("method")] = QString::fromUtf8(methodName(result.method));
   c[QStringLiteral("status")] =
-      result.status == CaseStatus::ok ? QStringLiteral("ok") : QStringLiteral("diverged");
+      QString::fromUtf8(statusName(result.status));
   const bool identified = result.method == Method::koopman;
   c[QStringLiteral("design")] = identified ? QJsonValue(QString::fromUtf8(designName(result.design))) : QJsonValue();
   c[QStringLiteral("K")] = identified ? QJsonValue(numbers(result.fit.K)) : QJsonValue();

@@ -89,6 +89,7 @@ QJsonObject storedRunJson(const StoredRun& run) {
   json[QStringLiteral("status")] = run.status;
   json[QStringLiteral("source")] = run.source;
   json[QStringLiteral("study_document")] = run.document;
+  json[QStringLiteral("measurement")] = run.measurement.isEmpty() ? QJsonValue() : QJsonValue(run.measurement);
   json[QStringLiteral("cases")] = cases;
   return json;
 }
@@ -175,7 +176,7 @@ int showCommand(const QStringList& arguments) {
                    p.qtVersion, p.sqliteVersion, p.compiler, p.host);
   for (const StoredCase& c : run.cases) {
     const CaseResult& r = c.result;
-    const QString status = r.status == CaseStatus::ok ? QStringLiteral("ok") : QStringLiteral("diverged");
+    const QString status = QString::fromUtf8(statusName(r.status));
     const QString overrides = QString::fromUtf8(QJsonDocument(c.overrides).toJson(QJsonDocument::Compact));
     if (r.method != Method::koopman) {
       text += QStringLiteral("  case %1 %2: %3, %4 (model-based baseline, no identification)\n")

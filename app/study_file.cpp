@@ -535,12 +535,14 @@ IdentificationSpec readIdentification(const Node& node, int relativeDegree,
   id.rank_threshold =
       number(node.field("rank_threshold"), Range::unitInterval, defaults.rank_threshold);
   id.regularisation = readRegularisation(node.field("regularisation"));
-  if (id.regularisation.ridge && id.regularisation.choice == LambdaChoice::holdout &&
-      id.samples.count < id.regularisation.holdout_every)
-    throw InputError(node.field("regularisation").field("holdout_every").path,
-                     QStringLiteral("expected at most identification.samples.count (%1) so that a sample is held out, got %2")
-                         .arg(id.samples.count)
-                         .arg(id.regularisation.holdout_every));
+  if (id.regularisation.ridge && id.regularisation.choice == LambdaChoice::holdout) {
+    const int held = id.samples.count / id.regularisation.holdout_every;
+    if (held < 1 || id.samples.count - held < 2)
+      throw InputError(node.field("regularisation").field("holdout_every").path,
+                       QStringLiteral("expected a k that holds out at least one of the %1 samples and fits at least two, got %2")
+                           .arg(id.samples.count)
+                           .arg(id.regularisation.holdout_every));
+  }
   if (id.design == Design::shifted && id.derivatives == DerivativeSource::finite_difference &&
       id.disturbance.active())
     warnings.push_back(derivativesNode.path.toStdString() +
@@ -838,6 +840,10 @@ std::vector<bool> storedSeries(const Node& node, const QStringList& labels, bool
     keep[static_cast<std::size_t>(at)] = true;
   }
   return keep;
+}
+
+Reference parseReference(const QJsonValue& value, int relativeDegree, const QString& path) {
+  return readReference(Node{value, path}, relativeDegree);
 }
 
 LoadedStudy parseStudy(const QByteArray& json, const QString& source) {

@@ -56,6 +56,10 @@ struct LoadedStudy {
 /// Throws InputError.
 LoadedStudy parseStudy(const QByteArray& json, const QString& source);
 
+/// A reference object as in a study file ({"kind": "sine", ...}); errors are InputErrors whose
+/// path starts with `path`. `relativeDegree` sets a smooth step's smoothness.
+Reference parseReference(const QJsonValue& value, int relativeDegree, const QString& path);
+
 /// A built-in study by name, else the study file at that path. Throws InputError.
 LoadedStudy loadStudy(const QString& nameOrPath);
 

@@ -10,6 +10,7 @@ add_library(koopinv_core STATIC
   study.cpp
   model_inverse.cpp
   regularisation.cpp
+  differentiator.cpp
 )
 target_include_directories(koopinv_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(koopinv_core PUBLIC Eigen3::Eigen)

@@ -105,73 +105,86 @@ std::vector<double> centralDifferenceWeights(int order) {
   return weights;
 }
 
-Eigen::MatrixXd measureOutputs(const Plant& plant, const Discretisation& discretisation,
-                               const Eigen::MatrixXd& inputs, const ExperimentPlan& plan,
-                               std::uint64_t seed, int repetition) {
-  const OperatorShape& shape = plan.shape;
-  const Eigen::Index J = static_cast<Eigen::Index>(plan.sampleSteps.size());
-  if (inputs.rows() != plan.experiments() || inputs.cols() <= plan.lastStep())
-    throw std::invalid_argument("measureOutputs: the inputs do not match the plan");
-  // The row of O each experiment stands for, which names its stream.
-  std::vector<std::uint64_t> streamRows;
+std::vector<std::uint64_t> streamRows(const ExperimentPlan& plan) {
+  std::vector<std::uint64_t> rows;
   if (plan.design == Design::per_basis) {
-    for (int i = 0; i < shape.size(); ++i) streamRows.push_back(static_cast<std::uint64_t>(i));
+    for (int i = 0; i < plan.shape.size(); ++i) rows.push_back(static_cast<std::uint64_t>(i));
   } else {
-    streamRows.push_back(0);
-    for (int k = 1; k < plan.experiments(); ++k) streamRows.push_back(static_cast<std::uint64_t>(2 * shape.N + k - 1));
+    rows.push_back(0);
+    for (int k = 1; k < plan.experiments(); ++k) rows.push_back(static_cast<std::uint64_t>(2 * plan.shape.N + k - 1));
   }
-  BatchRequest request;
-  request.inputs = &inputs;
-  request.steps = plan.lastStep();  // each experiment runs from x0 to its last reading
-  request.disturbance = plan.disturbance;
-  request.divergenceBound = std::numeric_limits<double>::infinity();
-  if (plan.disturbance.active())
-    for (const std::uint64_t row : streamRows)
-      request.streams.push_back(streamKey(seed, Phase::identification, static_cast<std::uint64_t>(repetition), row));
+  return rows;
+}
 
-  if (plan.design == Design::per_basis) {
-    request.recordAt = plan.sampleSteps;
-    return simulateBatch(plant, discretisation, request).measured;  // Eq. (25)-(26): one row per phi_i
-  }
-
-  // Shifted: the grid indices read, t_j - d dt for every shift (and, for finite differences,
-  // the neighbours of each t_j), sorted and unique; `at` maps an index to its column.
-  std::vector<int> orders;
-  if (plan.derivatives == DerivativeSource::finite_difference)
-    for (int k = 1; k <= shape.r; ++k) orders.push_back(k);
+std::vector<Eigen::Index> readingSteps(const ExperimentPlan& plan) {
+  if (plan.design == Design::per_basis) return plan.sampleSteps;
+  // Shifted: t_j - d dt for every shift and, for finite differences, the neighbours of each t_j.
+  const OperatorShape& shape = plan.shape;
   std::vector<Eigen::Index> read;
   for (const Eigen::Index k : plan.sampleSteps) {
     for (int i = 0; i < 2 * shape.N; ++i) read.push_back(k - shape.shiftOf(i) * plan.dtSteps);
-    for (const int order : orders)
-      for (int o = -(order + 1) / 2; o <= (order + 1) / 2; ++o) read.push_back(k + o);
+    if (plan.derivatives == DerivativeSource::finite_difference)
+      for (int o = -(shape.r + 1) / 2; o <= (shape.r + 1) / 2; ++o) read.push_back(k + o);
   }
   std::sort(read.begin(), read.end());
   read.erase(std::unique(read.begin(), read.end()), read.end());
-  if (read.front() < 0) throw std::invalid_argument("measureOutputs: a shifted sample time lies before t = 0");
-  request.recordAt = read;
-  const Eigen::MatrixXd y = simulateBatch(plant, discretisation, request).measured;
+  if (read.front() < 0) throw std::invalid_argument("readingSteps: a shifted sample time lies before t = 0");
+  return read;
+}
+
+Eigen::MatrixXd assembleOutputs(const ExperimentPlan& plan, const Eigen::MatrixXd& readings) {
+  const OperatorShape& shape = plan.shape;
+  const std::vector<Eigen::Index> read = readingSteps(plan);
+  if (readings.rows() != plan.experiments() || readings.cols() != static_cast<Eigen::Index>(read.size()))
+    throw std::invalid_argument("assembleOutputs: the readings do not match the plan");
+  if (plan.design == Design::per_basis) return readings;  // Eq. (25)-(26): one row per phi_i
+
+  const Eigen::Index J = static_cast<Eigen::Index>(plan.sampleSteps.size());
   const auto column = [&](Eigen::Index k) {
     return static_cast<Eigen::Index>(std::lower_bound(read.begin(), read.end(), k) - read.begin());
   };
-
   Eigen::MatrixXd O(shape.size(), J);
   for (Eigen::Index j = 0; j < J; ++j) {
     const Eigen::Index k = plan.sampleSteps[static_cast<std::size_t>(j)];
-    for (int i = 0; i < 2 * shape.N; ++i) O(i, j) = y(0, column(k - shape.shiftOf(i) * plan.dtSteps));
+    for (int i = 0; i < 2 * shape.N; ++i) O(i, j) = readings(0, column(k - shape.shiftOf(i) * plan.dtSteps));
     for (int order = 1; order <= shape.r; ++order) {
       double value = 0.0;
       if (plan.derivatives == DerivativeSource::experiments) {
-        value = y(order, column(k));  // the response to y_d^(order)
+        value = readings(order, column(k));  // the response to y_d^(order)
       } else {
         const std::vector<double> w = centralDifferenceWeights(order);
         const int m = (order + 1) / 2;
-        for (int o = -m; o <= m; ++o) value += w[static_cast<std::size_t>(o + m)] * y(0, column(k + o));
+        for (int o = -m; o <= m; ++o) value += w[static_cast<std::size_t>(o + m)] * readings(0, column(k + o));
         value /= std::pow(plan.step, order);
       }
       O(2 * shape.N + order - 1, j) = value;
     }
   }
   return O;
+}
+
+Eigen::MatrixXd simulateReadings(const Plant& plant, const Discretisation& discretisation,
+                                 const Eigen::MatrixXd& inputs, const ExperimentPlan& plan,
+                                 std::uint64_t seed, int repetition, const std::vector<Eigen::Index>& recordAt) {
+  if (inputs.rows() != plan.experiments() || inputs.cols() <= plan.lastStep())
+    throw std::invalid_argument("simulateReadings: the inputs do not match the plan");
+  BatchRequest request;
+  request.inputs = &inputs;
+  request.steps = plan.lastStep();  // each experiment runs from x0 to its last reading
+  request.recordAt = recordAt;
+  request.disturbance = plan.disturbance;
+  request.divergenceBound = std::numeric_limits<double>::infinity();
+  if (plan.disturbance.active())
+    for (const std::uint64_t row : streamRows(plan))
+      request.streams.push_back(streamKey(seed, Phase::identification, static_cast<std::uint64_t>(repetition), row));
+  return simulateBatch(plant, discretisation, request).measured;
+}
+
+Eigen::MatrixXd measureOutputs(const Plant& plant, const Discretisation& discretisation,
+                               const Eigen::MatrixXd& inputs, const ExperimentPlan& plan,
+                               std::uint64_t seed, int repetition) {
+  return assembleOutputs(plan, simulateReadings(plant, discretisation, inputs, plan, seed, repetition,
+                                                readingSteps(plan)));
 }
 
 Eigen::MatrixXd averagedOutputs(const Plant& plant, const Discretisation& disc,

@@ -115,6 +115,26 @@ Eigen::MatrixXd experimentInputs(const Reference& training, const ExperimentPlan
 /// m = (k + 1) / 2, by Fornberg's algorithm (second order accurate); 2m + 1 weights.
 std::vector<double> centralDifferenceWeights(int order);
 
+/// The stream of each experiment: the row of O it stands for (per-basis: e; shifted: 0 for the
+/// long experiment, 2N + k - 1 for the k-th derivative).
+std::vector<std::uint64_t> streamRows(const ExperimentPlan& plan);
+
+/// The grid indices at which every experiment's output is read: t_j (per-basis), or every
+/// t_j - d dt and, with finite differences, the neighbours of t_j (shifted); increasing.
+std::vector<Eigen::Index> readingSteps(const ExperimentPlan& plan);
+
+/// O of one repetition from the experiments' outputs read at readingSteps(plan):
+/// `readings` is experiments() x readingSteps(plan).size(). Simulated or measured, the same
+/// numbers give the same O.
+Eigen::MatrixXd assembleOutputs(const ExperimentPlan& plan, const Eigen::MatrixXd& readings);
+
+/// The experiments of repetition m simulated on the plant, their outputs y = C x + h recorded at
+/// the grid indices `recordAt` (increasing, each <= lastStep()): experiments() x recordAt.size().
+Eigen::MatrixXd simulateReadings(const Plant& plant, const Discretisation& discretisation,
+                                 const Eigen::MatrixXd& inputs, const ExperimentPlan& plan,
+                                 std::uint64_t seed, int repetition,
+                                 const std::vector<Eigen::Index>& recordAt);
+
 /// The measured output matrix O^m of one repetition m (0-based): p x J, assembled from the
 /// experiments of the plan's design. `inputs` is experimentInputs(...). Experiment e of
 /// repetition m draws from stream (seed, identification, m, e'), e' the row of O it stands for

@@ -7,24 +7,29 @@ namespace koopinv {
 
 Eigen::MatrixXd basisOnGrid(const Reference& reference, const OperatorShape& shape, double step,
                             Eigen::Index dtSteps, Eigen::Index K) {
-  if (shape.N < 1 || shape.r < 0 || dtSteps < 1 || K < 0)
+  return basisOnGrid(reference, shape, step, dtSteps, 0, K);
+}
+
+Eigen::MatrixXd basisOnGrid(const Reference& reference, const OperatorShape& shape, double step,
+                            Eigen::Index dtSteps, Eigen::Index first, Eigen::Index last) {
+  if (shape.N < 1 || shape.r < 0 || dtSteps < 1 || last < first)
     throw std::invalid_argument("basisOnGrid: expected N >= 1, r >= 0, dt >= one step");
   const Eigen::Index N = shape.N;
-  // y_d on the extended grid m = -N s .. K + (N-1) s covers every shifted copy.
-  const Eigen::Index lo = -N * dtSteps;
-  const Eigen::Index hi = K + (N - 1) * dtSteps;
+  // y_d on the extended grid m = first - N s .. last + (N-1) s covers every shifted copy.
+  const Eigen::Index lo = first - N * dtSteps;
+  const Eigen::Index hi = last + (N - 1) * dtSteps;
   const Eigen::MatrixXd extended = referenceOnGrid(reference, step, lo, hi, 0);
-  const Eigen::MatrixXd derivatives = referenceOnGrid(reference, step, 0, K, shape.r);
+  const Eigen::MatrixXd derivatives = referenceOnGrid(reference, step, first, last, shape.r);
 
   // Filled column by column (the matrix is column-major): entry i at t_k is extended sample
   // k - d_i s, i.e. for the advance-first order, (k + (N-1) s - i s) - lo.
-  Eigen::MatrixXd basis(shape.size(), K + 1);
+  Eigen::MatrixXd basis(shape.size(), last - first + 1);
   const Eigen::Index shifts = 2 * shape.N;
-  for (Eigen::Index k = 0; k <= K; ++k) {
+  for (Eigen::Index k = first; k <= last; ++k) {
     const double* newest = extended.data() + (k + (N - 1) * dtSteps - lo);
-    double* column = basis.col(k).data();
+    double* column = basis.col(k - first).data();
     for (Eigen::Index i = 0; i < shifts; ++i) column[i] = newest[-i * dtSteps];
-    for (int order = 1; order <= shape.r; ++order) column[shifts + order - 1] = derivatives(order, k);
+    for (int order = 1; order <= shape.r; ++order) column[shifts + order - 1] = derivatives(order, k - first);
   }
   return basis;
 }

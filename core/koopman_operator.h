@@ -39,6 +39,11 @@ struct OperatorShape {
 Eigen::MatrixXd basisOnGrid(const Reference& reference, const OperatorShape& shape, double step,
                             Eigen::Index dtSteps, Eigen::Index K);
 
+/// The same on the grid points k = first..last (first may be negative: the preview before t = 0);
+/// column k - first is t_k. The values at a grid point do not depend on first and last.
+Eigen::MatrixXd basisOnGrid(const Reference& reference, const OperatorShape& shape, double step,
+                            Eigen::Index dtSteps, Eigen::Index first, Eigen::Index last);
+
 /// Eq. (9) on the grid: u_k = <K, Phi(t_k)>, a 1 x (K+1) row.
 Eigen::RowVectorXd operatorInput(const Eigen::VectorXd& K, const Eigen::Ref<const Eigen::MatrixXd>& basis);
 

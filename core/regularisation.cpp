@@ -3,9 +3,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <Eigen/SVD>
 
@@ -82,7 +84,8 @@ double residualSquared(const FilterBasis& b, double lambda) {
   return sum;
 }
 
-/// GCV(lambda) = J ||r||^2 / (J - trace H)^2, +inf where J <= trace H (no degrees of freedom).
+/// GCV(lambda) = J ||r||^2 / (J - trace H)^2, +inf where J <= trace H (no degrees of freedom
+/// left; for lambda > 0 trace H < rank <= J, so this guards against round-off only).
 double gcvCriterion(const FilterBasis& b, double lambda) {
   double traceH = 0.0;
   for (int i = 0; i < b.rank; ++i) traceH += filterFactor(b.rho2(i), lambda);

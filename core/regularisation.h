@@ -18,13 +18,16 @@
 ///
 /// - holdout: every `holdout_every`-th sample (j = holdout_every - 1, 2 holdout_every - 1, ...)
 ///   is held out, K_lambda is fitted on the rest and the criterion is the RMS residual on the
-///   held-out samples; K is then fitted on all samples with the chosen lambda.
+///   held-out samples; K is then fitted on all samples with the chosen lambda. The fit on the
+///   rest uses its own thin SVD, the same relative threshold, and lambda relative to its own
+///   s_1^2.
 ///
 /// The choice minimises the criterion over a fixed logarithmic grid of lambda (kPathPoints
 /// points from kSmallestLambda to kLargestLambda), refined by golden-section search in
-/// log lambda between the grid neighbours of the best point. The grid, its criterion and the
-/// trade-off (residual and ||K|| per lambda) are returned for the report; every number is a
-/// deterministic function of O and O_d.
+/// log lambda between the grid neighbours of the best point (the first on ties; a fixed 40
+/// iterations; the refined point replaces the grid point only if its criterion is strictly
+/// smaller). The grid, its criterion and the trade-off (residual and ||K|| per lambda) are
+/// returned for the report; every number is a deterministic function of O and O_d.
 
 #include <vector>
 

@@ -99,6 +99,15 @@ ExperimentPlan experimentPlan(const CaseSpec& spec) {
   return plan;
 }
 
+const char* statusName(CaseStatus status) {
+  switch (status) {
+    case CaseStatus::ok: return "ok";
+    case CaseStatus::diverged: return "diverged";
+    case CaseStatus::identified: return "identified";
+  }
+  return "unknown";
+}
+
 const char* methodName(Method method) {
   switch (method) {
     case Method::koopman: return "koopman";

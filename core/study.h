@@ -120,7 +120,12 @@ struct Study {
   std::vector<CaseSpec> cases;
 };
 
-enum class CaseStatus { ok, diverged };
+/// ok and diverged are tracking outcomes; identified: K was identified from measurements and
+/// nothing was tracked (koopinv identify).
+enum class CaseStatus { ok, diverged, identified };
+
+/// The names used in the output and the database: "ok", "diverged", "identified".
+const char* statusName(CaseStatus status);
 
 /// The training reference of a case: identification.reference, else the case's reference.
 const Reference& trainingReference(const CaseSpec& spec);

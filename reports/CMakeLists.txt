@@ -9,6 +9,7 @@ add_library(koopinv_reports STATIC
   figures.cpp
   figure_export.cpp
   report.cpp
+  report_pages_beyond.cpp
   surface_renderer.cpp
   figure_compare.cpp
 )

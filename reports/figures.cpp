@@ -6,6 +6,9 @@
 #include <limits>
 #include <map>
 #include <set>
+#include <type_traits>
+
+#include <QRegularExpression>
 
 #include <qcustomplot.h>
 
@@ -64,17 +67,59 @@ std::vector<QCPAxisRect*> layout(QCustomPlot& plot, const QString& title, int pa
   return rects;
 }
 
-QCPLegend* legendIn(QCustomPlot& plot, QCPAxisRect* rect, Qt::Alignment where) {
+/// The style's look of a legend already placed in a layout.
+QCPLegend* styledLegend(QCPLegend* legend) {
   const Style& s = style();
-  auto* legend = new QCPLegend;
-  rect->insetLayout()->addElement(legend, where);
   legend->setLayer(QStringLiteral("legend"));
   legend->setFont(styleFont(s.legendSize));
   legend->setBrush(QColor(255, 255, 255, 235));
   legend->setBorderPen(QPen(s.grid.darker(120), 1));
   legend->setIconSize(24, 10);
-  (void)plot;
   return legend;
+}
+
+QCPLegend* legendIn(QCustomPlot& plot, QCPAxisRect* rect, Qt::Alignment where) {
+  auto* legend = new QCPLegend;
+  rect->insetLayout()->addElement(legend, where);
+  (void)plot;
+  return styledLegend(legend);
+}
+
+/// A legend in a row of its own below the plot's panels, centred: for figures with a curve per
+/// case, whose legend would hide the curves inside a panel. arrangeLegend lays its entries out
+/// once they are all in.
+QCPLegend* legendBelow(QCustomPlot& plot) {
+  auto* row = new QCPLayoutGrid;
+  plot.plotLayout()->addElement(2, 0, row);
+  plot.plotLayout()->setRowStretchFactor(2, 0.001);  // the legend's height, no more
+  row->setMargins(QMargins(0, 2, 0, 8));
+  auto* legend = new QCPLegend;
+  row->addElement(0, 0, new QCPLayoutElement(&plot));
+  row->addElement(0, 1, legend);
+  row->addElement(0, 2, new QCPLayoutElement(&plot));
+  row->setColumnStretchFactors({1.0, 0.001, 1.0});
+  return styledLegend(legend);
+}
+
+/// Lays the legend's entries out in as many columns (at most three) as the figure's width holds.
+void arrangeLegend(QCPLegend* legend) {
+  const QFontMetricsF metrics(legend->font());
+  double widest = 0.0;
+  for (int i = 0; i < legend->itemCount(); ++i)
+    if (auto* item = qobject_cast<QCPPlottableLegendItem*>(legend->item(i)))
+      widest = std::max(widest, metrics.horizontalAdvance(item->plottable()->name()));
+  const double entry = widest + legend->iconSize().width() + legend->iconTextPadding() + 16.0;
+  const int columns = std::clamp(static_cast<int>((style().logicalSize.width() - 20.0) / entry), 1, 3);
+  legend->setWrap(columns);
+  legend->setFillOrder(QCPLayoutGrid::foColumnsFirst, true);
+}
+
+/// A logarithmic axis with ticks at the powers of ten.
+void logScale(QCPAxis* axis) {
+  axis->setScaleType(QCPAxis::stLogarithmic);
+  axis->setTicker(QSharedPointer<QCPAxisTickerLog>(new QCPAxisTickerLog));
+  axis->setNumberFormat(QStringLiteral("eb"));
+  axis->setNumberPrecision(0);
 }
 
 QCPGraph* line(QCustomPlot& plot, QCPAxisRect* rect, const QVector<double>& x, const QVector<double>& y,
@@ -120,11 +165,17 @@ void shadeWindow(QCustomPlot& plot, QCPAxisRect* rect, double begin, double end)
   band->setBrush(style().window);
 }
 
+/// max |values| over the window, 0 when none is finite.
+double windowMax(const Eigen::RowVectorXd& t, const Eigen::RowVectorXd& values, double begin, double end) {
+  double m = 0.0;
+  for (Eigen::Index k = 0; k < t.size() && k < values.size(); ++k)
+    if (t(k) >= begin - 1e-9 && t(k) <= end + 1e-9 && std::isfinite(values(k))) m = std::max(m, std::abs(values(k)));
+  return m;
+}
+
 /// Symmetric y range covering |values| over the window (the start transient may leave it).
 double windowMagnitude(const Eigen::RowVectorXd& t, const Eigen::RowVectorXd& values, double begin, double end) {
-  double m = 0.0;
-  for (Eigen::Index k = 0; k < t.size(); ++k)
-    if (t(k) >= begin - 1e-9 && t(k) <= end + 1e-9 && std::isfinite(values(k))) m = std::max(m, std::abs(values(k)));
+  const double m = windowMax(t, values, begin, end);
   return m > 0.0 ? m : 1.0;
 }
 
@@ -137,7 +188,92 @@ QString windowText(const CaseView& view) {
   return QStringLiteral("evaluation window [%1, %2] s").arg(view.windowBegin).arg(view.windowEnd);
 }
 
+/// The q-quantile of `v` (not empty), linearly interpolated between order statistics.
+double quantile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const std::size_t i = static_cast<std::size_t>(pos);
+  const double f = pos - static_cast<double>(i);
+  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
+}
+
+/// The pen of case i in a figure with a curve per case: the style's case colours, then dashed.
+QPen casePen(int i) {
+  const Style& s = style();
+  constexpr int colours = static_cast<int>(std::extent_v<decltype(Style::cases)>);
+  QPen pen(s.cases[i % colours], s.line);
+  if ((i / colours) % 2 == 1) pen.setStyle(Qt::DashLine);
+  return pen;
+}
+
+/// "diverged at t = 14.0"
+QString divergenceText(const Tracking& tracking) {
+  return QStringLiteral("diverged at t = %1").arg(tracking.divergedAt, 0, 'f', 1);
+}
+
+/// A vertical line through `rect` at x (plot coordinates).
+void verticalMark(QCustomPlot& plot, QCPAxisRect* rect, double x, const QPen& pen) {
+  auto* mark = new QCPItemLine(&plot);
+  mark->setClipAxisRect(rect);
+  for (QCPItemPosition* p : {mark->start, mark->end}) {
+    p->setAxes(rect->axis(QCPAxis::atBottom), rect->axis(QCPAxis::atLeft));
+    p->setAxisRect(rect);
+    p->setTypeX(QCPItemPosition::ptPlotCoords);
+    p->setTypeY(QCPItemPosition::ptAxisRectRatio);
+  }
+  mark->start->setCoords(x, 0.0);
+  mark->end->setCoords(x, 1.0);
+  mark->setPen(pen);
+}
+
+/// A diverged entry's mark: a dotted vertical line at its divergence in its pen's colour, and
+/// the time beside it, the k-th such note from the top; the time axis spans [begin, end].
+void divergenceMark(QCustomPlot& plot, QCPAxisRect* rect, const Tracking& tracking, const QPen& pen, int k, double begin, double end) {
+  verticalMark(plot, rect, tracking.divergedAt, QPen(pen.color(), style().referenceLine, Qt::DotLine));
+  auto* note = new QCPItemText(&plot);
+  note->setClipAxisRect(rect);
+  note->position->setAxes(rect->axis(QCPAxis::atBottom), rect->axis(QCPAxis::atLeft));
+  note->position->setAxisRect(rect);
+  note->position->setTypeX(QCPItemPosition::ptPlotCoords);
+  note->position->setTypeY(QCPItemPosition::ptAxisRectRatio);
+  note->position->setCoords(tracking.divergedAt, 0.02 + 0.07 * k);
+  // Left of the line, unless the line is near the left edge.
+  const bool left = tracking.divergedAt > begin + 0.3 * (end - begin);
+  note->setPositionAlignment(Qt::AlignTop | (left ? Qt::AlignRight : Qt::AlignLeft));
+  note->setPadding(left ? QMargins(0, 0, 4, 0) : QMargins(4, 0, 0, 0));
+  note->setFont(styleFont(style().legendSize));
+  note->setColor(pen.color());
+  note->setText(divergenceText(tracking));
+}
+
+/// The entry whose series reach furthest (a diverged one ends early): its t and y_d span the
+/// figure.
+const CaseView& longestEntry(const ReferenceView& view) {
+  return *std::max_element(view.entries.begin(), view.entries.end(), [](const CaseView& a, const CaseView& b) {
+    return a.result->tracking.t.size() < b.result->tracking.t.size();
+  });
+}
+
+/// An entry's name in the legend of a figure with a curve per case, with its divergence.
+QString entryName(const CaseView& entry) {
+  const Tracking& tr = entry.result->tracking;
+  return tr.diverged ? QStringLiteral("%1 (%2)").arg(entry.label, divergenceText(tr)) : entry.label;
+}
+
 }  // namespace
+
+QString shortNumber(double value) {
+  if (!std::isfinite(value)) return QStringLiteral("n/a");
+  if (value == 0.0) return QStringLiteral("0");
+  int exponent = static_cast<int>(std::floor(std::log10(std::abs(value))));
+  double mantissa = std::round(value / std::pow(10.0, exponent) * 10.0) / 10.0;
+  if (std::abs(mantissa) >= 10.0) {
+    mantissa /= 10.0;
+    ++exponent;
+  }
+  if (exponent >= -2 && exponent <= 2) return QString::number(mantissa * std::pow(10.0, exponent), 'g', 2);
+  return QStringLiteral("%1e%2").arg(mantissa, 0, 'f', 1).arg(exponent);
+}
 
 QString runCaption(const CaseView& view) {
   return QStringLiteral("%1, run %2 (seed %3)").arg(view.study).arg(view.runId).arg(view.seed);
@@ -242,17 +378,9 @@ void monteCarloFigure(QCustomPlot& plot, const MonteCarloView& view) {
   boxes->setMedianPen(QPen(s.clean, 2));
   boxes->setWhiskerPen(QPen(s.input, 1.0, Qt::SolidLine));
   boxes->setWidth(0.08);
-  const auto quantile = [](std::vector<double> v, double q) {
-    std::sort(v.begin(), v.end());
-    const double pos = q * static_cast<double>(v.size() - 1);
-    const std::size_t i = static_cast<std::size_t>(pos);
-    const double f = pos - static_cast<double>(i);
-    return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
-  };
   QVector<double> lawKeys, lawValues;
   double firstMedian = 0.0;
   int firstM = 0;
-  QSharedPointer<QCPAxisTickerLog> logTicker(new QCPAxisTickerLog);
   for (const auto& [M, values] : byM) {
     const double median = quantile(values, 0.5);
     boxes->addData(std::log10(M), quantile(values, 0.0), quantile(values, 0.25), median, quantile(values, 0.75),
@@ -275,10 +403,7 @@ void monteCarloFigure(QCustomPlot& plot, const MonteCarloView& view) {
   right->axis(QCPAxis::atBottom)->setTicker(ticker);
   right->axis(QCPAxis::atBottom)->setLabel(QStringLiteral("repetitions M (log scale)"));
   right->axis(QCPAxis::atBottom)->setRange(std::log10(byM.begin()->first) - 0.25, std::log10(byM.rbegin()->first) + 0.25);
-  right->axis(QCPAxis::atLeft)->setScaleType(QCPAxis::stLogarithmic);
-  right->axis(QCPAxis::atLeft)->setTicker(logTicker);
-  right->axis(QCPAxis::atLeft)->setNumberFormat(QStringLiteral("eb"));
-  right->axis(QCPAxis::atLeft)->setNumberPrecision(0);
+  logScale(right->axis(QCPAxis::atLeft));
   right->axis(QCPAxis::atLeft)->setLabel(QStringLiteral("max |C x - y_d| on the window"));
   right->axis(QCPAxis::atLeft)->rescale();
   const QCPRange r = right->axis(QCPAxis::atLeft)->range();
@@ -309,10 +434,7 @@ void diagnosticsFigure(QCustomPlot& plot, const CaseView& view) {
   line(plot, left, {0.5, index.size() + 0.5}, {cutoff, cutoff}, QPen(s.bound, s.referenceLine, Qt::DashLine),
        QStringLiteral("threshold %1 x s1: rank %2").arg(fit.threshold).arg(fit.rank), legend);
   QCPAxis* y = left->axis(QCPAxis::atLeft);
-  y->setScaleType(QCPAxis::stLogarithmic);
-  y->setTicker(QSharedPointer<QCPAxisTickerLog>(new QCPAxisTickerLog));
-  y->setNumberFormat(QStringLiteral("eb"));
-  y->setNumberPrecision(0);
+  logScale(y);
   y->setLabel(QStringLiteral("singular value"));
   y->setRange(floor, (fit.singularValues.size() ? fit.singularValues(0) : 1.0) * 100.0);
   left->axis(QCPAxis::atBottom)->setLabel(QStringLiteral("index i"));
@@ -458,14 +580,341 @@ void sweepFigure(QCustomPlot& plot, const SweepView& view) {
   }
   line(plot, right, x, y, QPen(s.bound, s.referenceLine, Qt::DashLine), QStringLiteral("e^(-N dt), for comparison"), legend);
   QCPAxis* yAxis = right->axis(QCPAxis::atLeft);
-  yAxis->setScaleType(QCPAxis::stLogarithmic);
-  yAxis->setTicker(QSharedPointer<QCPAxisTickerLog>(new QCPAxisTickerLog));
-  yAxis->setNumberFormat(QStringLiteral("eb"));
-  yAxis->setNumberPrecision(0);
+  logScale(yAxis);
   yAxis->setLabel(view.metric);
   yAxis->setRange(std::pow(10.0, std::floor(lo)) / 3.0, largest * 10.0);
   right->axis(QCPAxis::atBottom)->setLabel(QStringLiteral("preview N dt (s)"));
   right->axis(QCPAxis::atBottom)->setRange(0.0, longest * 1.02);
+}
+
+std::vector<ReferenceView> referenceViewsOf(const std::vector<CaseView>& entries) {
+  std::vector<ReferenceView> views;
+  std::vector<std::string> cases;  // in the run's order: their colours
+  for (const CaseView& e : entries) {
+    const CaseResult& r = *e.result;
+    const std::string& caseLabel = r.caseLabel.empty() ? r.label : r.caseLabel;
+    const auto known = std::find(cases.begin(), cases.end(), caseLabel);
+    const int colour = static_cast<int>(known - cases.begin());
+    if (known == cases.end()) cases.push_back(caseLabel);
+    if (r.reference.empty() || r.tracking.t.size() == 0) continue;
+    const QString reference = QString::fromStdString(r.reference);
+    auto view = std::find_if(views.begin(), views.end(), [&](const ReferenceView& v) { return v.reference == reference; });
+    if (view == views.end()) view = views.insert(views.end(), ReferenceView{reference, {}, {}});
+    CaseView entry = e;
+    entry.label = QString::fromStdString(caseLabel);
+    view->entries.push_back(entry);
+    view->colours.push_back(colour);
+  }
+  return views;
+}
+
+void referenceTrackingFigure(QCustomPlot& plot, const ReferenceView& view) {
+  const Style& s = style();
+  if (view.entries.empty()) return;
+  const CaseView& longest = longestEntry(view);
+  const Tracking& span = longest.result->tracking;
+  QCPAxisRect* rect =
+      layout(plot, QStringLiteral("Tracking \"%1\": %2").arg(view.reference, runCaption(longest)), 1, false)[0];
+  QCPLegend* legend = legendBelow(plot);
+  shadeWindow(plot, rect, longest.windowBegin, longest.windowEnd);
+  // The range is y_d's with a margin: a poor or diverging case leaves it rather than flattening
+  // the others.
+  double lo = span.yd.minCoeff(), hi = span.yd.maxCoeff();
+  const double pad = 0.3 * (hi - lo > 0.0 ? hi - lo : std::max(1.0, std::abs(hi)));
+  lo -= pad;
+  hi += pad;
+  const double limit = 10.0 * std::max(std::abs(lo), std::abs(hi));
+  // y_d first in the legend, drawn on a layer above the curves that track it.
+  QCPGraph* desired = line(plot, rect, toVector(span.t), toVector(span.yd), QPen(s.desired, s.line, Qt::DashLine),
+                           QStringLiteral("y_d, desired output"), legend);
+  plot.addLayer(QStringLiteral("desired"), plot.layer(QStringLiteral("main")), QCustomPlot::limAbove);
+  desired->setLayer(QStringLiteral("desired"));
+  int diverged = 0;
+  for (std::size_t i = 0; i < view.entries.size(); ++i) {
+    const Tracking& tr = view.entries[i].result->tracking;
+    const QPen pen = casePen(view.colours[i]);
+    line(plot, rect, toVector(tr.t), clamped(tr.yClean, limit), pen, entryName(view.entries[i]), legend);
+    if (tr.diverged) divergenceMark(plot, rect, tr, pen, diverged++, span.t(0), span.t(span.t.size() - 1));
+  }
+  arrangeLegend(legend);
+  timeAxis(rect, span);
+  rect->axis(QCPAxis::atLeft)->setLabel(QStringLiteral("C x (noise-free output), y_d"));
+  rect->axis(QCPAxis::atLeft)->setRange(lo, hi);
+  noteIn(plot, rect, 0.01, 0.98, Qt::AlignBottom | Qt::AlignLeft,
+         windowText(longest) + QStringLiteral(" (shaded); curves beyond the range are clipped"));
+}
+
+namespace {
+
+/// The earlier entry whose error curve errors[i] repeats to 1% of its largest value over the
+/// window, or -1: the legend says so, since the later curve hides the earlier one.
+int coincidentWith(const std::vector<Eigen::RowVectorXd>& errors, const ReferenceView& view, std::size_t i) {
+  const CaseView& entry = view.entries[i];
+  if (entry.result->tracking.diverged) return -1;
+  const Eigen::RowVectorXd& t = entry.result->tracking.t;
+  for (std::size_t j = 0; j < i; ++j) {
+    if (view.entries[j].result->tracking.diverged || errors[j].size() != errors[i].size()) continue;
+    const double scale = windowMax(t, errors[j], entry.windowBegin, entry.windowEnd);
+    if (windowMax(t, errors[i] - errors[j], entry.windowBegin, entry.windowEnd) <= 1e-2 * scale) return static_cast<int>(j);
+  }
+  return -1;
+}
+
+}  // namespace
+
+void referenceErrorFigure(QCustomPlot& plot, const ReferenceView& view) {
+  if (view.entries.empty()) return;
+  const CaseView& longest = longestEntry(view);
+  const Tracking& span = longest.result->tracking;
+  QCPAxisRect* rect =
+      layout(plot, QStringLiteral("Tracking error on \"%1\": %2").arg(view.reference, runCaption(longest)), 1, false)[0];
+  QCPLegend* legend = legendBelow(plot);
+  shadeWindow(plot, rect, longest.windowBegin, longest.windowEnd);
+  std::vector<Eigen::RowVectorXd> errors;
+  double smallest = std::numeric_limits<double>::infinity(), largest = 0.0;
+  for (const CaseView& e : view.entries) {
+    const Tracking& tr = e.result->tracking;
+    errors.push_back((tr.yClean - tr.yd).cwiseAbs());
+    if (tr.diverged) continue;
+    const double m = windowMagnitude(tr.t, errors.back(), e.windowBegin, e.windowEnd);
+    smallest = std::min(smallest, m);
+    largest = std::max(largest, m);
+  }
+  if (!std::isfinite(smallest)) {  // every entry diverged
+    smallest = 1e-6;
+    largest = 1.0;
+  }
+  // Three decades below the smallest window maximum: the curves' dips (zero crossings of the
+  // error) go down to the floor.
+  const double bottom = smallest * 1e-3, top = largest * 30.0;
+  int diverged = 0;
+  for (std::size_t i = 0; i < view.entries.size(); ++i) {
+    const Tracking& tr = view.entries[i].result->tracking;
+    QVector<double> values = toVector(errors[i]);
+    for (double& v : values) v = std::clamp(v, bottom / 10.0, top * 10.0);
+    const QPen pen = casePen(view.colours[i]);
+    const int same = coincidentWith(errors, view, i);
+    const QString name = same < 0 ? entryName(view.entries[i])
+                                  : QStringLiteral("%1 (on top of %2)").arg(view.entries[i].label, view.entries[static_cast<std::size_t>(same)].label);
+    line(plot, rect, toVector(tr.t), values, pen, name, legend);
+    if (tr.diverged) divergenceMark(plot, rect, tr, pen, diverged++, span.t(0), span.t(span.t.size() - 1));
+  }
+  arrangeLegend(legend);
+  timeAxis(rect, span);
+  QCPAxis* y = rect->axis(QCPAxis::atLeft);
+  logScale(y);
+  y->setLabel(QStringLiteral("|C x - y_d| (noise-free, log scale)"));
+  y->setRange(bottom, top);
+  noteIn(plot, rect, 0.01, 0.98, Qt::AlignBottom | Qt::AlignLeft, windowText(longest) + QStringLiteral(" (shaded)"));
+}
+
+namespace {
+
+/// log-log interpolation of (x, y) at x0 inside the range of x (increasing); NaN outside.
+double logInterpolated(const QVector<double>& x, const QVector<double>& y, double x0) {
+  for (qsizetype k = 0; k + 1 < x.size(); ++k) {
+    if (x0 < x[k] || x0 > x[k + 1]) continue;
+    const double f = (std::log(x0) - std::log(x[k])) / (std::log(x[k + 1]) - std::log(x[k]));
+    return std::exp(std::log(y[k]) + f * (std::log(y[k + 1]) - std::log(y[k])));
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+/// A log axis rescaled to its data with a margin of `below` and `above` (factors).
+void logRange(QCPAxis* axis, double below, double above) {
+  logScale(axis);
+  axis->rescale();
+  const QCPRange r = axis->range();
+  axis->setRange(r.lower / below, r.upper * above);
+}
+
+/// A text at plot coordinates (x, y) of `rect`.
+void labelAt(QCustomPlot& plot, QCPAxisRect* rect, double x, double y, Qt::Alignment anchor, const QString& text) {
+  auto* note = new QCPItemText(&plot);
+  note->setClipAxisRect(rect);
+  note->position->setAxes(rect->axis(QCPAxis::atBottom), rect->axis(QCPAxis::atLeft));
+  note->position->setCoords(x, y);
+  note->setPositionAlignment(anchor);
+  note->setFont(styleFont(style().tickSize));
+  note->setColor(style().axis);
+  note->setText(text);
+}
+
+}  // namespace
+
+void regularisationFigure(QCustomPlot& plot, const CaseView& view, LambdaChoice choice) {
+  const Style& s = style();
+  const OperatorFit& fit = view.result->fit;
+  const RegularisationPath& path = fit.path;
+  const std::vector<QCPAxisRect*> rects =
+      layout(plot, QStringLiteral("Ridge trade-off: %1, %2").arg(view.label, runCaption(view)), 2, false);
+  const QString criterion = choice == LambdaChoice::holdout ? QStringLiteral("held-out RMS residual") : QStringLiteral("GCV(lambda)");
+  const QString rule = choice == LambdaChoice::gcv       ? QStringLiteral("the GCV minimum")
+                       : choice == LambdaChoice::holdout ? QStringLiteral("the hold-out minimum")
+                                                         : QStringLiteral("fixed");
+  QVector<double> lambda, values, residual, norm;  // positive points only: log axes
+  for (std::size_t k = 0; k < path.lambda.size() && k < path.criterion.size() && k < path.residual.size() && k < path.norm.size(); ++k) {
+    if (!(path.lambda[k] > 0.0 && path.criterion[k] > 0.0 && path.residual[k] > 0.0 && path.norm[k] > 0.0)) continue;
+    lambda << path.lambda[k];
+    values << path.criterion[k];
+    residual << path.residual[k];
+    norm << path.norm[k];
+  }
+  const QPen chosenPen(s.clean, s.line);
+  const QCPScatterStyle dots(QCPScatterStyle::ssDisc, s.input, 3);
+  const QCPScatterStyle chosenDot(QCPScatterStyle::ssCircle, chosenPen, Qt::white, 9);
+
+  QCPAxisRect* left = rects[0];
+  QCPLegend* legend = legendIn(plot, left, Qt::AlignTop | Qt::AlignLeft);
+  line(plot, left, lambda, values, QPen(s.input, s.line), criterion, legend)->setScatterStyle(dots);
+  verticalMark(plot, left, fit.lambda, QPen(s.clean, s.referenceLine, Qt::DashLine));
+  QCPGraph* chosen = line(plot, left, {fit.lambda}, {logInterpolated(lambda, values, fit.lambda)}, QPen(Qt::NoPen),
+                          QStringLiteral("chosen lambda = %1 (%2)").arg(shortNumber(fit.lambda), rule), legend);
+  chosen->setScatterStyle(chosenDot);
+  left->axis(QCPAxis::atBottom)->setLabel(QStringLiteral("lambda (relative to s1^2)"));
+  left->axis(QCPAxis::atLeft)->setLabel(criterion);
+  logRange(left->axis(QCPAxis::atBottom), 3.0, 3.0);
+  logRange(left->axis(QCPAxis::atLeft), 2.0, 30.0);  // room for the legend
+
+  // The L-curve: ||K_lambda|| against the residual over the grid, lambda growing from the
+  // first point (the least-squares end) to the last.
+  QCPAxisRect* right = rects[1];
+  QCPLegend* legendRight = legendIn(plot, right, Qt::AlignTop | Qt::AlignRight);
+  QCPCurve* curve = new QCPCurve(right->axis(QCPAxis::atBottom), right->axis(QCPAxis::atLeft));
+  curve->setData(residual, norm);
+  curve->setPen(QPen(s.input, s.line));
+  curve->setScatterStyle(dots);
+  curve->setName(QStringLiteral("over the lambda grid (L-curve)"));
+  curve->addToLegend(legendRight);
+  const double chosenNorm = fit.K.norm();
+  QCPGraph* point = line(plot, right, {fit.residual}, {chosenNorm}, QPen(Qt::NoPen),
+                         QStringLiteral("chosen: residual %1, ||K|| %2").arg(shortNumber(fit.residual), shortNumber(chosenNorm)), legendRight);
+  point->setScatterStyle(chosenDot);
+  if (!lambda.isEmpty()) {
+    labelAt(plot, right, residual.front(), norm.front(), Qt::AlignBottom | Qt::AlignLeft,
+            QStringLiteral(" lambda = %1").arg(shortNumber(lambda.front())));
+    labelAt(plot, right, residual.back(), norm.back(), Qt::AlignTop | Qt::AlignRight,
+            QStringLiteral("lambda = %1 ").arg(shortNumber(lambda.back())));
+  }
+  right->axis(QCPAxis::atBottom)->setLabel(QStringLiteral("residual ||O_d - K^T O|| (all samples)"));
+  right->axis(QCPAxis::atLeft)->setLabel(QStringLiteral("||K_lambda||"));
+  logRange(right->axis(QCPAxis::atBottom), 2.0, 2.0);
+  logRange(right->axis(QCPAxis::atLeft), 2.0, 30.0);
+}
+
+std::optional<RepetitionSweepView> repetitionSweepOf(const std::vector<CaseView>& cases) {
+  // As a sweep over identification.repetitions labels its points, or as written ("5% M=10").
+  static const QRegularExpression pattern(QStringLiteral("^(.*\\S)\\s+(?:M|repetitions)\\s*=\\s*(\\d+)$"));
+  if (cases.empty()) return std::nullopt;
+  RepetitionSweepView view;
+  view.first = cases.front();
+  view.metric = QStringLiteral("RMS of C x - y_d on the window (clean_rms_error)");
+  std::vector<std::map<int, std::vector<double>>> byLevel;
+  std::set<std::int64_t> runs;
+  for (const CaseView& c : cases) {
+    const QRegularExpressionMatch match = pattern.match(c.label);
+    if (!match.hasMatch() || match.captured(2).toInt() != c.repetitions) return std::nullopt;
+    auto level = std::find_if(view.levels.begin(), view.levels.end(), [&](const RepetitionLevel& l) { return l.label == match.captured(1); });
+    if (level == view.levels.end()) {
+      level = view.levels.insert(view.levels.end(), RepetitionLevel{match.captured(1), {}, {}, {}, {}, {}, 0});
+      byLevel.emplace_back();
+    }
+    std::vector<double>& values = byLevel[static_cast<std::size_t>(level - view.levels.begin())][c.repetitions];
+    runs.insert(c.runId);
+    if (c.result->tracking.metrics) {
+      values.push_back(c.result->tracking.metrics->clean_rms_error);
+    } else {
+      ++level->diverged;
+    }
+  }
+  bool swept = false;
+  for (std::size_t k = 0; k < view.levels.size(); ++k) {
+    RepetitionLevel& level = view.levels[k];
+    for (const auto& [M, values] : byLevel[k]) {
+      level.M.push_back(M);
+      level.error.push_back(values);
+      const auto q = [&values](double p) { return values.empty() ? std::numeric_limits<double>::quiet_NaN() : quantile(values, p); };
+      level.median.push_back(q(0.5));
+      level.lower.push_back(q(0.25));
+      level.upper.push_back(q(0.75));
+    }
+    swept = swept || level.M.size() > 1;
+  }
+  if (!swept) return std::nullopt;
+  view.runs = static_cast<int>(runs.size());
+  return view;
+}
+
+double repetitionSlope(const RepetitionLevel& level) {
+  std::vector<double> x, y;
+  for (std::size_t j = 0; j < level.M.size(); ++j) {
+    if (!(level.median[j] > 0.0)) continue;
+    x.push_back(std::log(static_cast<double>(level.M[j])));
+    y.push_back(std::log(level.median[j]));
+  }
+  if (x.size() < 2) return std::numeric_limits<double>::quiet_NaN();
+  const double n = static_cast<double>(x.size());
+  double mx = 0.0, my = 0.0;
+  for (std::size_t j = 0; j < x.size(); ++j) {
+    mx += x[j] / n;
+    my += y[j] / n;
+  }
+  double sxy = 0.0, sxx = 0.0;
+  for (std::size_t j = 0; j < x.size(); ++j) {
+    sxy += (x[j] - mx) * (y[j] - my);
+    sxx += (x[j] - mx) * (x[j] - mx);
+  }
+  return sxx > 0.0 ? sxy / sxx : std::numeric_limits<double>::quiet_NaN();
+}
+
+void repetitionSweepFigure(QCustomPlot& plot, const RepetitionSweepView& view) {
+  const Style& s = style();
+  QCPAxisRect* rect = layout(plot, QStringLiteral("Theorem 2 over noise levels: %1, %2 runs (seeds)").arg(view.first.study).arg(view.runs),
+                             1, false)[0];
+  QCPLegend* legend = legendBelow(plot);
+  QSharedPointer<QCPAxisTickerText> ticks(new QCPAxisTickerText);
+  int firstM = std::numeric_limits<int>::max(), lastM = 0;
+  for (std::size_t k = 0; k < view.levels.size(); ++k) {
+    const RepetitionLevel& level = view.levels[k];
+    const QColor colour = s.series[k % 6];
+    QVector<double> M, median, low, high;
+    for (std::size_t j = 0; j < level.M.size(); ++j) {
+      if (level.error[j].empty()) continue;
+      M << level.M[j];
+      median << level.median[j];
+      low << level.lower[j];
+      high << level.upper[j];
+      ticks->addTick(level.M[j], QString::number(level.M[j]));
+      firstM = std::min(firstM, level.M[j]);
+      lastM = std::max(lastM, level.M[j]);
+    }
+    if (M.isEmpty()) continue;
+    QCPGraph* bottom = line(plot, rect, M, low, QPen(Qt::NoPen), QString(), nullptr);
+    QCPGraph* top = line(plot, rect, M, high, QPen(Qt::NoPen), QString(), nullptr);
+    top->setBrush(QColor(colour.red(), colour.green(), colour.blue(), 45));
+    top->setChannelFillGraph(bottom);
+    line(plot, rect, M, median, QPen(colour, s.line), QStringLiteral("%1: median").arg(level.label), legend)
+        ->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssCircle, colour, Qt::white, 6));
+    QVector<double> lawM, law;
+    for (int i = 0; i <= 60; ++i) {
+      lawM << M.front() * std::pow(M.back() / M.front(), i / 60.0);
+      law << median.front() * std::sqrt(M.front() / lawM.back());
+    }
+    line(plot, rect, lawM, law, QPen(colour, s.referenceLine, Qt::DashLine), QString(), nullptr);
+  }
+  const QColor grey = s.axis;
+  QCPGraph* band = line(plot, rect, {}, {}, QPen(Qt::NoPen), QStringLiteral("quartiles over the runs (band)"), legend);
+  band->setBrush(QColor(grey.red(), grey.green(), grey.blue(), 70));
+  line(plot, rect, {}, {}, QPen(grey, s.referenceLine, Qt::DashLine),
+       QStringLiteral("1/sqrt(M) from the median at M = %1").arg(firstM), legend);
+  arrangeLegend(legend);
+  QCPAxis* x = rect->axis(QCPAxis::atBottom);
+  x->setScaleType(QCPAxis::stLogarithmic);
+  x->setTicker(ticks);
+  x->setLabel(QStringLiteral("repetitions M (log scale)"));
+  if (lastM > 0) x->setRange(firstM / 1.3, lastM * 1.3);
+  rect->axis(QCPAxis::atLeft)->setLabel(view.metric);
+  logRange(rect->axis(QCPAxis::atLeft), 2.0, 2.0);
 }
 
 }  // namespace koopinv::reports

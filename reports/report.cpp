@@ -28,11 +28,42 @@
 #include "core/number_text.h"
 #include "reports/figure_export.h"
 #include "reports/figures.h"
+#include "reports/report_pages_beyond.h"
 #include "reports/style.h"
 #include "reports/surface_renderer.h"
 
 namespace koopinv::reports {
+namespace pages {
+
+QString esc(const QString& text) { return text.toHtmlEscaped(); }
+
+QString number(double value, int digits) {
+  return std::isfinite(value) ? QString::number(value, 'g', digits) : QStringLiteral("n/a");
+}
+
+std::vector<CaseEntries> casesOf(const ReportRun& run) {
+  std::vector<CaseEntries> cases;
+  for (std::size_t i = 0; i < run.results.size(); ++i) {
+    const CaseResult& r = run.results[i];
+    const QString label = QString::fromStdString(r.caseLabel.empty() ? r.label : r.caseLabel);
+    if (cases.empty() || cases.back().label != label) cases.push_back({label, {}});
+    cases.back().entries.push_back(i);
+  }
+  return cases;
+}
+
+QStringList referencesOf(const ReportRun& run) {
+  QStringList references;
+  for (const CaseResult& r : run.results)
+    if (!r.reference.empty() && !references.contains(QString::fromStdString(r.reference))) references << QString::fromStdString(r.reference);
+  return references;
+}
+
+}  // namespace pages
+
 namespace {
+
+using namespace pages;
 
 /// A series a figure plots, by name: what its sidecar records.
 struct PlottedSeries {
@@ -84,6 +115,93 @@ bool hasSeries(const CaseResult& r) { return r.tracking.t.size() > 0; }
 constexpr std::size_t kMostListedCases = 40;
 bool listedCases(const ReportRun& run) { return run.results.size() > kMostListedCases; }
 
+/// A run whose entries carry test references (tracking.references): its figures and tables go
+/// per reference and per case rather than per entry.
+bool hasTestReferences(const ReportRun& run) {
+  return std::any_of(run.results.begin(), run.results.end(), [](const CaseResult& r) { return !r.reference.empty(); });
+}
+
+/// The series of one test reference's tracking figure (errors: of its error figure): t and y_d
+/// of the longest entry, then each entry's C x (or |C x - y_d|); a diverged entry's series is
+/// shorter, the first values of t.
+std::vector<PlottedSeries> referenceData(const ReferenceView& view, bool errors) {
+  const auto longest = std::max_element(view.entries.begin(), view.entries.end(), [](const CaseView& a, const CaseView& b) {
+    return a.result->tracking.t.size() < b.result->tracking.t.size();
+  });
+  std::vector<PlottedSeries> data{{view.reference + QStringLiteral(": t"), longest->result->tracking.t}};
+  if (!errors) data.push_back({view.reference + QStringLiteral(": y_d"), longest->result->tracking.yd});
+  for (const CaseView& e : view.entries) {
+    const Tracking& t = e.result->tracking;
+    const QString label = QString::fromStdString(e.result->label);
+    if (errors) {
+      data.push_back({label + QStringLiteral(": |C x - y_d|"), (t.yClean - t.yd).cwiseAbs()});
+    } else {
+      data.push_back({label + QStringLiteral(": C x"), t.yClean});
+    }
+  }
+  return data;
+}
+
+Eigen::RowVectorXd rowOf(const std::vector<double>& values) {
+  return Eigen::Map<const Eigen::RowVectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
+}
+
+/// The series of a ridge case's trade-off figure: its path and the chosen point.
+std::vector<PlottedSeries> regularisationData(const CaseView& view) {
+  const OperatorFit& fit = view.result->fit;
+  const QString& label = view.label;
+  return {{label + QStringLiteral(": lambda"), rowOf(fit.path.lambda)},
+          {label + QStringLiteral(": criterion"), rowOf(fit.path.criterion)},
+          {label + QStringLiteral(": residual"), rowOf(fit.path.residual)},
+          {label + QStringLiteral(": ||K_lambda||"), rowOf(fit.path.norm)},
+          {label + QStringLiteral(": chosen lambda, residual, ||K||"), Eigen::RowVector3d(fit.lambda, fit.residual, fit.K.norm())}};
+}
+
+/// The series of the repetition sweep figure: per level M, the median, the quartiles and every
+/// run's value (M by M, runs in the report's order).
+std::vector<PlottedSeries> repetitionData(const RepetitionSweepView& view) {
+  std::vector<PlottedSeries> data;
+  for (const RepetitionLevel& level : view.levels) {
+    std::vector<double> M, every;
+    for (std::size_t j = 0; j < level.M.size(); ++j) {
+      M.push_back(level.M[j]);
+      every.insert(every.end(), level.error[j].begin(), level.error[j].end());
+    }
+    data.push_back({level.label + QStringLiteral(": M"), rowOf(M)});
+    data.push_back({level.label + QStringLiteral(": median clean_rms_error"), rowOf(level.median)});
+    data.push_back({level.label + QStringLiteral(": lower quartile"), rowOf(level.lower)});
+    data.push_back({level.label + QStringLiteral(": upper quartile"), rowOf(level.upper)});
+    data.push_back({level.label + QStringLiteral(": every run"), rowOf(every)});
+  }
+  return data;
+}
+
+/// Every entry of a run, as the figures see them.
+std::vector<CaseView> runCases(const ReportRun& run) {
+  std::vector<CaseView> views;
+  for (std::size_t i = 0; i < run.results.size(); ++i) views.push_back(caseView(run, i));
+  return views;
+}
+
+/// Every entry of every run of `study`, as the figures see them.
+std::vector<CaseView> studyCases(const Report& report, const QString& study) {
+  std::vector<CaseView> views;
+  for (const ReportRun& run : report.runs) {
+    if (run.study != study) continue;
+    const std::vector<CaseView> entries = runCases(run);
+    views.insert(views.end(), entries.begin(), entries.end());
+  }
+  return views;
+}
+
+/// The runs of `study` in the report.
+std::vector<const ReportRun*> studyRuns(const Report& report, const QString& study) {
+  std::vector<const ReportRun*> runs;
+  for (const ReportRun& run : report.runs)
+    if (run.study == study) runs.push_back(&run);
+  return runs;
+}
+
 /// The grid of a sweep: N, dt and the error (row by row, dt slowest).
 std::vector<PlottedSeries> sweepData(const SweepView& sweep) {
   Eigen::RowVectorXd N(static_cast<Eigen::Index>(sweep.N.size())), dt(static_cast<Eigen::Index>(sweep.dt.size()));
@@ -120,6 +238,44 @@ std::vector<FigureJob> figureJobs(const Report& report) {
                       [view, bound](QCustomPlot& p) { errorFigure(p, view, bound); }, {}, {&run}, trackingData(run.results[i], true)});
     }
     done.insert(&run);
+  };
+  const auto addReferences = [&](const ReportRun& run) {
+    for (const ReferenceView& view : referenceViewsOf(runCases(run))) {
+      const CaseView& any = view.entries.front();
+      jobs.push_back({stem(QStringLiteral("reference-tracking")),
+                      QStringLiteral("The test reference \"%1\": y_d and the noise-free output C x of every case (%2); the y axis "
+                                     "is clipped around y_d, a diverged case is drawn up to its divergence.")
+                          .arg(view.reference, runCaption(any)),
+                      [view](QCustomPlot& p) { referenceTrackingFigure(p, view); }, {}, {&run}, referenceData(view, false)});
+      jobs.push_back({stem(QStringLiteral("reference-error")),
+                      QStringLiteral("The noise-free tracking error |C x - y_d| on \"%1\" (log scale), every case, the window "
+                                     "[%2, %3] s shaded (%4).")
+                          .arg(view.reference)
+                          .arg(any.windowBegin)
+                          .arg(any.windowEnd)
+                          .arg(runCaption(any)),
+                      [view](QCustomPlot& p) { referenceErrorFigure(p, view); }, {}, {&run}, referenceData(view, true)});
+    }
+    done.insert(&run);
+  };
+  const auto addRegularisation = [&](const ReportRun& run) {
+    for (const CaseEntries& c : casesOf(run)) {
+      const std::size_t i = c.entries.front();
+      if (run.results[i].fit.path.lambda.empty()) continue;
+      CaseView view = caseView(run, i);
+      view.label = c.label;
+      const LambdaChoice choice = run.specs[i].identification.regularisation.choice;
+      const QString rule = choice == LambdaChoice::gcv       ? QStringLiteral("chosen by generalised cross-validation (GCV minimum)")
+                           : choice == LambdaChoice::holdout ? QStringLiteral("chosen by hold-out (one sample in %1 held out; criterion "
+                                                                              "the held-out RMS residual)")
+                                                                   .arg(run.specs[i].identification.regularisation.holdout_every)
+                                                             : QStringLiteral("fixed in the study (the criterion drawn is GCV)");
+      jobs.push_back({stem(QStringLiteral("regularisation")),
+                      QStringLiteral("Ridge regularisation of case %1 (%2): lambda = %3 relative to s1^2, %4. Left the criterion "
+                                     "over the lambda grid, right the L-curve (residual against ||K_lambda||), the choice marked.")
+                          .arg(c.label, runCaption(view), shortNumber(run.results[i].fit.lambda), rule),
+                      [view, choice](QCustomPlot& p) { regularisationFigure(p, view, choice); }, {}, {&run}, regularisationData(view)});
+    }
   };
   const auto addMonteCarlo = [&](const ReportRun& run, const QString& prefix) {
     MonteCarloView view;
@@ -162,8 +318,7 @@ std::vector<FigureJob> figureJobs(const Report& report) {
   for (const ReportRun* run : shown)
     if (run->study == QStringLiteral("paper-monte-carlo")) addMonteCarlo(*run, QStringLiteral("After the paper's Figure 3: "));
   for (const ReportRun* run : shown) {
-    std::vector<CaseView> views;
-    for (std::size_t i = 0; i < run->results.size(); ++i) views.push_back(caseView(*run, i));
+    const std::vector<CaseView> views = runCases(*run);
     if (const std::optional<SweepView> sweep = sweepOf(views)) {
       jobs.push_back({stem(QStringLiteral("sweep")),
                       QStringLiteral("The error of every (N, dt) of the sweep (%1 points, %2), and against the preview N dt: "
@@ -185,17 +340,36 @@ std::vector<FigureJob> figureJobs(const Report& report) {
     }
   }
   for (const ReportRun* run : shown) {
+    if (const std::optional<RepetitionSweepView> sweep = repetitionSweepOf(studyCases(report, run->study))) {
+      jobs.push_back({stem(QStringLiteral("noise-sweep")),
+                      QStringLiteral("Theorem 2 over noise levels (%1): the %2 against the repetitions M, log-log; per level the "
+                                     "median over the %3 runs (seeds), the band between the quartiles, and dashed "
+                                     "1/sqrt(M) through the median at the smallest M.")
+                          .arg(run->study, sweep->metric)
+                          .arg(sweep->runs),
+                      [view = *sweep](QCustomPlot& p) { repetitionSweepFigure(p, view); }, {}, studyRuns(report, run->study),
+                      repetitionData(*sweep)});
+    }
+  }
+  for (const ReportRun* run : shown) {
     if (done.count(run)) continue;
-    if (isMonteCarlo(*run)) {
+    if (hasTestReferences(*run)) {
+      addReferences(*run);
+    } else if (isMonteCarlo(*run)) {
       addMonteCarlo(*run, QString());
     } else {
       addTracking(*run, QString());
     }
   }
+  for (const ReportRun* run : shown) addRegularisation(*run);
   for (const ReportRun* run : shown) {
+    const bool perCase = hasTestReferences(*run);  // K is the same in every entry of a case
     for (std::size_t i = 0; i < run->results.size(); ++i) {
       if (listedCases(*run) && !hasSeries(run->results[i])) continue;
-      const CaseView view = caseView(*run, i);
+      if (run->results[i].fit.K.size() == 0) continue;  // a model-based baseline
+      if (perCase && i > 0 && run->results[i].caseLabel == run->results[i - 1].caseLabel) continue;
+      CaseView view = caseView(*run, i);
+      if (perCase) view.label = QString::fromStdString(run->results[i].caseLabel);
       jobs.push_back({stem(QStringLiteral("identification")),
                       QStringLiteral("Identification of %1, case %2: singular values of O with the rank threshold, and the entries of K by shift.")
                           .arg(runCaption(view), view.label),
@@ -207,17 +381,11 @@ std::vector<FigureJob> figureJobs(const Report& report) {
   return jobs;
 }
 
-QString esc(const QString& text) { return text.toHtmlEscaped(); }
-
 /// The code version, saying when the build's tree had uncommitted changes (git describe marks
 /// that with -dirty already; a build without git does not).
 QString codeText(const ReportRun& run) {
   const bool marked = run.codeVersion.endsWith(QStringLiteral("-dirty"));
   return run.codeVersion + (run.codeDirty && !marked ? QStringLiteral(" (uncommitted changes)") : QString());
-}
-
-QString number(double value, int digits = 4) {
-  return std::isfinite(value) ? QString::number(value, 'g', digits) : QStringLiteral("n/a");
 }
 
 QString matrixText(const Eigen::MatrixXd& M) {
@@ -229,8 +397,6 @@ QString matrixText(const Eigen::MatrixXd& M) {
   }
   return rows.join(QLatin1Char('\n'));
 }
-
-const char* kTableStyle = "border-collapse: collapse;";
 
 QString plantSection(const ReportRun& run) {
   const Plant& plant = run.specs.front().plant;
@@ -345,15 +511,27 @@ QString resultsSection(const Report& report) {
   for (const ReportRun& run : report.runs) {
     if (listedCases(run)) omitted << QStringLiteral("run %1 has %2 cases; the tables list those whose series were kept "
                                                     "(all are in the database: koopinv runs show %1)").arg(run.id).arg(run.results.size());
-    for (const CaseResult& r : run.results) {
+    const bool perCase = hasTestReferences(run);  // K is the same in every entry of a case
+    for (std::size_t i = 0; i < run.results.size(); ++i) {
+      const CaseResult& r = run.results[i];
       if (listedCases(run) && !hasSeries(r)) continue;
+      if (perCase && i > 0 && r.caseLabel == run.results[i - 1].caseLabel) continue;
+      const QString label = QString::fromStdString(perCase ? r.caseLabel : r.label);
+      if (r.method != Method::koopman) {
+        html += QStringLiteral("<tr><td>%1</td><td>%2</td><td>%3</td><td>%4</td><td colspan=\"6\">%5: model-based, no identification</td></tr>")
+                    .arg(run.id)
+                    .arg(esc(run.study))
+                    .arg(run.seed)
+                    .arg(esc(label), QString::fromLatin1(methodName(r.method)));
+        continue;
+      }
       const Eigen::VectorXd& s = r.fit.singularValues;
       html += QStringLiteral("<tr><td>%1</td><td>%2</td><td>%3</td><td>%4</td><td>%5</td><td>%6 of %7</td><td>%8</td>"
                              "<td>%9</td><td>%10</td><td>%11</td></tr>")
                   .arg(run.id)
                   .arg(esc(run.study))
                   .arg(run.seed)
-                  .arg(esc(QString::fromStdString(r.label)))
+                  .arg(esc(label))
                   .arg(r.experiments)
                   .arg(r.fit.rank)
                   .arg(s.size())
@@ -446,6 +624,14 @@ QString bodyHtml(const Report& report) {
   for (const ReportRun& run : report.runs) {
     if (!studies.insert(run.study).second) continue;
     html += plantSection(run) + settingsSection(run);
+  }
+  // The summaries of the studies beyond the paper's before the tables of every entry.
+  studies.clear();
+  for (const ReportRun& run : report.runs) {
+    if (!studies.insert(run.study).second) continue;
+    if (hasTestReferences(run)) html += methodsSection(run) + designsSection(run);
+    if (const std::optional<RepetitionSweepView> sweep = repetitionSweepOf(studyCases(report, run.study)))
+      html += repetitionSweepSection(*sweep);
   }
   return html + resultsSection(report);
 }

@@ -6,13 +6,21 @@
 ///
 /// Contents of report.pdf: a title page (runs, ids, seeds, dates, code version), the plant
 /// (equations, poles, zeros with the right-half-plane ones marked, relative degree, gains), the
-/// settings, the identification diagnostics and the metrics per case against the paper's
+/// settings, for the studies beyond the paper's their summary pages (report_pages_beyond.h: the
+/// methods compared on the test references, the two designs compared, Theorem 2 over noise
+/// levels), the identification diagnostics and the metrics per case against the paper's
 /// claims, the figures (vectors, two to a page), and a reproducibility block (the commands that
 /// replay each run, library versions, host). Pages are numbered; text is selectable.
 ///
-/// Figures, in order: for the paper's studies the paper's Figures 1-3 first (the disturbed
-/// tracking, its error, the Monte Carlo errors), then per study and case the tracking and error
-/// figures not yet shown, then the identification diagnostics of every case.
+/// Figures, in order (figN-<kind>, numbered in this order): for the paper's studies the paper's
+/// Figures 1-3 first (the disturbed tracking, its error, the Monte Carlo errors); the N x dt
+/// sweeps (sweep, surface); the sweeps over M of every run of a study (noise-sweep); then per
+/// study the tracking and error figures not yet shown: for a run whose entries carry test
+/// references one pair per reference with every case on it (reference-tracking,
+/// reference-error), otherwise one pair per case (tracking, error); the ridge trade-off of every
+/// regularised case (regularisation); then the identification diagnostics (identification) of
+/// every case, once per case for a run with test references, none for a model-based baseline.
+/// The first run of each study is the one drawn; the others give spreads.
 
 #include <cstdint>
 #include <utility>

@@ -42,6 +42,10 @@ struct Style {
   QColor grid{220, 220, 220};
   QColor axis{60, 60, 60};
   QColor series[6] = {{0, 114, 178}, {213, 94, 0}, {0, 158, 115}, {204, 121, 167}, {230, 159, 0}, {86, 180, 233}};
+  /// One colour per case in figures that overlay every case of a study: `series`, then three of
+  /// Paul Tol's colour-blind safe "muted" scheme (wine, olive, indigo); beyond nine, dashed.
+  QColor cases[9] = {{0, 114, 178}, {213, 94, 0}, {0, 158, 115}, {204, 121, 167}, {230, 159, 0}, {86, 180, 233},
+                     {136, 34, 85}, {153, 153, 51}, {51, 34, 136}};
 };
 
 /// The house style.

@@ -14,10 +14,10 @@
 #include <gtest/gtest.h>
 
 #include "core/identification.h"
-#include "core/koopman_operator.h"
 #include "core/reference.h"
 #include "core/regularisation.h"
 #include "core/simulation.h"
+#include "core/study.h"
 #include "paper_plant.h"
 
 namespace koopinv {
@@ -150,8 +150,8 @@ TEST(Regularisation, TinyLambdaReproducesTruncatedSvdFit) {
   EXPECT_EQ(ridge.threshold, 1e-8);
   EXPECT_EQ(ridge.lambda, 1e-14);
   EXPECT_TRUE(testing::sameBits(ridge.singularValues, plain.singularValues));  // the same SVD
-  // The filter f_i = 1 / (1 + lambda / rho_i^2) differs from 1 by lambda / rho_i^2 <= 1e-12
-  // (rho_i = s_i / s_1 >= 0.3 here), plus round-off of a condition-3 solve.
+  // The filter f_i = 1 / (1 + lambda / rho_i^2) differs from 1 by lambda / rho_i^2 < 3e-14
+  // (rho_i = s_i / s_1 >= 0.6 here), plus round-off of a condition-2 solve.
   EXPECT_LT((ridge.K - plain.K).norm(), 1e-12 * plain.K.norm());
   EXPECT_NEAR(ridge.residual, plain.residual, 1e-12 * Od.norm());
   EXPECT_EQ(ridge.residual, (Od - ridge.K.transpose() * O).norm());  // the documented residual
@@ -182,7 +182,7 @@ TEST(Regularisation, EqualsAugmentedLeastSquares) {
     const OperatorFit fit = ridgeFit(O, Od, 1e-8, ridgeSpec(LambdaChoice::fixed, lambda));
     const Eigen::VectorXd expected = augmentedLeastSquares(O, Od, lambda);
     EXPECT_EQ(fit.lambda, lambda);
-    // Both are backward stable; the augmented matrix has condition <= cond(O) ~ 3, so they
+    // Both are backward stable; the augmented matrix has condition <= cond(O) ~ 2, so they
     // agree to a small multiple of eps.
     EXPECT_LT((fit.K - expected).norm(), 1e-13 * expected.norm()) << "lambda " << lambda;
     // Regularisation is doing something: K differs from the unregularised one beyond that.
@@ -213,14 +213,14 @@ TEST(Regularisation, PathIsLogGridWithMonotoneTradeOff) {
       EXPECT_LE(path.norm[k], path.norm[k - 1]) << "k " << k;
       EXPECT_GE(path.residual[k], path.residual[k - 1]) << "k " << k;
     }
-    // And the trade-off is real: ||K|| shrinks by orders, the residual grows.
+    // And the trade-off is real: ||K|| shrinks, the residual grows.
     EXPECT_LT(path.norm.back(), 0.5 * path.norm.front());
     EXPECT_GT(path.residual.back(), 2.0 * path.residual.front());
   }
   // The path's residual (from the SVD) is ||O_d - K_lambda^T O|| computed directly; 1e-12
   // relative to ||O_d||: both are round-off of sums of O(||O_d||) terms.
   const OperatorFit gcv = ridgeFit(problem.O, problem.Od, 1e-8, ridgeSpec(LambdaChoice::gcv));
-  for (const std::size_t k : {std::size_t{0}, std::size_t{40}, std::size_t{90}, std::size_t{112}}) {
+  for (const std::size_t k : std::vector<std::size_t>{0, 40, 90, 112}) {
     const OperatorFit fixed =
         ridgeFit(problem.O, problem.Od, 1e-8, ridgeSpec(LambdaChoice::fixed, gcv.path.lambda[k]));
     EXPECT_NEAR(gcv.path.residual[k], fixed.residual, 1e-12 * problem.Od.norm()) << "k " << k;
@@ -234,7 +234,7 @@ TEST(Regularisation, FixedPathCriterionIsGcvByHand) {
       ridgeFit(problem.O, problem.Od, 1e-8, ridgeSpec(LambdaChoice::fixed, 0.5));
   const OperatorFit gcv = ridgeFit(problem.O, problem.Od, 1e-8, ridgeSpec(LambdaChoice::gcv));
   EXPECT_EQ(fixed.path.criterion, gcv.path.criterion);  // fixed reports the GCV curve
-  for (const std::size_t k : {std::size_t{0}, std::size_t{56}, std::size_t{80}, std::size_t{112}}) {
+  for (const std::size_t k : std::vector<std::size_t>{0, 56, 80, 112}) {
     const double expected = gcvByHand(problem.O, problem.Od, fixed.path.lambda[k]);
     // Two backward-stable computations of a residual of ~1e-2 (the noise) or more from data of
     // size ~1 and condition <= 400: 1e-9 relative is far above their round-off.
@@ -298,7 +298,7 @@ TEST(Regularisation, GcvAndHoldoutBeatUnregularisedFitOnNoisyData) {
     const OperatorFit h = ridgeFit(problem.O, problem.Od, 1e-8, ridgeSpec(LambdaChoice::holdout));
     EXPECT_EQ(p.rank, 12);  // the noise makes O full rank
     // Sensible: neither the grid's small end (no regularisation) nor its large end; the
-    // observed choices lie in 5e-5 .. 2e-3, two decades inside these bounds.
+    // observed choices lie in 5e-5 .. 2e-3, more than a decade inside these bounds.
     for (const double lambda : {g.lambda, h.lambda}) {
       EXPECT_GT(lambda, 1e-7) << "seed " << seed;
       EXPECT_LT(lambda, 1e-1) << "seed " << seed;
@@ -316,19 +316,34 @@ TEST(Regularisation, GcvAndHoldoutBeatUnregularisedFitOnNoisyData) {
 TEST(Regularisation, GcvOnConsistentDataPicksTheSmallEnd) {
   // O_d = K^T O exactly: the residual is round-off at the smallest lambda and grows like
   // lambda ||c|| / rho^2 beyond it, so GCV is smallest at the grid's small end.
-  const Eigen::MatrixXd O = randomMatrix(6, 40, 7);
-  const Eigen::VectorXd K = randomMatrix(6, 1, 8);
-  const Eigen::RowVectorXd Od = K.transpose() * O;
-  const OperatorFit fit = ridgeFit(O, Od, 1e-8, ridgeSpec(LambdaChoice::gcv));
-  EXPECT_GE(fit.lambda, kSmallestLambda);
-  EXPECT_LE(fit.lambda, fit.path.lambda[1]);  // within the first grid interval
-  // lambda / rho_min^2 ~ 1e-13 relative filter error, plus round-off.
-  EXPECT_LT((fit.K - K).norm(), 1e-12 * K.norm());
-  // The residual at the smallest lambda is ~ 1e-14 ||c|| / rho_min^2 ~ 1e-13 ||O_d||, and the
-  // path resolves it: the part of O_d outside the kept right singular vectors is formed as a
-  // vector (error ~ eps ||O_d||), not as ||O_d||^2 - ||c||^2 (error ~ sqrt(eps) ||O_d||).
-  EXPECT_LT(fit.path.residual.front(), 1e-12 * Od.norm());
-  EXPECT_LT(fit.residual, 1e-12 * Od.norm());
+  for (unsigned seed = 1; seed <= 4; ++seed) {
+    const Eigen::MatrixXd O = randomMatrix(6, 40, 100 + seed);
+    const Eigen::VectorXd K = randomMatrix(6, 1, 200 + seed);
+    const Eigen::RowVectorXd Od = K.transpose() * O;
+    const OperatorFit fit = ridgeFit(O, Od, 1e-8, ridgeSpec(LambdaChoice::gcv));
+    EXPECT_GE(fit.lambda, kSmallestLambda) << "seed " << seed;
+    EXPECT_LE(fit.lambda, fit.path.lambda[1]) << "seed " << seed;  // the first grid interval
+    // lambda / rho_min^2 < 4e-14 relative filter error (rho_min >= 0.5), plus round-off.
+    EXPECT_LT((fit.K - K).norm(), 1e-12 * K.norm()) << "seed " << seed;
+    // The residual at the smallest lambda is ~ 1e-14 ||c|| / rho_min^2 ~ 2e-14 ||O_d||.
+    EXPECT_LT(fit.path.residual.front(), 1e-12 * Od.norm()) << "seed " << seed;
+    EXPECT_LT(fit.residual, 1e-12 * Od.norm()) << "seed " << seed;
+  }
+}
+
+TEST(Regularisation, SmallPathResidualIsResolved) {
+  // O_d = K^T O + 1e-10 w with w a unit vector orthogonal to the rows of O: the residual is
+  // 1e-10 at every small lambda. The part of O_d outside the kept right singular vectors is
+  // formed as a vector (error ~ eps ||O_d|| ~ 1e-15), not as ||O_d||^2 - ||c||^2, whose
+  // cancellation would leave an error of ~ sqrt(eps) ||O_d|| ~ 1e-7.
+  const Eigen::MatrixXd O = randomMatrix(6, 40, 22);
+  const Eigen::VectorXd K = randomMatrix(6, 1, 23);
+  const Eigen::MatrixXd Q = Eigen::MatrixXd(O.transpose()).householderQr().householderQ();
+  const Eigen::RowVectorXd Od = K.transpose() * O + 1e-10 * Q.col(6).transpose();
+  const OperatorFit fit = ridgeFit(O, Od, 1e-8, ridgeSpec(LambdaChoice::fixed, 1e-14));
+  // 1e-4 relative: the 1e-15 round-off above, and the lambda part ~ 1e-13 adds in quadrature.
+  EXPECT_NEAR(fit.path.residual.front(), 1e-10, 1e-14);
+  EXPECT_NEAR(fit.residual, 1e-10, 1e-14);  // computed directly, as a check of the construction
 }
 
 TEST(Regularisation, ChosenLambdaLiesNextToGridMinimumAndReplaysBitForBit) {
@@ -370,9 +385,9 @@ TEST(Regularisation, HoldoutCriterionUsesTheDocumentedColumns) {
   const Eigen::RowVectorXd Od = randomMatrix(1, 20, 10);
   const std::vector<Eigen::Index> held{3, 7, 11, 15, 19};
   const OperatorFit fit = ridgeFit(O, Od, 1e-8, ridgeSpec(LambdaChoice::holdout, 0.0, every));
-  for (const std::size_t k : {std::size_t{0}, std::size_t{60}, std::size_t{100}, std::size_t{112}}) {
+  for (const std::size_t k : std::vector<std::size_t>{0, 60, 100, 112}) {
     const double expected = holdoutByHand(O, Od, held, fit.path.lambda[k]);
-    // Two backward-stable solves of a condition ~ 5 problem: 1e-12 relative.
+    // Two backward-stable solves of a condition ~ 1.5 problem: 1e-12 relative.
     EXPECT_NEAR(fit.path.criterion[k], expected, 1e-12 * expected) << "k " << k;
   }
 
@@ -383,10 +398,12 @@ TEST(Regularisation, HoldoutCriterionUsesTheDocumentedColumns) {
   Eigen::RowVectorXd poisoned = Ktrue.transpose() * O;
   const Eigen::RowVectorXd clean = poisoned;
   for (Eigen::Index j = every - 1; j < 20; j += every) poisoned(j) += 1.0;
-  const OperatorFit seen = ridgeFit(O, poisoned, 1e-8, ridgeSpec(LambdaChoice::holdout, 0.0, every));
+  const OperatorFit seen =
+      ridgeFit(O, poisoned, 1e-8, ridgeSpec(LambdaChoice::holdout, 0.0, every));
   // Filter error at lambda = 1e-14 and round-off: 1e-12.
   EXPECT_NEAR(seen.path.criterion.front(), 1.0, 1e-12);
-  const OperatorFit unseen = ridgeFit(O, clean, 1e-8, ridgeSpec(LambdaChoice::holdout, 0.0, every));
+  const OperatorFit unseen =
+      ridgeFit(O, clean, 1e-8, ridgeSpec(LambdaChoice::holdout, 0.0, every));
   EXPECT_LT(unseen.path.criterion.front(), 1e-12);
   // The same poison on a fitting column (j = 0) reaches the fit, not only the criterion.
   Eigen::RowVectorXd fitPoisoned = clean;
@@ -414,7 +431,8 @@ TEST(Regularisation, RejectsBadArguments) {
   EXPECT_NE(rejection(O, Od, 1e-8, ridgeSpec(LambdaChoice::holdout, 0.0, 1))
                 .find("holdout_every is 1; expected an integer >= 2"),
             std::string::npos);
-  EXPECT_NE(rejection(O, Od, 1e-8, ridgeSpec(LambdaChoice::holdout, 0.0, 0)).find("holdout_every is 0"),
+  EXPECT_NE(rejection(O, Od, 1e-8, ridgeSpec(LambdaChoice::holdout, 0.0, 0))
+                .find("holdout_every is 0"),
             std::string::npos);
   // 11 samples with k = 12: nothing held out. 2 samples with k = 2: one left for fitting.
   EXPECT_NE(rejection(randomMatrix(3, 11, 14), randomMatrix(1, 11, 15), 1e-8,
@@ -440,30 +458,24 @@ TEST(Regularisation, RejectsBadArguments) {
             std::string::npos);
 }
 
-/// The paper's identification experiments with disturbance levels a_w = a_h = `level`,
-/// built from testing::paperCase() (study.cpp's experimentPlan does the same from a CaseSpec).
+/// The paper's identification experiments (testing::paperCase()) with disturbance levels
+/// a_w = a_h = `level`: O (42 x 100) and O_d = y_d(t_j) (Eq. (27)).
 struct PaperData {
   Eigen::MatrixXd O;
   Eigen::RowVectorXd Od;
 };
 
 PaperData paperData(double level, std::uint64_t seed) {
-  const CaseSpec spec = testing::paperCase();
-  ExperimentPlan plan;
-  plan.shape = OperatorShape{spec.op.N, spec.op.dt, spec.relative_degree};
-  plan.step = spec.simulation.step;
-  plan.method = spec.simulation.identify_with;
-  plan.dtSteps = wholeSteps(spec.op.dt, plan.step);
-  const SampleSpec& samples = spec.identification.samples;
-  for (int j = 0; j < samples.count; ++j) plan.sampleSteps.push_back(wholeSteps(samples.time(j), plan.step));
-  plan.disturbance = Disturbance{level, level, plan.step};
-  const Eigen::MatrixXd basis =
-      basisOnGrid(spec.reference, plan.shape, plan.step, plan.dtSteps, plan.sampleSteps.back());
+  CaseSpec spec = testing::paperCase();
+  spec.identification.disturbance = Disturbance{level, level, spec.simulation.step};
+  const ExperimentPlan plan = experimentPlan(spec);
   const Discretisation disc = discretise(spec.plant, plan.step, plan.method);
   PaperData data;
-  data.O = averagedOutputs(spec.plant, disc, basis, plan, seed);
+  data.O = averagedOutputs(spec.plant, disc, experimentInputs(spec.reference, plan), plan, seed);
+  const SampleSpec& samples = spec.identification.samples;
   data.Od.resize(samples.count);
-  for (int j = 0; j < samples.count; ++j) data.Od(j) = referenceValue(spec.reference, samples.time(j), 0);
+  for (int j = 0; j < samples.count; ++j)
+    data.Od(j) = referenceValue(spec.reference, samples.time(j), 0);
   return data;
 }
 
