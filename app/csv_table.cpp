@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include <QFile>
+#include <QLocale>
 
 #include "app/study_file.h"
 
@@ -120,7 +121,7 @@ QByteArray csvText(const QStringList& header, const std::vector<std::vector<doub
   for (std::size_t r = 0; r < rows; ++r) {
     for (std::size_t c = 0; c < columns.size(); ++c) {
       if (c > 0) text += ',';
-      text += QByteArray::number(columns[c][r], 'g', 17);
+      text += QByteArray::number(columns[c][r], 'g', QLocale::FloatingPointShortest);
     }
     text += '\n';
   }

@@ -3,8 +3,8 @@
 /// Numeric CSV files: the experiment plans koopinv writes and the measurements it reads back.
 ///
 /// Format: UTF-8 text, comma-separated, one header line naming the columns, then one line per
-/// sample with a finite number in every cell. Numbers are written with 17 significant digits,
-/// which read back to the same double. The decimal point is '.': a decimal comma (`0,5`) cannot
+/// sample with a finite number in every cell. Numbers are written with at most 17 significant
+/// digits: the shortest text that reads back to the same double (lossless). The decimal point is '.': a decimal comma (`0,5`) cannot
 /// be told from two cells of a comma-separated file and is refused with a hint, as is a
 /// semicolon-separated file. Blank lines, surrounding spaces and Windows line ends are accepted;
 /// a leading UTF-8 byte-order mark is skipped.
@@ -41,8 +41,8 @@ CsvTable readCsv(const QString& path, const QStringList& required, const QString
 CsvTable parseCsv(const QByteArray& text, const QString& path, const QStringList& required,
                   const QStringList& optional = {});
 
-/// The text of a table: the header, then the columns (equal lengths) with 17 significant
-/// digits.
+/// The text of a table: the header, then the columns (equal lengths), each number the shortest
+/// text that reads back to the same double.
 QByteArray csvText(const QStringList& header, const std::vector<std::vector<double>>& columns);
 
 }  // namespace koopinv::app

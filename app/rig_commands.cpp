@@ -46,6 +46,14 @@ constexpr int kPlanFormatVersion = 1;
 /// read back exactly; a hand-made file may carry a little round-off).
 constexpr double kTimeTolerance = 1e-9;
 
+/// t_k = k h, computed as k / (1 / h) when 1 / h is a whole number (0.01, 0.005, 0.25, ...): the
+/// correctly rounded decimal time, so the files read 0.49 and not 0.49000000000000005.
+double gridTime(Eigen::Index k, double step) {
+  const double perSecond = std::round(1.0 / step);
+  if (perSecond >= 1.0 && std::abs(perSecond * step - 1.0) < 1e-12) return static_cast<double>(k) / perSecond;
+  return static_cast<double>(k) * step;
+}
+
 QString software() {
   return QStringLiteral("koopinv %1 (%2)").arg(QStringLiteral(KOOPINV_VERSION), QStringLiteral(KOOPINV_GIT_DESCRIBE));
 }
@@ -171,7 +179,7 @@ QString experimentInput(const ExperimentPlan& plan, int e) {
 
 QJsonArray times(const std::vector<Eigen::Index>& steps, double step) {
   QJsonArray array;
-  for (const Eigen::Index k : steps) array.append(static_cast<double>(k) * step);
+  for (const Eigen::Index k : steps) array.append(gridTime(k, step));
   return array;
 }
 
@@ -241,7 +249,7 @@ Eigen::RowVectorXd valuesAt(const CsvTable& table, const QString& name, const st
                            .arg(QString::fromStdString(numberText(t[i])), QString::fromStdString(numberText(t[i - 1]))));
   Eigen::RowVectorXd values(static_cast<Eigen::Index>(steps.size()));
   for (std::size_t i = 0; i < steps.size(); ++i) {
-    const double time = static_cast<double>(steps[i]) * step;
+    const double time = gridTime(steps[i], step);
     const double tolerance = kTimeTolerance * std::max(1.0, std::abs(time));
     const auto upper = std::lower_bound(t.begin(), t.end(), time - tolerance);
     const std::size_t at = static_cast<std::size_t>(upper - t.begin());
@@ -254,8 +262,8 @@ Eigen::RowVectorXd valuesAt(const CsvTable& table, const QString& name, const st
     if (at == 0 || at == t.size())
       throw InputError(table.path, QStringLiteral("no sample at t = %1, which the identification reads (%2; the plan reads from %3 to %4)")
                                        .arg(QString::fromStdString(numberText(time)), covered,
-                                            QString::fromStdString(numberText(static_cast<double>(steps.front()) * step)),
-                                            QString::fromStdString(numberText(static_cast<double>(steps.back()) * step))));
+                                            QString::fromStdString(numberText(gridTime(steps.front(), step))),
+                                            QString::fromStdString(numberText(gridTime(steps.back(), step)))));
     if (!interpolate)
       throw InputError(table.path, QStringLiteral("no sample at t = %1, which the identification reads (the nearest are t = %2 and %3); "
                                                   "record on the plan's grid, or pass --interpolate to interpolate linearly")
@@ -280,7 +288,7 @@ const QString kDesignUsage = QStringLiteral(
 QString planText(const Plan& plan, const QString& label, const QStringList& files) {
   const ExperimentPlan& p = plan.experiments;
   const OperatorShape& shape = p.shape;
-  const double duration = static_cast<double>(p.lastStep()) * p.step;
+  const double duration = gridTime(p.lastStep(), p.step);
   const std::vector<Eigen::Index> read = readingSteps(p);
   const auto num = [](double x) { return QString::fromStdString(numberText(x)); };
   QString text;
@@ -318,7 +326,7 @@ QString planText(const Plan& plan, const QString& label, const QStringList& file
                          "  Numbers with a decimal point (0.5, not 0,5), comma-separated, no empty cells.\n")
               .arg(p.repetitions)
               .arg(read.size())
-              .arg(num(static_cast<double>(read.front()) * p.step), num(static_cast<double>(read.back()) * p.step), num(p.step));
+              .arg(num(gridTime(read.front(), p.step)), num(gridTime(read.back(), p.step)), num(p.step));
   text += QStringLiteral("\nThen\n"
                          "  koopinv identify %1 --measured MEASURED_DIR\n"
                          "  koopinv feedforward RUN_ID --reference REF -o u.csv\n").arg(plan.directory);
@@ -350,7 +358,7 @@ int design(const QStringList& arguments) {
   FolderWriter folder(out, QStringLiteral("--out"));
   const int count = plan.experiments();
   std::vector<double> t(static_cast<std::size_t>(plan.lastStep() + 1));
-  for (std::size_t k = 0; k < t.size(); ++k) t[k] = static_cast<double>(k) * plan.step;
+  for (std::size_t k = 0; k < t.size(); ++k) t[k] = gridTime(static_cast<Eigen::Index>(k), plan.step);
   QJsonArray experiments;
   QStringList files;
   for (int e = 0; e < count; ++e) {
@@ -380,7 +388,7 @@ int design(const QStringList& arguments) {
       {QStringLiteral("design"), QString::fromUtf8(designName(plan.design))},
       {QStringLiteral("derivatives"), QString::fromUtf8(derivativeSourceName(plan.derivatives))},
       {QStringLiteral("repetitions"), plan.repetitions},
-      {QStringLiteral("duration"), static_cast<double>(plan.lastStep()) * plan.step},
+      {QStringLiteral("duration"), gridTime(plan.lastStep(), plan.step)},
       {QStringLiteral("sample_times"), times(plan.sampleSteps, plan.step)},
       {QStringLiteral("reading_times"), times(readingSteps(plan), plan.step)},
       {QStringLiteral("experiments"), experiments},
@@ -398,7 +406,7 @@ int design(const QStringList& arguments) {
   writeOut(QStringLiteral("koopinv: design: %1 experiment(s) x %2 repetition(s) of %3 s each in %4 (read PLAN.txt)\n")
                .arg(count)
                .arg(plan.repetitions)
-               .arg(QString::fromStdString(numberText(static_cast<double>(plan.lastStep()) * plan.step)), out));
+               .arg(QString::fromStdString(numberText(gridTime(plan.lastStep(), plan.step))), out));
   return kSuccess;
 }
 
@@ -515,7 +523,7 @@ int simulateRig(const QStringList& arguments) {
   std::vector<Eigen::Index> every(static_cast<std::size_t>(p.lastStep() + 1));
   for (std::size_t k = 0; k < every.size(); ++k) every[k] = static_cast<Eigen::Index>(k);
   std::vector<double> t(every.size());
-  for (std::size_t k = 0; k < t.size(); ++k) t[k] = static_cast<double>(k) * p.step;
+  for (std::size_t k = 0; k < t.size(); ++k) t[k] = gridTime(static_cast<Eigen::Index>(k), p.step);
 
   FolderWriter folder(parser.value(QStringLiteral("out")), QStringLiteral("--out"));
   for (int m = 0; m < p.repetitions; ++m) {
@@ -855,7 +863,7 @@ int feedforward(const QStringList& arguments) {
     const Eigen::MatrixXd basis = basisOnGrid(ref, shape, step, dtSteps, first, kb);
     const Eigen::RowVectorXd input = operatorInput(K, basis);  // Eq. (9)
     for (Eigen::Index k = first; k <= kb; ++k) {
-      t.push_back(static_cast<double>(k) * step);
+      t.push_back(gridTime(k, step));
       u.push_back(input(k - first));
     }
   }

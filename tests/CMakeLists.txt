@@ -27,8 +27,10 @@ gtest_discover_tests(koopinv_app_tests DISCOVERY_TIMEOUT 60)
 # End-to-end tests run the real binary.
 add_executable(koopinv_cli_tests
   cli/test_cli.cpp
+  cli/test_rig_cli.cpp
 )
 target_link_libraries(koopinv_cli_tests PRIVATE Qt6::Core GTest::gtest_main)
+target_include_directories(koopinv_cli_tests PRIVATE ${CMAKE_SOURCE_DIR})
 target_compile_definitions(koopinv_cli_tests PRIVATE
   KOOPINV_BINARY="$<TARGET_FILE:koopinv>"
   KOOPINV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
@@ -55,6 +57,7 @@ gtest_discover_tests(koopinv_runs_cli_tests DISCOVERY_TIMEOUT 60)
 # SQLite itself to show that a report draws what is stored.
 add_executable(koopinv_report_cli_tests
   cli/test_report_cli.cpp
+  cli/test_report_beyond_cli.cpp
 )
 target_link_libraries(koopinv_report_cli_tests PRIVATE Qt6::Core Qt6::Gui SQLite::SQLite3 GTest::gtest_main)
 target_include_directories(koopinv_report_cli_tests PRIVATE ${CMAKE_SOURCE_DIR})
