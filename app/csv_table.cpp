@@ -121,7 +121,9 @@ QByteArray csvText(const QStringList& header, const std::vector<std::vector<doub
   for (std::size_t r = 0; r < rows; ++r) {
     for (std::size_t c = 0; c < columns.size(); ++c) {
       if (c > 0) text += ',';
-      text += QByteArray::number(columns[c][r], 'g', QLocale::FloatingPointShortest);
+      const double x = columns[c][r];
+      // Qt writes -0.0 as "0"; the sign is kept, as every other bit is.
+      text += x == 0.0 && std::signbit(x) ? QByteArray("-0") : QByteArray::number(x, 'g', QLocale::FloatingPointShortest);
     }
     text += '\n';
   }

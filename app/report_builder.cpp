@@ -6,6 +6,7 @@
 #include <QDir>
 #include <QJsonArray>
 #include <QJsonDocument>
+#include <QRegularExpression>
 
 #include "app/builtin_studies.h"
 #include "app/json_values.h"
@@ -15,6 +16,26 @@
 namespace koopinv::app {
 namespace {
 
+/// A folder as a shell reads it: quoted when it holds anything but letters, digits and ./_-.
+QString shellWord(const QString& path) {
+  static const QRegularExpression plain(QStringLiteral("^[A-Za-z0-9_./-]+$"));
+  if (plain.match(path).hasMatch()) return path;
+  return QLatin1Char('\'') + QString(path).replace(QLatin1Char('\''), QStringLiteral("'\\''")) + QLatin1Char('\'');
+}
+
+/// The measurement of a run of koopinv identify (app/rig_commands.cpp), as the report shows it.
+reports::Measurement measurementOf(const QJsonObject& stored) {
+  reports::Measurement m;
+  m.plan = stored[QStringLiteral("plan")].toString();
+  m.measured = stored[QStringLiteral("measured")].toString();
+  m.interpolated = stored[QStringLiteral("interpolated")].toBool();
+  m.files = static_cast<int>(stored[QStringLiteral("files")].toArray().size());
+  const QJsonObject manifest = stored[QStringLiteral("manifest")].toObject();
+  m.experiments = static_cast<int>(manifest[QStringLiteral("experiments")].toArray().size());
+  m.repetitions = manifest[QStringLiteral("repetitions")].toInt(1);
+  return m;
+}
+
 reports::ReportRun reportRun(const StoredRun& stored) {
   reports::ReportRun run;
   run.id = stored.id;
@@ -23,8 +44,16 @@ reports::ReportRun reportRun(const StoredRun& stored) {
   run.seed = stored.seed;
   const RunProvenance& p = stored.provenance;
   run.command = p.command;
-  const QString study = stored.source == QStringLiteral("built-in") ? stored.study : stored.source;
-  run.replay = QStringLiteral("koopinv run %1 --seed %2").arg(study).arg(stored.seed);
+  if (!stored.measurement.isEmpty()) {
+    // Identified from measured files: replayed from the same files, not by a simulation.
+    run.measurement = measurementOf(stored.measurement);
+    run.replay = QStringLiteral("koopinv identify %1 --measured %2%3")
+                     .arg(shellWord(run.measurement->plan), shellWord(run.measurement->measured),
+                          run.measurement->interpolated ? QStringLiteral(" --interpolate") : QString());
+  } else {
+    const QString study = stored.source == QStringLiteral("built-in") ? stored.study : stored.source;
+    run.replay = QStringLiteral("koopinv run %1 --seed %2").arg(study).arg(stored.seed);
+  }
   run.started = p.started;
   run.finished = p.finished;
   run.wallSeconds = p.wallSeconds;

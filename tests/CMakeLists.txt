@@ -12,6 +12,7 @@ add_executable(koopinv_core_tests
   core/test_paper_numbers.cpp
   core/test_model_inverse.cpp
   core/test_regularisation.cpp
+  core/test_differentiator.cpp
 )
 target_link_libraries(koopinv_core_tests PRIVATE koopinv_core GTest::gtest_main)
 gtest_discover_tests(koopinv_core_tests DISCOVERY_TIMEOUT 60)
@@ -20,6 +21,7 @@ add_executable(koopinv_app_tests
   app/test_study_file.cpp
   app/test_run_database.cpp
   app/test_beyond_paper.cpp
+  app/test_csv_table.cpp
 )
 target_link_libraries(koopinv_app_tests PRIVATE koopinv_app GTest::gtest_main)
 gtest_discover_tests(koopinv_app_tests DISCOVERY_TIMEOUT 60)

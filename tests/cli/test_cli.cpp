@@ -278,7 +278,7 @@ QStringList withStudy(const QTemporaryDir& dir, const std::function<void(QJsonOb
 const std::vector<BadInput>& badInputs() {
   static const std::vector<BadInput> rows = {
       {"unknown command", [](const QTemporaryDir&) { return QStringList{QStringLiteral("fly")}; },
-       "unknown command 'fly' (expected run, runs, report, compare, db or studies)"},
+       "unknown command 'fly' (expected run, runs, report, compare, db, studies, design, simulate-rig, identify or feedforward)"},
       {"no command", [](const QTemporaryDir&) { return QStringList{}; }, "expected a command"},
       {"seeds not a range", [](const QTemporaryDir&) { return QStringList{QStringLiteral("run"), QStringLiteral("--seeds"), QStringLiteral("1..3")}; },
        "--seeds: expected a range A-B of non-negative integers, got '1..3'"},
