@@ -305,9 +305,13 @@ int runCommand(const QStringList& arguments) {
 
   std::vector<RunRequest> requests;
   for (const LoadedStudy& loaded : studies) {
-    const std::vector<std::uint64_t> runSeeds = seeds                       ? *seeds
-                                                : !loaded.study.seeds.empty() ? loaded.study.seeds
-                                                                              : std::vector<std::uint64_t>{loaded.study.seed};
+    // --seed/--seeds, else the study's list of seeds, else its seed.
+    std::vector<std::uint64_t> runSeeds{loaded.study.seed};
+    if (seeds) {
+      runSeeds = *seeds;
+    } else if (!loaded.study.seeds.empty()) {
+      runSeeds = loaded.study.seeds;
+    }
     for (const std::uint64_t seed : runSeeds) requests.push_back({&loaded, seed});
   }
   const std::vector<RunResult> runs = executeRuns(requests, threads, progressBar());

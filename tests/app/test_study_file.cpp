@@ -130,18 +130,7 @@ void expectSameCase(const CaseSpec& a, const CaseSpec& b) {
   EXPECT_EQ(a.plant.G, b.plant.G);
   EXPECT_EQ(a.plant.x0, b.plant.x0);
   EXPECT_EQ(a.relative_degree, b.relative_degree);
-  EXPECT_EQ(a.reference.kind, b.reference.kind);
-  ASSERT_EQ(a.reference.components.size(), b.reference.components.size());
-  for (std::size_t i = 0; i < a.reference.components.size(); ++i) {
-    EXPECT_EQ(a.reference.components[i].amplitude, b.reference.components[i].amplitude);
-    EXPECT_EQ(a.reference.components[i].frequency, b.reference.components[i].frequency);
-    EXPECT_EQ(a.reference.components[i].phase, b.reference.components[i].phase);
-  }
-  EXPECT_EQ(a.reference.from, b.reference.from);
-  EXPECT_EQ(a.reference.to, b.reference.to);
-  EXPECT_EQ(a.reference.start, b.reference.start);
-  EXPECT_EQ(a.reference.end, b.reference.end);
-  EXPECT_EQ(a.reference.smoothness, b.reference.smoothness);
+  expectSameReference(a.reference, b.reference);
   EXPECT_EQ(a.op.N, b.op.N);
   EXPECT_EQ(a.op.dt, b.op.dt);
   EXPECT_EQ(a.simulation.step, b.simulation.step);
