@@ -188,15 +188,6 @@ QString windowText(const CaseView& view) {
   return QStringLiteral("evaluation window [%1, %2] s").arg(view.windowBegin).arg(view.windowEnd);
 }
 
-/// The q-quantile of `v` (not empty), linearly interpolated between order statistics.
-double quantile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const std::size_t i = static_cast<std::size_t>(pos);
-  const double f = pos - static_cast<double>(i);
-  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
-}
-
 /// The pen of case i in a figure with a curve per case: the style's case colours, then dashed.
 QPen casePen(int i) {
   const Style& s = style();
@@ -273,6 +264,14 @@ QString shortNumber(double value) {
   }
   if (exponent >= -2 && exponent <= 2) return QString::number(mantissa * std::pow(10.0, exponent), 'g', 2);
   return QStringLiteral("%1e%2").arg(mantissa, 0, 'f', 1).arg(exponent);
+}
+
+double quantile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const std::size_t i = static_cast<std::size_t>(pos);
+  const double f = pos - static_cast<double>(i);
+  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
 }
 
 QString runCaption(const CaseView& view) {
@@ -810,16 +809,20 @@ std::optional<RepetitionSweepView> repetitionSweepOf(const std::vector<CaseView>
   view.first = cases.front();
   view.metric = QStringLiteral("RMS of C x - y_d on the window (clean_rms_error)");
   std::vector<std::map<int, std::vector<double>>> byLevel;
+  std::vector<std::map<int, std::vector<CaseView>>> entriesByLevel;
   std::set<std::int64_t> runs;
   for (const CaseView& c : cases) {
     const QRegularExpressionMatch match = pattern.match(c.label);
     if (!match.hasMatch() || match.captured(2).toInt() != c.repetitions) return std::nullopt;
     auto level = std::find_if(view.levels.begin(), view.levels.end(), [&](const RepetitionLevel& l) { return l.label == match.captured(1); });
     if (level == view.levels.end()) {
-      level = view.levels.insert(view.levels.end(), RepetitionLevel{match.captured(1), {}, {}, {}, {}, {}, 0});
+      level = view.levels.insert(view.levels.end(), RepetitionLevel{match.captured(1), {}, {}, {}, {}, {}, 0, {}});
       byLevel.emplace_back();
+      entriesByLevel.emplace_back();
     }
-    std::vector<double>& values = byLevel[static_cast<std::size_t>(level - view.levels.begin())][c.repetitions];
+    const auto k = static_cast<std::size_t>(level - view.levels.begin());
+    std::vector<double>& values = byLevel[k][c.repetitions];
+    entriesByLevel[k][c.repetitions].push_back(c);
     runs.insert(c.runId);
     if (c.result->tracking.metrics) {
       values.push_back(c.result->tracking.metrics->clean_rms_error);
@@ -833,6 +836,7 @@ std::optional<RepetitionSweepView> repetitionSweepOf(const std::vector<CaseView>
     for (const auto& [M, values] : byLevel[k]) {
       level.M.push_back(M);
       level.error.push_back(values);
+      level.entries.push_back(entriesByLevel[k][M]);
       const auto q = [&values](double p) { return values.empty() ? std::numeric_limits<double>::quiet_NaN() : quantile(values, p); };
       level.median.push_back(q(0.5));
       level.lower.push_back(q(0.25));

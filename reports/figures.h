@@ -82,6 +82,7 @@ struct RepetitionLevel {
   std::vector<double> median;              ///< per M; NaN when every run diverged
   std::vector<double> lower, upper;        ///< per M, the quartiles; NaN when every run diverged
   int diverged = 0;                        ///< entries left out, over all M
+  std::vector<std::vector<CaseView>> entries;  ///< per M, the entry of every run, diverged ones too
 };
 
 /// Theorem 2 over noise levels: a study whose cases are labelled "<level> M=<M>" (or
@@ -101,6 +102,10 @@ std::optional<RepetitionSweepView> repetitionSweepOf(const std::vector<CaseView>
 /// The least-squares slope of log median error against log M (Theorem 2: -1/2); NaN with fewer
 /// than two finite medians.
 double repetitionSlope(const RepetitionLevel& level);
+
+/// The q-quantile of `values` (not empty), linearly interpolated between order statistics: the
+/// medians and quartiles over seeds of the figures and tables.
+double quantile(std::vector<double> values, double q);
 
 /// "paper-disturbed, run 12 (seed 1)"
 QString runCaption(const CaseView& view);

@@ -121,6 +121,42 @@ bool hasTestReferences(const ReportRun& run) {
   return std::any_of(run.results.begin(), run.results.end(), [](const CaseResult& r) { return !r.reference.empty(); });
 }
 
+/// A run with more identified cases than this draws the identification of kRepresentativeCases.
+constexpr std::size_t kMostIdentificationFigures = 8;
+constexpr std::size_t kRepresentativeCases = 4;
+
+/// The entries of a run with an identification to draw: every listed case with a K, once per
+/// case for a run with test references (K is the same in every entry of a case).
+std::vector<std::size_t> identifiedEntries(const ReportRun& run) {
+  const bool perCase = hasTestReferences(run);
+  std::vector<std::size_t> entries;
+  for (std::size_t i = 0; i < run.results.size(); ++i) {
+    if (listedCases(run) && !hasSeries(run.results[i])) continue;
+    if (run.results[i].fit.K.size() == 0) continue;  // a model-based baseline
+    if (perCase && i > 0 && run.results[i].caseLabel == run.results[i - 1].caseLabel) continue;
+    entries.push_back(i);
+  }
+  return entries;
+}
+
+/// The identified entries whose identification is drawn: all of them, or when there are more
+/// than kMostIdentificationFigures, kRepresentativeCases evenly spaced in the study's order (the
+/// first, the last and between: for a sweep over noise levels and M, low noise at small M to
+/// high noise at large M).
+std::vector<std::size_t> drawnIdentifications(const ReportRun& run) {
+  const std::vector<std::size_t> all = identifiedEntries(run);
+  if (all.size() <= kMostIdentificationFigures) return all;
+  std::vector<std::size_t> drawn;
+  for (std::size_t k = 0; k < kRepresentativeCases; ++k)
+    drawn.push_back(all[(k * (all.size() - 1) + (kRepresentativeCases - 1) / 2) / (kRepresentativeCases - 1)]);
+  return drawn;
+}
+
+/// The label of entry i as its identification is named: the case's for a run with test references.
+QString identifiedLabel(const ReportRun& run, std::size_t i) {
+  return QString::fromStdString(hasTestReferences(run) ? run.results[i].caseLabel : run.results[i].label);
+}
+
 /// The series of one test reference's tracking figure (errors: of its error figure): t and y_d
 /// of the longest entry, then each entry's C x (or |C x - y_d|); a diverged entry's series is
 /// shorter, the first values of t.
@@ -363,16 +399,20 @@ std::vector<FigureJob> figureJobs(const Report& report) {
   }
   for (const ReportRun* run : shown) addRegularisation(*run);
   for (const ReportRun* run : shown) {
-    const bool perCase = hasTestReferences(*run);  // K is the same in every entry of a case
-    for (std::size_t i = 0; i < run->results.size(); ++i) {
-      if (listedCases(*run) && !hasSeries(run->results[i])) continue;
-      if (run->results[i].fit.K.size() == 0) continue;  // a model-based baseline
-      if (perCase && i > 0 && run->results[i].caseLabel == run->results[i - 1].caseLabel) continue;
+    const std::size_t identified = identifiedEntries(*run).size();
+    const std::vector<std::size_t> drawn = drawnIdentifications(*run);
+    for (const std::size_t i : drawn) {
       CaseView view = caseView(*run, i);
-      if (perCase) view.label = QString::fromStdString(run->results[i].caseLabel);
+      view.label = identifiedLabel(*run, i);
+      QString source;  // where O came from, when not from the study's simulated experiments
+      if (run->measurement)
+        source = QStringLiteral(", from %1 measured files").arg(run->measurement->files);
+      QString sample;  // when the figures show a handful of the cases
+      if (drawn.size() < identified)
+        sample = QStringLiteral(" One of %1 representative cases of the %2 (see the note under the tables).").arg(drawn.size()).arg(identified);
       jobs.push_back({stem(QStringLiteral("identification")),
-                      QStringLiteral("Identification of %1, case %2: singular values of O with the rank threshold, and the entries of K by shift.")
-                          .arg(runCaption(view), view.label),
+                      QStringLiteral("Identification of %1, case %2%3: singular values of O with the rank threshold, and the entries of K by shift.%4")
+                          .arg(runCaption(view), view.label, source, sample),
                       [view](QCustomPlot& p) { diagnosticsFigure(p, view); }, {}, {run},
                       {{view.label + QStringLiteral(": singular values"), run->results[i].fit.singularValues.transpose()},
                        {view.label + QStringLiteral(": K"), run->results[i].fit.K.transpose()}}});
@@ -411,6 +451,10 @@ QString plantSection(const ReportRun& run) {
   QString html = QStringLiteral("<h2>The plant of %1</h2>").arg(esc(run.study));
   html += QStringLiteral("<p>dx/dt = A x + B u + G w,&nbsp;&nbsp; y = C x + h,&nbsp;&nbsp; x(0) = x0 (Eq. 2); the method "
                          "sees only the relative degree r.</p>");
+  if (run.measurement)
+    html += QStringLiteral("<p>Run %1 was identified from measured files: this is the model of the study its plan was designed "
+                           "from, not the plant that was measured.</p>")
+                .arg(run.id);
   html += QStringLiteral("<table cellpadding=\"3\" style=\"%1\"><tr><td valign=\"top\"><pre>A =\n%2</pre></td>"
                          "<td valign=\"top\"><pre>B^T = %3\nC   = %4\nG^T = %5\nx0^T = %6</pre></td></tr></table>")
               .arg(QLatin1String(kTableStyle), esc(matrixText(plant.A)), esc(matrixText(plant.B.transpose())),
@@ -456,6 +500,57 @@ std::pair<QString, QString> paperClaim(const ReportRun& run, std::size_t i) {
   return {QStringLiteral("-"), QStringLiteral("-")};
 }
 
+/// A study with more entries than this over several runs lists its first run in the tables.
+constexpr std::size_t kMostTableEntries = 40;
+
+/// How the tables of every entry show a study's runs (report.h).
+enum class Listing {
+  everyEntry,  ///< a row per entry of every run
+  firstRun,    ///< the entries of the study's first run in the report
+  perLevel     ///< a sweep over M over several runs: per noise level, the median over the runs per M
+};
+
+Listing listingOf(const Report& report, const QString& study) {
+  const std::vector<const ReportRun*> runs = studyRuns(report, study);
+  if (runs.size() < 2) return Listing::everyEntry;
+  if (repetitionSweepOf(studyCases(report, study))) return Listing::perLevel;
+  std::size_t entries = 0;
+  for (const ReportRun* run : runs)
+    for (const CaseResult& r : run->results) entries += !listedCases(*run) || hasSeries(r);
+  return entries > kMostTableEntries ? Listing::firstRun : Listing::everyEntry;
+}
+
+/// Whether the tables of every entry list the entries of `run`.
+bool listsEntries(const Report& report, const ReportRun& run, Listing listing) {
+  if (listing == Listing::perLevel) return false;
+  return listing == Listing::everyEntry || studyRuns(report, run.study).front() == &run;
+}
+
+/// What the tables leave out of a study, or nothing.
+QString listingNote(const Report& report, const QString& study, Listing listing) {
+  const std::vector<const ReportRun*> runs = studyRuns(report, study);
+  std::size_t entries = 0;
+  QStringList others;
+  for (const ReportRun* run : runs) {
+    entries += run->results.size();
+    if (run != runs.front()) others << QString::number(run->id);
+  }
+  if (listing == Listing::perLevel)
+    return QStringLiteral("%1: the %2 entries of its %3 runs (seeds) are summarised per noise level below, the median over the "
+                          "runs for each M; every entry is in the database (koopinv runs show ID) and its error in the sidecar "
+                          "of the noise-sweep figure")
+        .arg(study)
+        .arg(entries)
+        .arg(runs.size());
+  if (listing == Listing::firstRun)
+    return QStringLiteral("%1: the tables list the entries of its first run, run %2; its other runs (%3) have the same cases, "
+                          "summarised over the seeds below, and every entry is in the database (koopinv runs show ID)")
+        .arg(study)
+        .arg(runs.front()->id)
+        .arg(others.join(QStringLiteral(", ")));
+  return QString();
+}
+
 /// Per study and case, the metrics over the seeds of the report's runs (when a study has
 /// several runs): single seeds vary a lot under noise, means do not.
 QString seedSummary(const Report& report) {
@@ -477,7 +572,7 @@ QString seedSummary(const Report& report) {
   }
   QString rows;
   for (const Key& key : order) {
-    if (runsOf[key.study] < 2) continue;
+    if (runsOf[key.study] < 2 || listingOf(report, key.study) == Listing::perLevel) continue;  // summarised per level
     const auto& list = byCase[key];
     if (list.empty()) continue;
     const auto stats = [&](double TrackingMetrics::*field) {
@@ -503,12 +598,27 @@ QString seedSummary(const Report& report) {
 }
 
 QString resultsSection(const Report& report) {
-  QString html = QStringLiteral("<h2>Identification</h2><table border=\"1\" cellpadding=\"2\" style=\"%1\">"
-                                "<tr><th>run</th><th>study</th><th>seed</th><th>case</th><th>experiments</th><th>rank</th>"
-                                "<th>threshold</th><th>s1</th><th>smallest s</th><th>residual</th></tr>")
-                     .arg(QLatin1String(kTableStyle));
+  QString identification, metrics;  // the rows of the two tables
   QStringList omitted;
+  std::set<QString> studies;
   for (const ReportRun& run : report.runs) {
+    const Listing listing = listingOf(report, run.study);
+    if (studies.insert(run.study).second) {
+      if (const QString note = listingNote(report, run.study, listing); !note.isEmpty()) omitted << note;
+      const std::size_t identified = identifiedEntries(run).size(), drawn = drawnIdentifications(run).size();
+      if (drawn < identified) {
+        QStringList labels;
+        for (const std::size_t i : drawnIdentifications(run)) labels << identifiedLabel(run, i);
+        omitted << QStringLiteral("run %1 has %2 identified cases; the identification figures show %3 of them, evenly spaced in "
+                                  "the study's order (%4); the singular values and K of every case are in the database "
+                                  "(koopinv runs show %1)")
+                       .arg(run.id)
+                       .arg(identified)
+                       .arg(drawn)
+                       .arg(labels.join(QStringLiteral(", ")));
+      }
+    }
+    if (!listsEntries(report, run, listing)) continue;
     if (listedCases(run)) omitted << QStringLiteral("run %1 has %2 cases; the tables list those whose series were kept "
                                                     "(all are in the database: koopinv runs show %1)").arg(run.id).arg(run.results.size());
     const bool perCase = hasTestReferences(run);  // K is the same in every entry of a case
@@ -518,58 +628,77 @@ QString resultsSection(const Report& report) {
       if (perCase && i > 0 && r.caseLabel == run.results[i - 1].caseLabel) continue;
       const QString label = QString::fromStdString(perCase ? r.caseLabel : r.label);
       if (r.method != Method::koopman) {
-        html += QStringLiteral("<tr><td>%1</td><td>%2</td><td>%3</td><td>%4</td><td colspan=\"6\">%5: model-based, no identification</td></tr>")
-                    .arg(run.id)
-                    .arg(esc(run.study))
-                    .arg(run.seed)
-                    .arg(esc(label), QString::fromLatin1(methodName(r.method)));
+        identification += QStringLiteral("<tr><td>%1</td><td>%2</td><td>%3</td><td>%4</td><td colspan=\"6\">%5: model-based, no identification</td></tr>")
+                              .arg(run.id)
+                              .arg(esc(run.study))
+                              .arg(run.seed)
+                              .arg(esc(label), QString::fromLatin1(methodName(r.method)));
         continue;
       }
       const Eigen::VectorXd& s = r.fit.singularValues;
-      html += QStringLiteral("<tr><td>%1</td><td>%2</td><td>%3</td><td>%4</td><td>%5</td><td>%6 of %7</td><td>%8</td>"
-                             "<td>%9</td><td>%10</td><td>%11</td></tr>")
-                  .arg(run.id)
-                  .arg(esc(run.study))
-                  .arg(run.seed)
-                  .arg(esc(label))
-                  .arg(r.experiments)
-                  .arg(r.fit.rank)
-                  .arg(s.size())
-                  .arg(number(r.fit.threshold, 3), s.size() ? number(s(0)) : QStringLiteral("-"),
-                       s.size() ? number(s(s.size() - 1)) : QStringLiteral("-"), number(r.fit.residual));
+      identification += QStringLiteral("<tr><td>%1</td><td>%2</td><td>%3</td><td>%4</td><td>%5</td><td>%6 of %7</td><td>%8</td>"
+                                       "<td>%9</td><td>%10</td><td>%11</td></tr>")
+                            .arg(run.id)
+                            .arg(esc(run.study))
+                            .arg(run.seed)
+                            .arg(esc(label))
+                            .arg(r.experiments)
+                            .arg(r.fit.rank)
+                            .arg(s.size())
+                            .arg(number(r.fit.threshold, 3), s.size() ? number(s(0)) : QStringLiteral("-"),
+                                 s.size() ? number(s(s.size() - 1)) : QStringLiteral("-"), number(r.fit.residual));
     }
-  }
-  html += QStringLiteral("</table><h2>Tracking metrics</h2><p>On the simulation grid inside each case's evaluation window; "
-                         "y is the measured output (with the output noise h), C x the noise-free output.</p>"
-                         "<table border=\"1\" cellpadding=\"2\" style=\"%1\"><tr><th>run</th><th>case</th><th>max |y - y_d|</th>"
-                         "<th>rms</th><th>max |C x - y_d|</th><th>at sample times</th><th>the paper's claim</th><th>here</th></tr>")
-              .arg(QLatin1String(kTableStyle));
-  for (const ReportRun& run : report.runs) {
     for (std::size_t i = 0; i < run.results.size(); ++i) {
       const CaseResult& r = run.results[i];
       if (listedCases(run) && !hasSeries(r)) continue;
+      if (r.status == CaseStatus::identified) {  // koopinv identify: K from measured files, nothing tracked
+        metrics += QStringLiteral("<tr><td>%1</td><td>%2 / %3</td><td colspan=\"6\">identified from measurements; nothing tracked</td></tr>")
+                       .arg(run.id)
+                       .arg(esc(run.study), esc(QString::fromStdString(r.label)));
+        continue;
+      }
       const auto [claim, verdict] = paperClaim(run, i);
       if (r.tracking.metrics) {
         const TrackingMetrics& m = *r.tracking.metrics;
-        html += QStringLiteral("<tr><td>%1</td><td>%2 / %3</td><td>%4</td><td>%5</td><td>%6</td><td>%7</td><td>%8</td><td>%9</td></tr>")
-                    .arg(run.id)
-                    .arg(esc(run.study), esc(QString::fromStdString(r.label)), number(m.max_abs_error), number(m.rms_error),
-                         number(m.clean_max_abs_error), number(m.sample_max_abs_error), claim, verdict);
+        metrics += QStringLiteral("<tr><td>%1</td><td>%2 / %3</td><td>%4</td><td>%5</td><td>%6</td><td>%7</td><td>%8</td><td>%9</td></tr>")
+                       .arg(run.id)
+                       .arg(esc(run.study), esc(QString::fromStdString(r.label)), number(m.max_abs_error), number(m.rms_error),
+                            number(m.clean_max_abs_error), number(m.sample_max_abs_error), claim, verdict);
       } else {
-        html += QStringLiteral("<tr><td>%1</td><td>%2 / %3</td><td colspan=\"4\">diverged at t = %4 s</td><td>%5</td><td>%6</td></tr>")
-                    .arg(run.id)
-                    .arg(esc(run.study), esc(QString::fromStdString(r.label)), number(r.tracking.divergedAt), claim, verdict);
+        metrics += QStringLiteral("<tr><td>%1</td><td>%2 / %3</td><td colspan=\"4\">diverged at t = %4 s</td><td>%5</td><td>%6</td></tr>")
+                       .arg(run.id)
+                       .arg(esc(run.study), esc(QString::fromStdString(r.label)), number(r.tracking.divergedAt), claim, verdict);
       }
     }
   }
-  html += QStringLiteral("</table>");
+  QString html;
+  if (!identification.isEmpty())
+    html += QStringLiteral("<h2>Identification</h2><table border=\"1\" cellpadding=\"2\" style=\"%1\">"
+                           "<tr><th>run</th><th>study</th><th>seed</th><th>case</th><th>experiments</th><th>rank</th>"
+                           "<th>threshold</th><th>s1</th><th>smallest s</th><th>residual</th></tr>")
+                .arg(QLatin1String(kTableStyle)) +
+            identification + QStringLiteral("</table>");
+  if (!metrics.isEmpty())
+    html += QStringLiteral("<h2>Tracking metrics</h2><p>On the simulation grid inside each case's evaluation window; "
+                           "y is the measured output (with the output noise h), C x the noise-free output.</p>"
+                           "<table border=\"1\" cellpadding=\"2\" style=\"%1\"><tr><th>run</th><th>case</th><th>max |y - y_d|</th>"
+                           "<th>rms</th><th>max |C x - y_d|</th><th>at sample times</th><th>the paper's claim</th><th>here</th></tr>")
+                .arg(QLatin1String(kTableStyle)) +
+            metrics + QStringLiteral("</table>");
   for (const QString& note : omitted) html += QStringLiteral("<p><i>%1.</i></p>").arg(esc(note));
   if (report.runs.front().study == QStringLiteral("paper-disturbed") ||
       std::any_of(report.runs.begin(), report.runs.end(), [](const ReportRun& r) { return r.study == QStringLiteral("paper-disturbed"); }))
     html += QStringLiteral("<p>For paper-disturbed, \"samples\", \"noise-free\" and \"grid\" say whether the error stays below "
                            "0.05 max |y_d| at the identification sample times, for C x, and for y on the whole grid: the measured "
                            "output carries the 5% output noise, which alone reaches 0.05 |y|.</p>");
-  return html + seedSummary(report);
+  html += seedSummary(report);
+  studies.clear();
+  for (const ReportRun& run : report.runs) {
+    if (!studies.insert(run.study).second || listingOf(report, run.study) != Listing::perLevel) continue;
+    if (const std::optional<RepetitionSweepView> sweep = repetitionSweepOf(studyCases(report, run.study)))
+      html += repetitionTablesSection(*sweep);
+  }
+  return html;
 }
 
 QString titleSection(const Report& report) {
@@ -591,6 +720,20 @@ QString titleSection(const Report& report) {
   html += QStringLiteral("</table><p>Every number and figure of this report is drawn from the runs stored in <tt>%1</tt>; "
                          "nothing is recomputed.</p>")
               .arg(esc(report.databasePath));
+  for (const ReportRun& run : report.runs) {
+    if (!run.measurement) continue;
+    const Measurement& m = *run.measurement;
+    html += QStringLiteral("<p><b>Run %1 was identified from %2 measured files</b> (koopinv identify: %3 experiments, M = %4 "
+                           "repetitions each) in <tt>%5</tt>, made by the experiment plan in <tt>%6</tt>; y was read at the plan's "
+                           "reading times %7. Nothing was tracked: the report shows K and its identification, no tracking.</p>")
+                .arg(run.id)
+                .arg(m.files)
+                .arg(m.experiments)
+                .arg(m.repetitions)
+                .arg(esc(m.measured), esc(m.plan),
+                     m.interpolated ? QStringLiteral("by linear interpolation between the recorded samples (--interpolate)")
+                                    : QStringLiteral("exactly, on recorded samples"));
+  }
   for (const ReportRun& run : report.runs)
     if (!run.description.isEmpty() && &run == &*std::find_if(report.runs.begin(), report.runs.end(), [&](const ReportRun& r) { return r.study == run.study; }))
       html += QStringLiteral("<p><b>%1</b>: %2</p>").arg(esc(run.study), esc(run.description));
@@ -604,7 +747,12 @@ QString reproducibilitySection(const Report& report) {
                      .arg(QLatin1String(kTableStyle));
   for (const ReportRun& run : report.runs)
     html += QStringLiteral("<tr><td>%1</td><td><tt>%2</tt></td><td><tt>%3</tt></td></tr>").arg(run.id).arg(esc(run.replay), esc(run.command));
-  html += QStringLiteral("</table><table border=\"1\" cellpadding=\"2\" style=\"%1\"><tr><th>run</th><th>code</th><th>Eigen</th>"
+  html += QStringLiteral("</table>");
+  if (std::any_of(report.runs.begin(), report.runs.end(), [](const ReportRun& r) { return r.measurement.has_value(); }))
+    html += QStringLiteral("<p>A run identified from measurements is replayed from the same files: koopinv identify checks the "
+                           "plan's files against the SHA-256 in its manifest, and the run stores the SHA-256 of every measured "
+                           "file it read.</p>");
+  html += QStringLiteral("<table border=\"1\" cellpadding=\"2\" style=\"%1\"><tr><th>run</th><th>code</th><th>Eigen</th>"
                          "<th>Qt</th><th>SQLite</th><th>compiler</th><th>host</th><th>wall / compute (s)</th><th>threads</th></tr>")
               .arg(QLatin1String(kTableStyle));
   for (const ReportRun& run : report.runs) {

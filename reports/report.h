@@ -19,10 +19,22 @@
 /// references one pair per reference with every case on it (reference-tracking,
 /// reference-error), otherwise one pair per case (tracking, error); the ridge trade-off of every
 /// regularised case (regularisation); then the identification diagnostics (identification) of
-/// every case, once per case for a run with test references, none for a model-based baseline.
+/// every case, once per case for a run with test references, none for a model-based baseline;
+/// a run with more than 8 identified cases draws 4 representative ones (evenly spaced in the
+/// study's order: the first, the last and two between) and says so in a note.
 /// The first run of each study is the one drawn; the others give spreads.
+///
+/// The tables of every entry (identification, tracking metrics) list each run's entries, except:
+/// a sweep over M (figures.h, repetitionSweepOf) over several runs is summarised per noise level,
+/// the median over the runs per M (report_pages_beyond.h); another study with more than 40
+/// entries over several runs lists its first run, with a note.
+///
+/// A run identified from measured files (koopinv identify: a measurement, nothing tracked) has
+/// its identification only: the title page says where the files came from, the metrics table
+/// says that nothing was tracked, and the reproducibility block gives the identify command.
 
 #include <cstdint>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -33,6 +45,16 @@
 #include "core/study.h"
 
 namespace koopinv::reports {
+
+/// Where the files of a run identified from measurements came from (StoredRun::measurement).
+struct Measurement {
+  QString plan;              ///< the plan's folder (manifest.json, experiment-NN.csv)
+  QString measured;          ///< the folder of the measured outputs
+  bool interpolated = false; ///< y read between samples (identify --interpolate)
+  int files = 0;             ///< measured files read
+  int experiments = 0;       ///< of the plan
+  int repetitions = 1;       ///< of each experiment
+};
 
 struct ReportRun {
   std::int64_t id = 0;
@@ -49,6 +71,7 @@ struct ReportRun {
   std::vector<std::pair<QString, QString>> settings;  ///< the resolved study, by JSON path
   std::vector<CaseSpec> specs;      ///< per entry (case, test reference): entrySpec
   std::vector<CaseResult> results;  ///< per entry, with the series
+  std::optional<Measurement> measurement;  ///< koopinv identify's runs only
 };
 
 struct Report {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <set>
 
 namespace koopinv::reports::pages {
 namespace {
@@ -295,6 +296,85 @@ QString repetitionSweepSection(const RepetitionSweepView& view) {
                 .arg(level.diverged);
   }
   return html + QStringLiteral("</table>");
+}
+
+namespace {
+
+/// "42", or "40 to 42" when the runs differ.
+QString rangeText(const std::vector<double>& values) {
+  if (values.empty()) return QStringLiteral("-");
+  const auto [lo, hi] = std::minmax_element(values.begin(), values.end());
+  return *lo == *hi ? number(*lo) : QStringLiteral("%1 to %2").arg(number(*lo), number(*hi));
+}
+
+/// The median of `values`, "-" when there are none.
+QString medianText(const std::vector<double>& values) {
+  return values.empty() ? QStringLiteral("-") : number(quantile(values, 0.5));
+}
+
+/// One row of a level's table: the entries of every run at one M.
+QString repetitionRow(int M, const std::vector<CaseView>& entries) {
+  std::vector<double> experiments, rank, first, smallest, residual, measured, clean, rms;
+  int diverged = 0;
+  for (const CaseView& e : entries) {
+    const CaseResult& r = *e.result;
+    const Eigen::VectorXd& s = r.fit.singularValues;
+    experiments.push_back(r.experiments);
+    rank.push_back(r.fit.rank);
+    if (s.size()) {
+      first.push_back(s(0));
+      smallest.push_back(s(s.size() - 1));
+    }
+    residual.push_back(r.fit.residual);
+    if (!r.tracking.metrics) {
+      ++diverged;
+      continue;
+    }
+    measured.push_back(r.tracking.metrics->max_abs_error);
+    clean.push_back(r.tracking.metrics->clean_max_abs_error);
+    rms.push_back(r.tracking.metrics->clean_rms_error);
+  }
+  return QStringLiteral("<tr><td>%1</td><td>%2</td><td>%3</td><td>%4</td><td>%5</td><td>%6</td><td>%7</td><td>%8</td><td>%9</td>"
+                        "<td>%10</td></tr>")
+      .arg(M)
+      .arg(rangeText(experiments), rangeText(rank), medianText(first), medianText(smallest), medianText(residual),
+           medianText(measured), medianText(clean), medianText(rms))
+      .arg(diverged ? QStringLiteral("%1 (%2 diverged)").arg(entries.size()).arg(diverged) : QString::number(entries.size()));
+}
+
+}  // namespace
+
+/// A sweep over M over several runs, in place of a row per entry: per noise level and M the
+/// median over the runs.
+QString repetitionTablesSection(const RepetitionSweepView& view) {
+  std::set<std::int64_t> ids;
+  std::size_t entries = 0;
+  for (const RepetitionLevel& level : view.levels)
+    for (const std::vector<CaseView>& atM : level.entries) {
+      entries += atM.size();
+      for (const CaseView& e : atM) ids.insert(e.runId);
+    }
+  QStringList runs;
+  for (const std::int64_t id : ids) runs << QString::number(id);
+  QString html = QStringLiteral("<h2>Identification and tracking per noise level: %1</h2><p>In place of a row per entry (%2 "
+                                "entries of the runs %3): per noise level and M, the median over the %4 runs (seeds) of the "
+                                "identification (s1 and the smallest singular value of O, the residual; experiments and rank "
+                                "from smallest to largest) and of the tracking errors on the window, leaving out runs that "
+                                "diverged. Every entry is in the database (koopinv runs show ID).</p>")
+                     .arg(esc(view.first.study))
+                     .arg(entries)
+                     .arg(runs.join(QStringLiteral(", ")))
+                     .arg(view.runs);
+  for (const RepetitionLevel& level : view.levels) {
+    // The level heads its table, so that a page break cannot part them.
+    html += QStringLiteral("<p></p><table border=\"1\" cellpadding=\"2\" style=\"%1\"><tr><th colspan=\"10\" align=\"left\">"
+                           "noise level %2</th></tr><tr><th>M</th><th>experiments</th><th>rank</th><th>s1</th><th>smallest s</th>"
+                           "<th>residual</th><th>max |y - y_d|</th><th>max |C x - y_d|</th><th>rms of C x - y_d</th><th>runs</th></tr>")
+                .arg(QLatin1String(kTableStyle), esc(level.label));
+    for (std::size_t j = 0; j < level.M.size(); ++j) html += repetitionRow(level.M[j], level.entries[j]);
+    html += QStringLiteral("</table>");
+  }
+  return html;
 }
 
 }  // namespace koopinv::reports::pages

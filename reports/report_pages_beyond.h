@@ -9,6 +9,7 @@
 /// | methodsSection         | a run with test references | per case: method, design, experiments, lambda, rank; per test reference max abs(C x - y_d) beside the stable inverse's (the floor) |
 /// | designsSection         | a run with shifted-design cases | each against the per-basis case with the same training: experiments, relative difference of the stored K, ratio of the errors, the verdict under noise |
 /// | repetitionSweepSection | a sweep over M (repetitionSweepOf) | per noise level the median error at the smallest and largest M, their ratio and the fitted slope, against 1/sqrt(M) |
+/// | repetitionTablesSection | a sweep over M over several runs, in place of the tables of every entry | per noise level a table: per M the median over the runs of the identification's numbers and of the tracking errors |
 ///
 /// A run's results and specs are per entry (case, test reference), the entries of a case next
 /// to each other (report.h).
@@ -48,5 +49,6 @@ QString methodsSection(const ReportRun& run);
 /// Empty when the run has no shifted-design case.
 QString designsSection(const ReportRun& run);
 QString repetitionSweepSection(const RepetitionSweepView& view);
+QString repetitionTablesSection(const RepetitionSweepView& view);
 
 }  // namespace koopinv::reports::pages

@@ -36,7 +36,11 @@
 #include <QTemporaryDir>
 #include <QtEndian>
 
+#include "tests/support/koopinv_process.h"
+#include "tests/support/poppler.h"
 #include "tests/support/raw_sqlite_file.h"
+#include "tests/support/report_files.h"
+#include "tests/support/run_ids.h"
 
 // GoogleTest prints Qt's strings and dates readably in failure messages (found by ADL).
 void PrintTo(const QString& text, std::ostream* os) { *os << '"' << text.toStdString() << '"'; }
@@ -45,44 +49,24 @@ void PrintTo(const QDateTime& time, std::ostream* os) { *os << time.toString(Qt:
 namespace {
 
 using koopinv::testing::differingPixels;
+using koopinv::testing::distinctColours;
+using koopinv::testing::figureStems;
+using koopinv::testing::FigureName;
+using koopinv::testing::filesIn;
+using koopinv::testing::inkFraction;
+using koopinv::testing::jsonObject;
+using koopinv::testing::koopinvIn;
+using koopinv::testing::loadPng;
+using koopinv::testing::Outcome;
+using koopinv::testing::pageSizes;
+using koopinv::testing::pageTexts;
+using koopinv::testing::pdfInfo;
+using koopinv::testing::rasterise;
+using koopinv::testing::runIds;
+using koopinv::testing::runProgram;
+using koopinv::testing::sidecarValues;
 
 constexpr double kPi = std::numbers::pi;
-
-struct Outcome {
-  int exitCode = -1;
-  QByteArray out, err;
-};
-
-/// Runs `program` to the end in `workingDirectory`.
-Outcome runProgram(const QString& program, const QStringList& arguments, const QString& workingDirectory,
-                   const QProcessEnvironment& environment = QProcessEnvironment::systemEnvironment()) {
-  QProcess process;
-  process.setProcessEnvironment(environment);
-  process.setWorkingDirectory(workingDirectory);
-  process.start(program, arguments);
-  EXPECT_TRUE(process.waitForStarted(10000)) << program.toStdString() << ": " << process.errorString().toStdString();
-  EXPECT_TRUE(process.waitForFinished(120000)) << program.toStdString() << ' ' << arguments.join(' ').toStdString();
-  return {process.exitStatus() == QProcess::NormalExit ? process.exitCode() : -1, process.readAllStandardOutput(),
-          process.readAllStandardError()};
-}
-
-/// koopinv as a user runs it on a machine with no display: no DISPLAY, no QT_QPA_PLATFORM (it
-/// must choose the offscreen platform itself), the working directory `dir`, and KOOPINV_DB
-/// inside `dir` so that a command without --db never reaches a database outside it.
-Outcome koopinv(const QString& dir, const QStringList& arguments, const std::map<QString, QString>& more = {}) {
-  QProcessEnvironment environment = QProcessEnvironment::systemEnvironment();
-  for (const char* name : {"DISPLAY", "WAYLAND_DISPLAY", "QT_QPA_PLATFORM"}) environment.remove(QString::fromLatin1(name));
-  environment.insert(QStringLiteral("KOOPINV_DB"), QDir(dir).filePath(QStringLiteral("default.sqlite")));
-  for (const auto& [name, value] : more) environment.insert(name, value);
-  return runProgram(QStringLiteral(KOOPINV_BINARY), arguments, dir, environment);
-}
-
-QJsonObject parseObject(const QByteArray& bytes) {
-  QJsonParseError error;
-  const QJsonDocument document = QJsonDocument::fromJson(bytes, &error);
-  EXPECT_EQ(error.error, QJsonParseError::NoError) << error.errorString().toStdString() << ": " << bytes.left(200).toStdString();
-  return document.object();
-}
 
 QByteArray readFile(const QString& path) {
   QFile file(path);
@@ -90,41 +74,9 @@ QByteArray readFile(const QString& path) {
   return file.readAll();
 }
 
-/// The names of the files in `dir`, sorted; empty when there is no such folder.
-QStringList filesIn(const QString& dir) {
-  QStringList names = QDir(dir).entryList(QDir::Files | QDir::NoDotAndDotDot | QDir::Hidden, QDir::Name);
-  return names;
-}
-
 /// Everything in `dir`, files and folders.
 QStringList entriesIn(const QString& dir) {
   return QDir(dir).entryList(QDir::AllEntries | QDir::NoDotAndDotDot | QDir::Hidden, QDir::Name);
-}
-
-/// "fig1-tracking" for fig1-tracking.png; figures are numbered fig<k>-<kind>.
-struct FigureName {
-  int number = 0;
-  QString stem;
-};
-
-/// The figure stems among `names` (from the files with `suffix`), in figure order.
-std::vector<FigureName> figureStems(const QStringList& names, const QString& suffix) {
-  static const QRegularExpression pattern(QStringLiteral("^fig(\\d+)-[a-z-]+$"));
-  std::vector<FigureName> stems;
-  for (const QString& name : names) {
-    if (!name.endsWith(suffix)) continue;
-    const QString stem = name.chopped(suffix.size());
-    const QRegularExpressionMatch match = pattern.match(stem);
-    if (match.hasMatch()) stems.push_back({match.captured(1).toInt(), stem});
-  }
-  std::sort(stems.begin(), stems.end(), [](const FigureName& a, const FigureName& b) { return a.number < b.number; });
-  return stems;
-}
-
-std::vector<std::int64_t> runIds(const QJsonObject& runJson) {
-  std::vector<std::int64_t> ids;
-  for (const QJsonValue& run : runJson[QStringLiteral("runs")].toArray()) ids.push_back(run[QStringLiteral("run_id")].toInteger(-1));
-  return ids;
 }
 
 QStringList idArguments(const std::vector<std::int64_t>& ids) {
@@ -133,108 +85,7 @@ QStringList idArguments(const std::vector<std::int64_t>& ids) {
   return words;
 }
 
-// --- poppler ---------------------------------------------------------------------------------
-
-/// pdfinfo's "Key: value" lines; -isodates gives CreationDate as 2026-12-12T12:53:32Z.
-std::map<QString, QString> pdfInfo(const QString& pdf, const QStringList& extra = {}) {
-  const Outcome info = runProgram(QStringLiteral("pdfinfo"), QStringList{QStringLiteral("-isodates")} + extra + QStringList{pdf},
-                                  QFileInfo(pdf).absolutePath());
-  EXPECT_EQ(info.exitCode, 0) << pdf.toStdString() << ": " << info.err.toStdString();
-  EXPECT_TRUE(info.err.isEmpty()) << pdf.toStdString() << ": " << info.err.toStdString();
-  std::map<QString, QString> fields;
-  for (const QString& line : QString::fromUtf8(info.out).split(QLatin1Char('\n'))) {
-    const qsizetype colon = line.indexOf(QLatin1Char(':'));
-    if (colon > 0) fields[line.left(colon).trimmed()] = line.mid(colon + 1).trimmed();
-  }
-  return fields;
-}
-
-/// The page sizes in points, from `pdfinfo -f 1 -l pages`.
-std::vector<QSizeF> pageSizes(const QString& pdf, int pages) {
-  const std::map<QString, QString> info =
-      pdfInfo(pdf, {QStringLiteral("-f"), QStringLiteral("1"), QStringLiteral("-l"), QString::number(pages)});
-  static const QRegularExpression size(QStringLiteral("^([0-9.]+) x ([0-9.]+) pts"));
-  std::vector<QSizeF> sizes;
-  for (int p = 1; p <= pages; ++p) {
-    const auto it = info.find(QStringLiteral("Page %1 size").arg(p, 4));
-    if (it == info.end()) {
-      ADD_FAILURE() << "pdfinfo gives no size for page " << p << " of " << pdf.toStdString();
-      continue;
-    }
-    const QRegularExpressionMatch m = size.match(it->second);
-    EXPECT_TRUE(m.hasMatch()) << it->second.toStdString();
-    sizes.emplace_back(m.captured(1).toDouble(), m.captured(2).toDouble());
-  }
-  return sizes;
-}
-
-/// The text of each page (pdftotext, pages split at form feeds).
-QStringList pageTexts(const QString& pdf) {
-  const Outcome text = runProgram(QStringLiteral("pdftotext"), {QStringLiteral("-layout"), pdf, QStringLiteral("-")},
-                                  QFileInfo(pdf).absolutePath());
-  EXPECT_EQ(text.exitCode, 0) << text.err.toStdString();
-  EXPECT_TRUE(text.err.isEmpty()) << pdf.toStdString() << ": " << text.err.toStdString();
-  // Qt shapes "fi" and "fl" into ligature glyphs, which pdftotext gives back as U+FB01, U+FB02.
-  const QString all = QString::fromUtf8(text.out).replace(QChar(0xFB01), QStringLiteral("fi")).replace(QChar(0xFB02), QStringLiteral("fl"));
-  QStringList pages = all.split(QLatin1Char('\f'));
-  if (!pages.isEmpty() && pages.back().trimmed().isEmpty()) pages.removeLast();
-  return pages;
-}
-
-/// The pages of `pdf` rasterised by pdftoppm at `dpi` into `scratch`. Poppler reports a
-/// malformed file ("Syntax Error", "Syntax Warning", ...) on stderr, and still exits 0: any
-/// output on stderr fails the test.
-std::vector<QImage> rasterise(const QString& pdf, int dpi, const QString& scratch) {
-  const QString prefix = QDir(scratch).filePath(QFileInfo(pdf).completeBaseName());
-  const Outcome run =
-      runProgram(QStringLiteral("pdftoppm"), {QStringLiteral("-r"), QString::number(dpi), QStringLiteral("-png"), pdf, prefix}, scratch);
-  EXPECT_EQ(run.exitCode, 0) << pdf.toStdString() << ": " << run.err.toStdString();
-  EXPECT_TRUE(run.err.isEmpty()) << "pdftoppm " << pdf.toStdString() << " reports: " << run.err.toStdString();
-  // prefix-1.png, or prefix-01.png, ... (zero-padded to the page count's width).
-  const QString base = QFileInfo(prefix).fileName() + QLatin1Char('-');
-  std::map<int, QString> byPage;
-  for (const QString& name : filesIn(scratch)) {
-    if (!name.startsWith(base) || !name.endsWith(QStringLiteral(".png"))) continue;
-    bool ok = false;
-    const int page = name.mid(base.size()).chopped(4).toInt(&ok);
-    if (ok) byPage[page] = QDir(scratch).filePath(name);
-  }
-  std::vector<QImage> images;
-  for (const auto& [page, path] : byPage) {
-    QImage image(path);
-    EXPECT_FALSE(image.isNull()) << path.toStdString();
-    images.push_back(image.convertToFormat(QImage::Format_RGB32));
-    QFile::remove(path);
-  }
-  return images;
-}
-
 // --- pixels ----------------------------------------------------------------------------------
-
-/// The fraction of pixels that are not (near) white: ink.
-double inkFraction(const QImage& image, QRect region = {}) {
-  if (region.isNull()) region = image.rect();
-  long ink = 0;
-  for (int y = region.top(); y <= region.bottom(); ++y)
-    for (int x = region.left(); x <= region.right(); ++x) {
-      const QRgb p = image.pixel(x, y);
-      ink += std::min({qRed(p), qGreen(p), qBlue(p)}) < 230;
-    }
-  return double(ink) / (double(region.width()) * region.height());
-}
-
-std::size_t distinctColours(const QImage& image) {
-  std::set<QRgb> colours;
-  for (int y = 0; y < image.height(); ++y)
-    for (int x = 0; x < image.width(); ++x) colours.insert(image.pixel(x, y) | 0xff000000u);
-  return colours.size();
-}
-
-QImage loadPng(const QString& path) {
-  QImage image(path);
-  EXPECT_FALSE(image.isNull()) << path.toStdString();
-  return image.convertToFormat(QImage::Format_RGB32);
-}
 
 /// The colour of the axis lines, ticks and labels (reports/style.h: axis = 60, 60, 60).
 bool isAxisGrey(QRgb p) { return std::abs(qRed(p) - 60) <= 12 && std::abs(qGreen(p) - 60) <= 12 && std::abs(qBlue(p) - 60) <= 12; }
@@ -379,7 +230,7 @@ void expectCurveFollows(const QImage& image, double t0, double t1, const std::fu
 
 /// The series of a run as `koopinv runs export ID` gives them (CSV: case,t,y_d,u,y,y_clean).
 std::map<QString, std::map<QString, std::vector<double>>> exportedSeries(const QString& dir, const QString& db, std::int64_t id) {
-  const Outcome exported = koopinv(dir, {QStringLiteral("runs"), QStringLiteral("export"), QString::number(id), QStringLiteral("--db"), db});
+  const Outcome exported = koopinvIn(dir, {QStringLiteral("runs"), QStringLiteral("export"), QString::number(id), QStringLiteral("--db"), db});
   EXPECT_EQ(exported.exitCode, 0) << exported.err.toStdString();
   std::map<QString, std::map<QString, std::vector<double>>> cases;
   const QList<QByteArray> lines = exported.out.split('\n');
@@ -398,10 +249,10 @@ std::map<QString, std::map<QString, std::vector<double>>> exportedSeries(const Q
 /// finished_at of a stored run, from `koopinv runs show ID --json`, truncated to the second (a
 /// PDF date has whole seconds).
 QDateTime finishedAtTime(const QString& dir, const QString& db, std::int64_t id) {
-  const Outcome shown = koopinv(dir, {QStringLiteral("runs"), QStringLiteral("show"), QString::number(id), QStringLiteral("--json"),
+  const Outcome shown = koopinvIn(dir, {QStringLiteral("runs"), QStringLiteral("show"), QString::number(id), QStringLiteral("--json"),
                                       QStringLiteral("--db"), db});
   EXPECT_EQ(shown.exitCode, 0) << shown.err.toStdString();
-  const QString text = parseObject(shown.out)[QStringLiteral("run")][QStringLiteral("finished_at")].toString();
+  const QString text = jsonObject(shown.out)[QStringLiteral("run")][QStringLiteral("finished_at")].toString();
   QDateTime finished = QDateTime::fromString(text, Qt::ISODateWithMs);
   EXPECT_TRUE(finished.isValid()) << text.toStdString();
   finished = finished.toUTC();
@@ -440,9 +291,9 @@ class PaperReport : public ::testing::Test {
     ASSERT_TRUE(s.dir.isValid());
     s.db = s.dir.filePath(QStringLiteral("F.sqlite"));
     s.out = s.dir.filePath(QStringLiteral("D"));
-    s.run = koopinv(s.dir.path(), {QStringLiteral("run"), QStringLiteral("paper"), QStringLiteral("--db"), s.db, QStringLiteral("--out"), s.out});
-    const Outcome list = koopinv(s.dir.path(), {QStringLiteral("runs"), QStringLiteral("list"), QStringLiteral("--json"), QStringLiteral("--db"), s.db});
-    for (const QJsonValue& run : parseObject(list.out)[QStringLiteral("runs")].toArray()) {
+    s.run = koopinvIn(s.dir.path(), {QStringLiteral("run"), QStringLiteral("paper"), QStringLiteral("--db"), s.db, QStringLiteral("--out"), s.out});
+    const Outcome list = koopinvIn(s.dir.path(), {QStringLiteral("runs"), QStringLiteral("list"), QStringLiteral("--json"), QStringLiteral("--db"), s.db});
+    for (const QJsonValue& run : jsonObject(list.out)[QStringLiteral("runs")].toArray()) {
       const std::int64_t id = run[QStringLiteral("run_id")].toInteger(-1);
       s.ids.push_back(id);
       s.study[id] = run[QStringLiteral("study")].toString();
@@ -645,8 +496,8 @@ TEST_F(PaperReport, ReportRendersByteIdenticalFilesDatedByTheStoredRuns) {
   // The second runs in another time zone (+05:30, a date field of another length): koopinv
   // works in UTC itself (Qt writes the PDF date in local time).
   QStringList arguments = QStringList{QStringLiteral("report")} + idArguments(s().ids) + QStringList{QStringLiteral("--db"), s().db};
-  const Outcome a = koopinv(s().dir.path(), arguments + QStringList{QStringLiteral("--out"), QStringLiteral("A")});
-  const Outcome b = koopinv(s().dir.path(), arguments + QStringList{QStringLiteral("--out"), QStringLiteral("B")},
+  const Outcome a = koopinvIn(s().dir.path(), arguments + QStringList{QStringLiteral("--out"), QStringLiteral("A")});
+  const Outcome b = koopinvIn(s().dir.path(), arguments + QStringList{QStringLiteral("--out"), QStringLiteral("B")},
                             {{QStringLiteral("TZ"), QStringLiteral("IST-5:30")}});
   ASSERT_EQ(a.exitCode, 0) << a.err.toStdString();
   ASSERT_EQ(b.exitCode, 0) << b.err.toStdString();
@@ -675,7 +526,7 @@ TEST_F(PaperReport, ReportRendersByteIdenticalFilesDatedByTheStoredRuns) {
 
   // A report of one run carries that run's finished time.
   const std::int64_t disturbed = idOf(QStringLiteral("paper-disturbed"));
-  const Outcome one = koopinv(s().dir.path(), {QStringLiteral("report"), QString::number(disturbed), QStringLiteral("--format"),
+  const Outcome one = koopinvIn(s().dir.path(), {QStringLiteral("report"), QString::number(disturbed), QStringLiteral("--format"),
                                                QStringLiteral("pdf"), QStringLiteral("--db"), s().db, QStringLiteral("--out"), QStringLiteral("C")});
   ASSERT_EQ(one.exitCode, 0) << one.err.toStdString();
   const QString single = s().dir.filePath(QStringLiteral("C/paper-disturbed-%1/report.pdf").arg(disturbed));
@@ -692,15 +543,15 @@ struct NominalRun {
   std::int64_t id = -1;
   NominalRun() {
     db = dir.filePath(QStringLiteral("F.sqlite"));
-    const Outcome run = koopinv(dir.path(), {QStringLiteral("run"), QStringLiteral("paper-nominal"), QStringLiteral("--db"), db,
+    const Outcome run = koopinvIn(dir.path(), {QStringLiteral("run"), QStringLiteral("paper-nominal"), QStringLiteral("--db"), db,
                                              QStringLiteral("--no-report"), QStringLiteral("--json")});
     EXPECT_EQ(run.exitCode, 0) << run.err.toStdString();
-    const std::vector<std::int64_t> ids = runIds(parseObject(run.out));
+    const std::vector<std::int64_t> ids = runIds(jsonObject(run.out));
     EXPECT_EQ(ids.size(), 1u);
     if (!ids.empty()) id = ids.front();
   }
   Outcome report(const QString& out, const QStringList& more = {}) const {
-    return koopinv(dir.path(), QStringList{QStringLiteral("report"), QString::number(id), QStringLiteral("--db"), db,
+    return koopinvIn(dir.path(), QStringList{QStringLiteral("report"), QString::number(id), QStringLiteral("--db"), db,
                                            QStringLiteral("--out"), out} + more);
   }
   QString folder(const QString& out) const { return dir.filePath(out + QStringLiteral("/paper-nominal-%1").arg(id)); }
@@ -768,23 +619,23 @@ TEST(ReportCommand, BadFormatAndUnknownRunsAreRefused) {
   EXPECT_EQ(upper.exitCode, 2);
   EXPECT_TRUE(upper.err.contains("--format: expected pdf, png or all, got 'PDF'")) << upper.err.toStdString();
 
-  const Outcome unknown = koopinv(run.dir.path(), {QStringLiteral("report"), QStringLiteral("999"), QStringLiteral("--db"), run.db,
+  const Outcome unknown = koopinvIn(run.dir.path(), {QStringLiteral("report"), QStringLiteral("999"), QStringLiteral("--db"), run.db,
                                                    QStringLiteral("--out"), QStringLiteral("X")});
   EXPECT_EQ(unknown.exitCode, 2);
   EXPECT_TRUE(unknown.err.contains("999")) << "the message names the id: " << unknown.err.toStdString();
   // One unknown id among known ones refuses the whole report.
-  const Outcome mixed = koopinv(run.dir.path(), {QStringLiteral("report"), QString::number(run.id), QStringLiteral("998"),
+  const Outcome mixed = koopinvIn(run.dir.path(), {QStringLiteral("report"), QString::number(run.id), QStringLiteral("998"),
                                                  QStringLiteral("--db"), run.db, QStringLiteral("--out"), QStringLiteral("X")});
   EXPECT_EQ(mixed.exitCode, 2);
   EXPECT_TRUE(mixed.err.contains("998")) << mixed.err.toStdString();
 
-  const Outcome none = koopinv(run.dir.path(), {QStringLiteral("report"), QStringLiteral("--db"), run.db, QStringLiteral("--out"), QStringLiteral("X")});
+  const Outcome none = koopinvIn(run.dir.path(), {QStringLiteral("report"), QStringLiteral("--db"), run.db, QStringLiteral("--out"), QStringLiteral("X")});
   EXPECT_EQ(none.exitCode, 2);
   EXPECT_TRUE(none.err.contains("expected one or more run ids")) << none.err.toStdString();
-  const Outcome word = koopinv(run.dir.path(), {QStringLiteral("report"), QStringLiteral("one"), QStringLiteral("--db"), run.db,
+  const Outcome word = koopinvIn(run.dir.path(), {QStringLiteral("report"), QStringLiteral("one"), QStringLiteral("--db"), run.db,
                                                 QStringLiteral("--out"), QStringLiteral("X")});
   EXPECT_EQ(word.exitCode, 2);
-  const Outcome noDatabase = koopinv(run.dir.path(), {QStringLiteral("report"), QString::number(run.id), QStringLiteral("--db"),
+  const Outcome noDatabase = koopinvIn(run.dir.path(), {QStringLiteral("report"), QString::number(run.id), QStringLiteral("--db"),
                                                       run.dir.filePath(QStringLiteral("missing.sqlite")), QStringLiteral("--out"), QStringLiteral("X")});
   EXPECT_EQ(noDatabase.exitCode, 2) << noDatabase.err.toStdString();
   // Nothing was written: no report folder, no database created.
@@ -795,7 +646,7 @@ TEST(RunReportOptions, NoReportAndNoStoreWriteNoReport) {
   {
     // --no-report: the run is stored, no report folder appears (default --out is koopinv-out).
     QTemporaryDir dir;
-    const Outcome run = koopinv(dir.path(), {QStringLiteral("run"), QStringLiteral("paper-nominal"), QStringLiteral("--db"),
+    const Outcome run = koopinvIn(dir.path(), {QStringLiteral("run"), QStringLiteral("paper-nominal"), QStringLiteral("--db"),
                                              QStringLiteral("F.sqlite"), QStringLiteral("--no-report")});
     ASSERT_EQ(run.exitCode, 0) << run.err.toStdString();
     EXPECT_FALSE(run.err.contains("report:")) << run.err.toStdString();
@@ -806,7 +657,7 @@ TEST(RunReportOptions, NoReportAndNoStoreWriteNoReport) {
   {
     // Without --out the report goes to koopinv-out/ in the working directory.
     QTemporaryDir dir;
-    const Outcome run = koopinv(dir.path(), {QStringLiteral("run"), QStringLiteral("paper-nominal"), QStringLiteral("--db"), QStringLiteral("F.sqlite")});
+    const Outcome run = koopinvIn(dir.path(), {QStringLiteral("run"), QStringLiteral("paper-nominal"), QStringLiteral("--db"), QStringLiteral("F.sqlite")});
     ASSERT_EQ(run.exitCode, 0) << run.err.toStdString();
     EXPECT_TRUE(run.err.contains("koopinv: report: koopinv-out/paper-nominal-1/report.pdf")) << run.err.toStdString();
     EXPECT_TRUE(QFileInfo(dir.filePath(QStringLiteral("koopinv-out/paper-nominal-1/report.pdf"))).isFile());
@@ -814,7 +665,7 @@ TEST(RunReportOptions, NoReportAndNoStoreWriteNoReport) {
   {
     // --no-store: neither database (not even $KOOPINV_DB) nor report: the folder stays empty.
     QTemporaryDir dir;
-    const Outcome run = koopinv(dir.path(), {QStringLiteral("run"), QStringLiteral("paper-nominal"), QStringLiteral("--no-store")});
+    const Outcome run = koopinvIn(dir.path(), {QStringLiteral("run"), QStringLiteral("paper-nominal"), QStringLiteral("--no-store")});
     ASSERT_EQ(run.exitCode, 0) << run.err.toStdString();
     EXPECT_EQ(entriesIn(dir.path()), QStringList{});
     EXPECT_FALSE(run.err.contains("report:")) << run.err.toStdString();
@@ -822,12 +673,12 @@ TEST(RunReportOptions, NoReportAndNoStoreWriteNoReport) {
   {
     // --out with --no-report or --no-store is a contradiction: exit 2 before anything is done.
     QTemporaryDir dir;
-    const Outcome noReport = koopinv(dir.path(), {QStringLiteral("run"), QStringLiteral("paper-nominal"), QStringLiteral("--db"), QStringLiteral("F.sqlite"),
+    const Outcome noReport = koopinvIn(dir.path(), {QStringLiteral("run"), QStringLiteral("paper-nominal"), QStringLiteral("--db"), QStringLiteral("F.sqlite"),
                                                   QStringLiteral("--out"), QStringLiteral("X"), QStringLiteral("--no-report")});
     EXPECT_EQ(noReport.exitCode, 2);
     EXPECT_TRUE(noReport.err.contains("--out")) << noReport.err.toStdString();
     EXPECT_TRUE(noReport.err.contains("--no-report")) << noReport.err.toStdString();
-    const Outcome noStore = koopinv(dir.path(), {QStringLiteral("run"), QStringLiteral("paper-nominal"), QStringLiteral("--out"),
+    const Outcome noStore = koopinvIn(dir.path(), {QStringLiteral("run"), QStringLiteral("paper-nominal"), QStringLiteral("--out"),
                                                  QStringLiteral("X"), QStringLiteral("--no-store")});
     EXPECT_EQ(noStore.exitCode, 2);
     EXPECT_TRUE(noStore.err.contains("--out")) << noStore.err.toStdString();
@@ -841,15 +692,15 @@ TEST(RunReportOptions, NoReportAndNoStoreWriteNoReport) {
 TEST(ReportFromStore, FigureShowsTheStoredSeriesNotARecomputedOne) {
   QTemporaryDir dir;
   const QString db = dir.filePath(QStringLiteral("F.sqlite"));
-  const Outcome run = koopinv(dir.path(), {QStringLiteral("run"), QStringLiteral("paper-disturbed"), QStringLiteral("--db"), db,
+  const Outcome run = koopinvIn(dir.path(), {QStringLiteral("run"), QStringLiteral("paper-disturbed"), QStringLiteral("--db"), db,
                                            QStringLiteral("--no-report"), QStringLiteral("--json")});
   ASSERT_EQ(run.exitCode, 0) << run.err.toStdString();
-  const std::vector<std::int64_t> ids = runIds(parseObject(run.out));
+  const std::vector<std::int64_t> ids = runIds(jsonObject(run.out));
   ASSERT_EQ(ids.size(), 1u);
   const std::int64_t id = ids.front();
   EXPECT_EQ(entriesIn(dir.path()), QStringList{QStringLiteral("F.sqlite")}) << "--no-report rendered something";
   const QStringList report{QStringLiteral("report"), QString::number(id), QStringLiteral("--db"), db, QStringLiteral("--format"), QStringLiteral("png")};
-  const Outcome before = koopinv(dir.path(), report + QStringList{QStringLiteral("--out"), QStringLiteral("before")});
+  const Outcome before = koopinvIn(dir.path(), report + QStringList{QStringLiteral("--out"), QStringLiteral("before")});
   ASSERT_EQ(before.exitCode, 0) << before.err.toStdString();
 
   // Behind koopinv's back: the stored y_d becomes a copy of the stored input u (another
@@ -869,7 +720,7 @@ TEST(ReportFromStore, FigureShowsTheStoredSeriesNotARecomputedOne) {
                           "case_id IN (SELECT id FROM cases WHERE run_id = ?1) RETURNING count", id),
               count);
   }
-  const Outcome after = koopinv(dir.path(), report + QStringList{QStringLiteral("--out"), QStringLiteral("after")});
+  const Outcome after = koopinvIn(dir.path(), report + QStringList{QStringLiteral("--out"), QStringLiteral("after")});
   ASSERT_EQ(after.exitCode, 0) << after.err.toStdString();
 
   const QString folder = QStringLiteral("paper-disturbed-%1/").arg(id);
@@ -928,19 +779,14 @@ TEST(ReportFromStore, FigureShowsTheStoredSeriesNotARecomputedOne) {
 
   // The figure's sidecar records the plotted y_d: the stored values (now u), bit for bit.
   {
-    const QJsonObject sidecar = parseObject(readFile(dir.filePath(QStringLiteral("after/") + folder + QStringLiteral("fig1-tracking.json"))));
+    const QJsonObject sidecar = jsonObject(readFile(dir.filePath(QStringLiteral("after/") + folder + QStringLiteral("fig1-tracking.json"))));
     bool found = false;
     for (const QJsonValue& series : sidecar[QStringLiteral("series")].toArray()) {
       if (!series[QStringLiteral("name")].toString().endsWith(QStringLiteral("y_d"))) continue;
       found = true;
-      const QByteArray bytes = QByteArray::fromBase64(series[QStringLiteral("float64_le_base64")].toString().toLatin1());
-      ASSERT_EQ(bytes.size(), static_cast<qsizetype>(8 * u.size()));
-      for (std::size_t i = 0; i < u.size(); ++i) {
-        double v;
-        const std::uint64_t bits = qFromLittleEndian<std::uint64_t>(bytes.constData() + 8 * i);
-        std::memcpy(&v, &bits, 8);
-        ASSERT_EQ(v, u[i]) << "sample " << i;
-      }
+      const std::vector<double> values = sidecarValues(series.toObject());
+      ASSERT_EQ(values.size(), u.size());
+      for (std::size_t i = 0; i < u.size(); ++i) ASSERT_EQ(values[i], u[i]) << "sample " << i;
     }
     EXPECT_TRUE(found) << "no y_d series in the sidecar of fig1-tracking";
   }
@@ -961,19 +807,19 @@ TEST(ReportFromStore, FigureShowsTheStoredSeriesNotARecomputedOne) {
 TEST(SweepReport, StoresEveryCaseDrawsTheSweepAndTheSurfaceAndMeetsTheorem1) {
   QTemporaryDir dir;
   const QString db = dir.filePath(QStringLiteral("F.sqlite"));
-  const Outcome run = koopinv(dir.path(), {QStringLiteral("run"), QStringLiteral("paper-sweep"), QStringLiteral("--db"), db,
+  const Outcome run = koopinvIn(dir.path(), {QStringLiteral("run"), QStringLiteral("paper-sweep"), QStringLiteral("--db"), db,
                                            QStringLiteral("--out"), QStringLiteral("D"), QStringLiteral("--json")});
   ASSERT_EQ(run.exitCode, 0) << run.err.toStdString();
-  const QJsonObject runJson = parseObject(run.out);
+  const QJsonObject runJson = jsonObject(run.out);
   const std::vector<std::int64_t> ids = runIds(runJson);
   ASSERT_EQ(ids.size(), 1u);
   const std::int64_t id = ids.front();
 
   // 20 values of N times 13 of dt, all stored.
-  const Outcome shown = koopinv(dir.path(), {QStringLiteral("runs"), QStringLiteral("show"), QString::number(id), QStringLiteral("--json"),
+  const Outcome shown = koopinvIn(dir.path(), {QStringLiteral("runs"), QStringLiteral("show"), QString::number(id), QStringLiteral("--json"),
                                              QStringLiteral("--db"), db});
   ASSERT_EQ(shown.exitCode, 0) << shown.err.toStdString();
-  const QJsonArray cases = parseObject(shown.out)[QStringLiteral("run")][QStringLiteral("cases")].toArray();
+  const QJsonArray cases = jsonObject(shown.out)[QStringLiteral("run")][QStringLiteral("cases")].toArray();
   ASSERT_EQ(cases.size(), 260);
   std::map<QString, double> error;
   for (const QJsonValue& c : cases)
@@ -995,7 +841,7 @@ TEST(SweepReport, StoresEveryCaseDrawsTheSweepAndTheSurfaceAndMeetsTheorem1) {
   EXPECT_GE(n10 / n20, 10.0) << "N=10: " << n10 << ", N=20: " << n20;
 
   // Series only for the cases in store_series.
-  const QJsonObject study = parseObject(koopinv(dir.path(), {QStringLiteral("studies"), QStringLiteral("show"), QStringLiteral("paper-sweep")}).out);
+  const QJsonObject study = jsonObject(koopinvIn(dir.path(), {QStringLiteral("studies"), QStringLiteral("show"), QStringLiteral("paper-sweep")}).out);
   std::set<QString> kept;
   for (const QJsonValue& label : study[QStringLiteral("store_series")].toArray()) kept.insert(label.toString());
   ASSERT_FALSE(kept.empty());
