@@ -158,6 +158,7 @@ QJsonObject singleCaseDocument(const LoadedStudy& loaded, std::size_t index) {
   QJsonObject document = loaded.resolved;
   document.insert(QStringLiteral("cases"), QJsonArray{loaded.resolved[QStringLiteral("cases")].toArray().at(static_cast<qsizetype>(index))});
   document.remove(QStringLiteral("seeds"));
+  document.remove(QStringLiteral("store_series"));  // it may name the other cases
   document.insert(QStringLiteral("seed"), static_cast<qint64>(loaded.study.seed));
   return document;
 }
@@ -355,6 +356,8 @@ int design(const QStringList& arguments) {
   const ExperimentPlan plan = experimentPlan(spec);
   const Eigen::MatrixXd inputs = experimentInputs(trainingReference(spec), plan);
 
+  // The plan's study must read back to the same case, or simulate-rig and identify could not use it.
+  parseStudy(QJsonDocument(singleCaseDocument(loaded, index)).toJson(), QStringLiteral("the plan's study"));
   FolderWriter folder(out, QStringLiteral("--out"));
   const int count = plan.experiments();
   std::vector<double> t(static_cast<std::size_t>(plan.lastStep() + 1));
@@ -423,14 +426,14 @@ const QString kSimulateRigUsage = QStringLiteral(
     "disturbance and writes t,y,y_clean.\n");
 
 /// The grid index of each time of `t`, which must be uniform with `step` from any start.
-std::vector<double> checkedGrid(const CsvTable& table, double step) {
+std::vector<double> checkedGrid(const CsvTable& table, double step, const QString& whose = QStringLiteral("simulation.step")) {
   const std::vector<double>& t = table.column(QStringLiteral("t"));
   for (std::size_t k = 1; k < t.size(); ++k) {
     const double expected = t.front() + static_cast<double>(k) * step;
     if (std::abs(t[k] - expected) > kTimeTolerance * std::max(1.0, std::abs(expected)))
       throw InputError(QStringLiteral("%1:%2").arg(table.path).arg(table.lines[k]),
-                       QStringLiteral("expected t = %1 (a uniform grid of simulation.step = %2 s), got %3")
-                           .arg(QString::fromStdString(numberText(expected)), QString::fromStdString(numberText(step)),
+                       QStringLiteral("expected t = %1 (a uniform grid of %2 = %3 s), got %4")
+                           .arg(QString::fromStdString(numberText(expected)), whose, QString::fromStdString(numberText(step)),
                                 QString::fromStdString(numberText(t[k]))));
   }
   return t;
@@ -461,6 +464,10 @@ int applyInput(const QCommandLineParser& parser, const LoadedStudy& loaded, cons
   request.divergenceBound = std::numeric_limits<double>::infinity();
   const Discretisation disc = discretise(spec.plant, spec.simulation.step, spec.simulation.track_with);
   const BatchResult result = simulateBatch(spec.plant, disc, request);
+  for (Eigen::Index k = 0; k < result.clean.cols(); ++k)
+    if (!std::isfinite(result.measured(0, k)) || !std::isfinite(result.clean(0, k)))
+      throw InputError(table.path, QStringLiteral("the plant's output is not finite from t = %1 on: the input drives it beyond a double; nothing was written")
+                                       .arg(QString::fromStdString(numberText(t[static_cast<std::size_t>(k)]))));
   std::vector<double> y(t.size()), clean(t.size());
   for (std::size_t k = 0; k < t.size(); ++k) {
     y[k] = result.measured(0, static_cast<Eigen::Index>(k));
@@ -492,21 +499,26 @@ int simulateRig(const QStringList& arguments) {
     throw UsageError{apply ? QStringLiteral("simulate-rig --apply: expected one study, got %1 arguments").arg(words.size())
                            : QStringLiteral("simulate-rig: expected a study and a plan folder, got %1 arguments").arg(words.size())};
   const LoadedStudy loaded = loadStudy(words.front());
+  if (apply && parser.isSet(QStringLiteral("out")))
+    throw UsageError{QStringLiteral("simulate-rig --apply: writes one file, -o FILE; --out is for a plan's measurements")};
+  if (!apply && parser.isSet(QStringLiteral("o")))
+    throw UsageError{QStringLiteral("simulate-rig: -o FILE goes with --apply; a plan's measurements go to --out DIR")};
   if (apply) return applyInput(parser, loaded, loaded.study.cases[chooseCase(loaded, parser)]);
   if (!parser.isSet(QStringLiteral("out"))) throw UsageError{QStringLiteral("simulate-rig: expected --out DIR for the measured files")};
 
   const Plan plan = readPlan(words[1], true);
-  if (!parser.isSet(QStringLiteral("case"))) {
-    // The plan names its case; the study must hold the same.
-    QCommandLineParser named;
-    named.addOption({QStringLiteral("case"), QString(), QStringLiteral("LABEL")});
-    named.parse({QStringLiteral("koopinv"), QStringLiteral("--case"), plan.manifest[QStringLiteral("case")].toString()});
-    const std::size_t index = chooseCase(loaded, named);
-    if (singleCaseDocument(loaded, index) != plan.manifest[QStringLiteral("study")].toObject())
-      throw InputError(QDir(words[1]).filePath(kManifest),
-                       QStringLiteral("the plan was designed for another version of '%1' (its study differs from %2's): design it again")
-                           .arg(plan.manifest[QStringLiteral("case")].toString(), words.front()));
-  }
+  // The plan names its case; the study must hold the same case, unchanged.
+  const QString planned = plan.manifest[QStringLiteral("case")].toString();
+  if (parser.isSet(QStringLiteral("case")) && parser.value(QStringLiteral("case")) != planned)
+    throw InputError(QStringLiteral("--case"), QStringLiteral("the plan in %1 was designed for case '%2', got '%3'")
+                                                   .arg(words[1], planned, parser.value(QStringLiteral("case"))));
+  QCommandLineParser named;
+  named.addOption({QStringLiteral("case"), QString(), QStringLiteral("LABEL")});
+  named.parse({QStringLiteral("koopinv"), QStringLiteral("--case"), planned});
+  if (singleCaseDocument(loaded, chooseCase(loaded, named)) != plan.manifest[QStringLiteral("study")].toObject())
+    throw InputError(QDir(words[1]).filePath(kManifest),
+                     QStringLiteral("the plan was designed for another version of case '%1' (its study differs from %2's): design it again")
+                         .arg(planned, words.front()));
   const CaseSpec& spec = plan.spec;
   const ExperimentPlan& p = plan.experiments;
   const int count = p.experiments();
@@ -518,7 +530,7 @@ int simulateRig(const QStringList& arguments) {
     const std::vector<double>& u = table.column(QStringLiteral("u"));
     for (Eigen::Index k = 0; k < inputs.cols(); ++k) inputs(e, k) = u[static_cast<std::size_t>(k)];
   }
-  const std::uint64_t seed = seedOf(parser, loaded);
+  const std::uint64_t seed = seedOf(parser, plan.study);
   const Discretisation disc = discretise(spec.plant, p.step, p.method);
   std::vector<Eigen::Index> every(static_cast<std::size_t>(p.lastStep() + 1));
   for (std::size_t k = 0; k < every.size(); ++k) every[k] = static_cast<Eigen::Index>(k);
@@ -576,6 +588,18 @@ int identify(const QStringList& arguments) {
   const ExperimentPlan& p = plan.experiments;
   const int count = p.experiments();
   const std::vector<Eigen::Index> read = readingSteps(p);
+
+  // A measurement the plan does not ask for would be silently dropped: refuse it.
+  QStringList expected;
+  for (int m = 1; m <= p.repetitions; ++m)
+    for (int e = 1; e <= count; ++e) expected << measuredFile(e, count, m);
+  for (const QString& found : QDir(measured).entryList({QStringLiteral("experiment-*.rep-*.csv")}, QDir::Files, QDir::Name))
+    if (!expected.contains(found))
+      throw InputError(QDir(measured).filePath(found),
+                       QStringLiteral("not in the plan (%1 experiment(s) x %2 repetition(s)): koopinv would ignore it; remove it, "
+                                      "or design the plan with the repetitions you recorded")
+                           .arg(count)
+                           .arg(p.repetitions));
 
   // Every file is read and checked before anything is stored.
   QJsonArray files;
@@ -697,6 +721,7 @@ const QString kFeedforwardUsage = QStringLiteral(
 /// The trajectory to track on a uniform grid: y_d and its derivatives 1..r at t_k = first + k h.
 struct Trajectory {
   double first = 0.0, step = 0.0;
+  std::vector<double> times;  ///< the file's own times
   Eigen::MatrixXd values;  ///< (r + 1) x n
   double moves = 0.0;      ///< when it starts to move
 };
@@ -708,7 +733,7 @@ double firstMove(const Eigen::RowVectorXd& y, double first, double step) {
   return first + static_cast<double>(y.size() - 1) * step;
 }
 
-Trajectory csvTrajectory(const QString& path, int r) {
+Trajectory csvTrajectory(const QString& path, int r, double dt) {
   QStringList derivatives;
   for (int i = 1; i <= r; ++i) derivatives << QStringLiteral("y_d%1").arg(i);
   const CsvTable table = readCsv(path, {QStringLiteral("t"), QStringLiteral("y_d")}, derivatives);
@@ -716,9 +741,16 @@ Trajectory csvTrajectory(const QString& path, int r) {
   const std::vector<double>& t = table.column(QStringLiteral("t"));
   Trajectory trajectory;
   trajectory.first = t.front();
-  trajectory.step = t[1] - t[0];
-  if (!(trajectory.step > 0.0)) throw InputError(QStringLiteral("%1:%2").arg(path).arg(table.lines[1]), QStringLiteral("expected times increasing"));
-  checkedGrid(table, trajectory.step);
+  trajectory.step = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
+  if (!(t[1] > t[0]))
+    throw InputError(QStringLiteral("%1:%2").arg(path).arg(table.lines[1]),
+                     QStringLiteral("expected times increasing, got t = %1 after %2")
+                         .arg(QString::fromStdString(numberText(t[1])), QString::fromStdString(numberText(t[0]))));
+  checkedGrid(table, trajectory.step, QStringLiteral("the file's step"));
+  if (wholeSteps(dt, trajectory.step) < 1)
+    throw InputError(path, QStringLiteral("expected a time step that divides dt = %1 (the operator's shift), got %2")
+                               .arg(QString::fromStdString(numberText(dt)), QString::fromStdString(numberText(trajectory.step))));
+  trajectory.times = t;
   const Eigen::Index n = static_cast<Eigen::Index>(t.size());
   const std::vector<double>& yd = table.column(QStringLiteral("y_d"));
   const Eigen::RowVectorXd y = Eigen::Map<const Eigen::RowVectorXd>(yd.data(), n);
@@ -788,6 +820,8 @@ int feedforward(const QStringList& arguments) {
                                                    .arg(parser.value(QStringLiteral("case")))
                                                    .arg(id)
                                                    .arg(koopman.join(QStringLiteral(", "))));
+  if (koopman.isEmpty())
+    throw InputError(QStringLiteral("run %1").arg(id), QStringLiteral("has no identified operator (its cases are model-based baselines)"));
   if (!parser.isSet(QStringLiteral("case")) && koopman.size() != 1)
     throw InputError(QStringLiteral("--case"), QStringLiteral("run %1 has %2 identified operators; choose one with --case LABEL (%3)")
                                                    .arg(id)
@@ -808,11 +842,8 @@ int feedforward(const QStringList& arguments) {
   const double preview = (shape.N - 1) * shape.dt;
   if (reference.endsWith(QStringLiteral(".csv"), Qt::CaseInsensitive)) {
     if (parser.isSet(QStringLiteral("span"))) throw UsageError{QStringLiteral("--span: applies to a JSON reference; a CSV's span is its time range")};
-    const Trajectory trajectory = csvTrajectory(reference, shape.r);
+    const Trajectory trajectory = csvTrajectory(reference, shape.r, shape.dt);
     const Eigen::Index dtSteps = wholeSteps(shape.dt, trajectory.step);
-    if (dtSteps < 1)
-      throw InputError(reference, QStringLiteral("expected a time step that divides dt = %1 (the operator's shift), got %2")
-                                      .arg(QString::fromStdString(numberText(shape.dt)), QString::fromStdString(numberText(trajectory.step))));
     const Eigen::Index n = trajectory.values.cols();
     const double last = trajectory.first + static_cast<double>(n - 1) * trajectory.step;
     // u starts (N - 1) dt before y_d moves, or where the CSV starts if that is earlier.
@@ -824,10 +855,17 @@ int feedforward(const QStringList& arguments) {
       return trajectory.values(order, k);
     };
     Eigen::VectorXd phi(shape.size());
-    for (Eigen::Index k = -lead; k < n; ++k) {
+    // The delayed copies y_d(t - d dt), d up to N, keep moving for N dt after the last sample:
+    // u runs on until they have all reached the held end.
+    const Eigen::Index tail = shape.N * dtSteps;
+    const auto timeOf = [&](Eigen::Index k) {
+      if (k >= 0 && k < n) return trajectory.times[static_cast<std::size_t>(k)];  // the file's own
+      return std::round((trajectory.first + static_cast<double>(k) * trajectory.step) * 1e9) / 1e9;
+    };
+    for (Eigen::Index k = -lead; k < n + tail; ++k) {
       for (int i = 0; i < 2 * shape.N; ++i) phi(i) = held(k - shape.shiftOf(i) * dtSteps, 0);
       for (int order = 1; order <= shape.r; ++order) phi(2 * shape.N + order - 1) = held(k, order);
-      t.push_back(trajectory.first + static_cast<double>(k) * trajectory.step);
+      t.push_back(timeOf(k));
       u.push_back(K.dot(phi));  // Eq. (9)
     }
     writeErr(QStringLiteral("koopinv: feedforward: y_d is held at its first value %1 before t = %2 and at its last value %3 after "
@@ -839,7 +877,7 @@ int feedforward(const QStringList& arguments) {
     const QJsonDocument document = QJsonDocument::fromJson(readBytes(reference), &error);
     if (error.error != QJsonParseError::NoError || !document.isObject())
       throw InputError(reference, QStringLiteral("expected a reference object such as {\"kind\": \"smooth-step\", ...} (JSON), or a .csv file"));
-    const Reference ref = parseReference(document.object(), shape.r, QString());
+    const Reference ref = parseReference(document.object(), shape.r, reference);
     double a = 0.0, b = spec->tracking.horizon;
     if (parser.isSet(QStringLiteral("span"))) {
       const QStringList parts = parser.value(QStringLiteral("span")).split(QLatin1Char(','));
@@ -848,8 +886,8 @@ int feedforward(const QStringList& arguments) {
         a = parts[0].toDouble(&okA);
         b = parts[1].toDouble(&okB);
       }
-      if (!okA || !okB || !(b > a))
-        throw UsageError{QStringLiteral("--span: expected A,B with A < B, got '%1'").arg(parser.value(QStringLiteral("span")))};
+      if (!okA || !okB || !std::isfinite(a) || !std::isfinite(b) || !(b > a))
+        throw UsageError{QStringLiteral("--span: expected finite A,B with A < B, got '%1'").arg(parser.value(QStringLiteral("span")))};
     }
     const double step = spec->simulation.step;
     const Eigen::Index dtSteps = wholeSteps(shape.dt, step);
@@ -857,6 +895,11 @@ int feedforward(const QStringList& arguments) {
     if (std::abs(static_cast<double>(ka) * step - a) > kTimeTolerance * std::max(1.0, std::abs(a)) ||
         std::abs(static_cast<double>(kb) * step - b) > kTimeTolerance * std::max(1.0, std::abs(b)))
       throw UsageError{QStringLiteral("--span: expected times on the grid of simulation.step = %1, got '%2'")
+                           .arg(QString::fromStdString(numberText(step)), parser.value(QStringLiteral("span")))};
+    constexpr double kMostSamples = 1e8;  // 800 MB of input: beyond it, surely a mistake
+    if ((b - a) / step > kMostSamples)
+      throw UsageError{QStringLiteral("--span: expected at most %1 samples of simulation.step = %2, got '%3'")
+                           .arg(kMostSamples, 0, 'g', 3)
                            .arg(QString::fromStdString(numberText(step)), parser.value(QStringLiteral("span")))};
     const double moves = ref.kind == ReferenceKind::smooth_step ? std::max(a, ref.start) : a;
     const Eigen::Index first = std::min(ka, static_cast<Eigen::Index>(std::floor((moves - preview) / step + 1e-9)));

@@ -522,7 +522,10 @@ IdentificationSpec readIdentification(const Node& node, int relativeDegree,
                            ? DerivativeSource::experiments
                            : DerivativeSource::finite_difference;
   } else {
-    if (!settleNode.missing()) number(settleNode, Range::nonNegative);
+    if (!settleNode.missing()) {
+      number(settleNode, Range::nonNegative);
+      warnings.push_back(settleNode.path.toStdString() + ": applies to the shifted design only; ignored with design per-basis");
+    }
     if (!derivativesNode.missing())
       warnings.push_back(derivativesNode.path.toStdString() +
                          ": applies to the shifted design only; ignored with design per-basis");
@@ -950,6 +953,17 @@ LoadedStudy parseStudy(const QByteArray& json, const QString& source) {
       }
       labels.append(label);
       study.cases.push_back(std::move(reading.spec));
+    }
+  }
+  // Every entry (case, test reference) is stored under its label: they must differ.
+  QStringList entries;
+  for (const CaseSpec& spec : study.cases) {
+    for (const TestReference& test : testReferences(spec)) {
+      const QString entry = QString::fromStdString(entryLabel(spec, test));
+      if (entries.contains(entry))
+        throw InputError(QStringLiteral("cases"), QStringLiteral("expected every entry label \"<case> / <reference>\" to be unique, got \"%1\" twice")
+                                                      .arg(entry));
+      entries << entry;
     }
   }
   loaded.storeSeries = storedSeries(root.field("store_series"), labels, swept);

@@ -71,15 +71,23 @@ std::vector<std::string> gridProblems(const CaseSpec& spec) {
     }
   }
   const IdentificationSpec& id = spec.identification;
-  if (spec.method == Method::koopman && id.design == Design::shifted && s.count > 0) {
-    // The long experiment is read at t_j - d dt for d up to N: the earliest, t_1 - N dt, must
-    // lie past the start transient, or the shifted readings are not shifted responses.
-    const double earliest = s.first - spec.op.N * spec.op.dt;
-    if (earliest < id.settle * (1.0 - 1e-12)) {
-      problems.push_back("identification.samples.first: the shifted design reads the long experiment at t_1 - N dt = " +
-                         numberText(earliest) + ", inside the start transient (identification.settle = " +
-                         numberText(id.settle) + "); expected t_1 >= settle + N dt = " +
-                         numberText(id.settle + spec.op.N * spec.op.dt) + ", got " + numberText(s.first));
+  const Eigen::Index firstStep = wholeSteps(s.first, step), dtSteps = wholeSteps(spec.op.dt, step);
+  if (spec.method == Method::koopman && id.design == Design::shifted && s.count > 0 && firstStep >= 0 && dtSteps >= 1) {
+    // The long experiment is read at t_j - d dt for d up to N (and, with finite differences,
+    // (r + 1) / 2 steps either side of t_j): the earliest reading must lie past the start
+    // transient, or the shifted readings are not shifted responses. Compared in whole steps.
+    const Eigen::Index back = std::max<Eigen::Index>(
+        spec.op.N * dtSteps, id.derivatives == DerivativeSource::finite_difference ? (spec.relative_degree + 1) / 2 : 0);
+    const double settleSteps = id.settle / step;
+    const Eigen::Index settleStep = static_cast<Eigen::Index>(std::ceil(settleSteps - 1e-9 * std::max(1.0, settleSteps)));
+    if (firstStep - back < settleStep) {
+      const double earliest = static_cast<double>(firstStep - back) * step;
+      const double needed = static_cast<double>(settleStep + back) * step;
+      problems.push_back("identification.samples.first: the shifted design reads the long experiment from t = " +
+                         numberText(earliest) + " (t_1 - " +
+                         (back == spec.op.N * dtSteps ? std::string("N dt") : std::string("the finite differences' reach")) +
+                         "), inside the start transient (identification.settle = " + numberText(id.settle) +
+                         "); expected t_1 >= " + numberText(needed) + ", got " + numberText(s.first));
     }
   }
   return problems;

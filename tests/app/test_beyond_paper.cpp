@@ -130,9 +130,22 @@ TEST_F(Generalization, ShiftedDesignRejectsSamplesInsideTheStartTransient) {
   const std::vector<std::string> problems = gridProblems(spec);
   ASSERT_EQ(problems.size(), 1u);
   EXPECT_EQ(problems.front(),
-            "identification.samples.first: the shifted design reads the long experiment at t_1 - N dt = 40.25, "
-            "inside the start transient (identification.settle = 45); expected t_1 >= settle + N dt = 55, got 50.25");
+            "identification.samples.first: the shifted design reads the long experiment from t = 40.25 (t_1 - N dt), "
+            "inside the start transient (identification.settle = 45); expected t_1 >= 55, got 50.25");
   EXPECT_THROW(runCase(spec, 1), std::invalid_argument);
+  // Finite differences reach (r + 1) / 2 steps before t_1: with N dt below that reach, the
+  // differences bound the earliest reading (r = 3: 2 steps before t_1 = 0.02, so t = 0).
+  spec.op = OperatorSpec{1, 0.01};
+  spec.relative_degree = 3;
+  spec.identification.settle = 0.0;
+  spec.identification.derivatives = DerivativeSource::finite_difference;
+  spec.identification.samples = SampleSpec{0.02, 0.01, 10};
+  EXPECT_TRUE(gridProblems(spec).empty());
+  spec.identification.settle = 0.005;  // the reading at t = 0 lies inside it
+  ASSERT_EQ(gridProblems(spec).size(), 1u);
+  EXPECT_EQ(gridProblems(spec).front(),
+            "identification.samples.first: the shifted design reads the long experiment from t = 0 (t_1 - the finite "
+            "differences' reach), inside the start transient (identification.settle = 0.005); expected t_1 >= 0.03, got 0.02");
 }
 
 TEST_F(Generalization, RidgeWithDataChosenLambdaBeatsThePlainFitUnderNoiseOverTenSeeds) {

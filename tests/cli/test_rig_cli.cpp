@@ -281,6 +281,9 @@ const BadMeasurement kBadMeasurements[] = {
      "{dir}/measured/experiment-08.rep-3.csv: missing: expected the measured output of experiment 8 (experiment-08.csv), repetition 3 of 3"},
     {"changed_experiment", [](const Rig& r) { replaceLine(r.path(QStringLiteral("plan/experiment-02.csv")), 3, "0.01,0.5"); }, {},
      "{dir}/plan/experiment-02.csv: its SHA-256 is "},
+    {"extra_measurement", [](const Rig& r) {
+       QFile::copy(r.path(QStringLiteral("measured/experiment-01.rep-1.csv")), r.path(QStringLiteral("measured/experiment-09.rep-1.csv"))); }, {},
+     "{dir}/measured/experiment-09.rep-1.csv: not in the plan (8 experiment(s) x 3 repetition(s)): koopinv would ignore it; remove it, or design the plan with the repetitions you recorded"},
     {"no_manifest", [](const Rig& r) { QFile::remove(r.path(QStringLiteral("plan/manifest.json"))); }, {},
      "{dir}/plan/manifest.json: no experiment plan here: expected the manifest.json that koopinv design writes"},
 };
@@ -325,6 +328,63 @@ TEST_F(Rig, InterpolationIsOnlyWhenAsked) {
   EXPECT_TRUE(measurement[QStringLiteral("interpolated")].toBool());
   EXPECT_EQ(measurement[QStringLiteral("files")].toArray().size(), 24);
   EXPECT_EQ(measurement[QStringLiteral("manifest")][QStringLiteral("N")].toInt(), 3);
+}
+
+TEST_F(Rig, SimulateRigAppliesOnlyThePlanOfItsStudyAndCase) {
+  const QString study = writeStudy(QStringLiteral("small.json"), smallStudy());
+  ok({QStringLiteral("design"), study, QStringLiteral("--out"), path(QStringLiteral("plan"))});
+  const Outcome otherCase = koopinv({QStringLiteral("simulate-rig"), study, path(QStringLiteral("plan")), QStringLiteral("--case"),
+                                     QStringLiteral("nonexistent"), QStringLiteral("--out"), path(QStringLiteral("m"))});
+  EXPECT_EQ(otherCase.exitCode, 2);
+  EXPECT_TRUE(otherCase.err.contains("was designed for case 'default', got 'nonexistent'")) << otherCase.err.toStdString();
+  QJsonObject changed = smallStudy();
+  changed[QStringLiteral("seed")] = 9;
+  const Outcome otherStudy = koopinv({QStringLiteral("simulate-rig"), writeStudy(QStringLiteral("other.json"), changed),
+                                      path(QStringLiteral("plan")), QStringLiteral("--out"), path(QStringLiteral("m"))});
+  EXPECT_EQ(otherStudy.exitCode, 2);
+  EXPECT_TRUE(otherStudy.err.contains("the plan was designed for another version of case 'default'")) << otherStudy.err.toStdString();
+  EXPECT_FALSE(QFileInfo::exists(path(QStringLiteral("m"))));
+  const Outcome mixed = koopinv({QStringLiteral("simulate-rig"), study, QStringLiteral("--apply"), path(QStringLiteral("u.csv")),
+                                 QStringLiteral("--out"), path(QStringLiteral("m"))});
+  EXPECT_EQ(mixed.exitCode, 2);
+  EXPECT_TRUE(mixed.err.contains("--apply: writes one file, -o FILE")) << mixed.err.toStdString();
+}
+
+TEST_F(Rig, FeedforwardRunsOnUntilTheDelayedCopiesHaveSettledAndRefusesAnInfiniteSpan) {
+  const QString study = writeStudy(QStringLiteral("small.json"), smallStudy());
+  const QString id = QString::number(identifiedOnTheRig(*this, study)[QStringLiteral("run_id")].toInteger());
+  // A ramp that ends with the file at t = 5.7: u keeps changing for N dt = 1.5 s after it.
+  QByteArray ramp = "t,y_d,y_d1,y_d2\n";
+  for (int k = 0; k <= 500; ++k) {
+    const double t = 0.7 + 0.01 * k;
+    ramp += QByteArray::number(t, 'g', 17) + ',' + QByteArray::number(0.1 * (t - 0.7), 'g', 17) + ",0.1,0\n";
+  }
+  write(QStringLiteral("ramp.csv"), ramp);
+  ok({QStringLiteral("feedforward"), id, QStringLiteral("--reference"), path(QStringLiteral("ramp.csv")), QStringLiteral("-o"),
+      path(QStringLiteral("u.csv"))});
+  const QByteArray text = fileBytes(path(QStringLiteral("u.csv"))).value();
+  EXPECT_TRUE(text.contains("\n5.7,")) << "the file's own times are kept";
+  EXPECT_TRUE(text.contains("\n7.2,")) << "u runs N dt = 1.5 s past the file's end";
+  EXPECT_FALSE(text.contains("7.21,"));
+  const std::vector<std::vector<double>> u = rows(text);
+  EXPECT_NE(u[u.size() - 151][1], u.back()[1]);  // still moving after the file's end
+  // The same ramp followed by 3 s of its held end, written out: u at t = 7.2 is the same, so
+  // the input written stops exactly where holding the last value becomes right.
+  QByteArray held = ramp;
+  for (int k = 1; k <= 300; ++k) held += QByteArray::number(5.7 + 0.01 * k, 'g', 17) + ",0.5,0,0\n";
+  write(QStringLiteral("held.csv"), held);
+  ok({QStringLiteral("feedforward"), id, QStringLiteral("--reference"), path(QStringLiteral("held.csv")), QStringLiteral("-o"),
+      path(QStringLiteral("uh.csv"))});
+  const std::vector<std::vector<double>> uh = rows(fileBytes(path(QStringLiteral("uh.csv"))).value());
+  ASSERT_GT(uh.size(), u.size());
+  EXPECT_EQ(uh[u.size() - 1][1], u.back()[1]);
+  EXPECT_EQ(uh[u.size()][1], u.back()[1]);  // and it stays there
+  write(QStringLiteral("sine.json"), R"({"kind": "sine", "amplitude": 1, "frequency": 0.3})");
+  const Outcome infinite = koopinv({QStringLiteral("feedforward"), id, QStringLiteral("--reference"), path(QStringLiteral("sine.json")),
+                                    QStringLiteral("--span"), QStringLiteral("0,inf"), QStringLiteral("-o"), path(QStringLiteral("v.csv"))});
+  EXPECT_EQ(infinite.exitCode, 2);
+  EXPECT_TRUE(infinite.err.contains("--span: expected finite A,B with A < B, got '0,inf'")) << infinite.err.toStdString();
+  EXPECT_FALSE(QFileInfo::exists(path(QStringLiteral("v.csv"))));
 }
 
 TEST_F(Rig, DesignNeedsOneIdentifiableCase) {
