@@ -3,7 +3,10 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <limits>
 #include <optional>
 
@@ -100,8 +103,9 @@ class FolderWriter {
 
   void write(const QString& name, const QByteArray& bytes) { writeBytes(QDir(staging_).filePath(name), bytes); }
   void commit() {
-    if (QFileInfo::exists(path_)) QDir().rmdir(path_);  // an empty folder, checked above
-    if (!QDir().rename(staging_, path_)) throw InputError(path_, QStringLiteral("cannot move the finished folder into place"));
+    // rename(2) replaces an empty folder in one step, so the user's empty folder is never lost.
+    if (std::rename(QFile::encodeName(staging_).constData(), QFile::encodeName(path_).constData()) != 0)
+      throw InputError(path_, QStringLiteral("cannot move the finished folder into place (%1)").arg(QString::fromLocal8Bit(std::strerror(errno))));
     committed_ = true;
   }
 
@@ -588,6 +592,10 @@ int identify(const QStringList& arguments) {
   const ExperimentPlan& p = plan.experiments;
   const int count = p.experiments();
   const std::vector<Eigen::Index> read = readingSteps(p);
+
+  if (parser.isSet(QStringLiteral("interpolate")) && p.design == Design::shifted && p.derivatives == DerivativeSource::finite_difference)
+    writeErr(QStringLiteral("koopinv: warning: --interpolate: the finite-difference rows are taken on samples one simulation step "
+                            "apart; interpolated between coarser records they carry the interpolation's error, divided by step^k\n"));
 
   // A measurement the plan does not ask for would be silently dropped: refuse it.
   QStringList expected;

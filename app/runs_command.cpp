@@ -244,7 +244,16 @@ int diffCommand(const QStringList& arguments) {
   const StoredRun a = db.loadRun(idA, false);
   const StoredRun b = db.loadRun(idB, false);
 
-  QJsonObject parametersA = a.document, parametersB = b.document;
+  // Each study read back and resolved by this koopinv: the fields a newer schema fills in with
+  // their defaults (an older run's design, method, training reference) are no difference.
+  const auto resolved = [](const StoredRun& run) {
+    try {
+      return parseStudy(QJsonDocument(run.document).toJson(), QStringLiteral("run %1").arg(run.id)).resolved;
+    } catch (const InputError&) {
+      return run.document;  // as stored, when this koopinv cannot read it
+    }
+  };
+  QJsonObject parametersA = resolved(a), parametersB = resolved(b);
   parametersA[QStringLiteral("seed")] = static_cast<qint64>(a.seed);
   parametersB[QStringLiteral("seed")] = static_cast<qint64>(b.seed);
   const QJsonArray parameters = differences(parametersA, parametersB);

@@ -10,7 +10,8 @@
 ///
 /// i.e. a fixed filter w_i = i! (V^+)(i, :) applied to the samples. Beyond the ends the series
 /// is held at its first and last values (the convention of an input that is constant outside
-/// its range), so the derivatives decay to zero there. Requires p >= i and 2m + 1 > p.
+/// its range): within m samples of an end the estimates are biased towards that constant, and
+/// beyond the ends the derivatives are zero. Requires p >= i and 2m + 1 > p.
 /// Exact for polynomials of degree <= p; noise is attenuated, high frequencies (above about
 /// (p + 1) / (m h)) are lost.
 

@@ -260,7 +260,12 @@ OperatorFit ridgeFit(const Eigen::MatrixXd& O, const Eigen::RowVectorXd& Od,
 
   if (spec.choice == LambdaChoice::holdout) {
     const Holdout split = holdoutSplit(O, Od, relativeThreshold, spec.holdout_every);
-    const auto criterion = [&split](double lambda) { return holdoutCriterion(split, lambda); };
+    // lambda is relative to the s_1^2 of all samples; the fit on the fitting samples alone has
+    // its own s_1, so the same absolute ridge term lambda s_1^2 is lambda (s_1 / s_1,fit)^2 there.
+    const double s1 = all.singularValues.size() > 0 ? all.singularValues(0) : 0.0;
+    const double s1fit = split.fitting.singularValues.size() > 0 ? split.fitting.singularValues(0) : 0.0;
+    const double scale = s1fit > 0.0 ? (s1 / s1fit) * (s1 / s1fit) : 1.0;
+    const auto criterion = [&split, scale](double lambda) { return holdoutCriterion(split, lambda * scale); };
     for (const double lambda : path.lambda) path.criterion.push_back(criterion(lambda));
     fit.lambda = chooseLambda(path.criterion, criterion);
   } else {

@@ -19,8 +19,8 @@
 /// - holdout: every `holdout_every`-th sample (j = holdout_every - 1, 2 holdout_every - 1, ...)
 ///   is held out, K_lambda is fitted on the rest and the criterion is the RMS residual on the
 ///   held-out samples; K is then fitted on all samples with the chosen lambda. The fit on the
-///   rest uses its own thin SVD, the same relative threshold, and lambda relative to its own
-///   s_1^2.
+///   rest uses its own thin SVD and the same relative threshold, with the same absolute ridge
+///   term lambda s_1^2 (s_1 of all samples), so the lambda chosen is the lambda applied.
 ///
 /// The choice minimises the criterion over a fixed logarithmic grid of lambda (kPathPoints
 /// points from kSmallestLambda to kLargestLambda), refined by golden-section search in

@@ -150,7 +150,7 @@ TEST_F(Generalization, ShiftedDesignRejectsSamplesInsideTheStartTransient) {
 
 TEST_F(Generalization, RidgeWithDataChosenLambdaBeatsThePlainFitUnderNoiseOverTenSeeds) {
   // 5% process and measurement noise, M = 1. Mean smooth-step error over seeds 1-10, measured:
-  // plain 0.05632, gcv 0.05628, holdout 0.05626. The margin is small: the error is dominated by
+  // plain 0.05632, gcv 0.05628, holdout 0.05628. The margin is small: the error is dominated by
   // the errors-in-variables bias of noisy regressors, which no shrinkage removes (README).
   const CaseSpec& plain = caseOf(*n20, "multisine 5% noise");
   const CaseSpec& gcv = caseOf(*n20, "ridge gcv 5% noise");

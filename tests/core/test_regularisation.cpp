@@ -101,7 +101,10 @@ double holdoutByHand(const Eigen::MatrixXd& O, const Eigen::RowVectorXd& Od,
       OdFit(f++) = Od(j);
     }
   }
-  const Eigen::VectorXd K = augmentedLeastSquares(Ofit, OdFit, lambda);
+  // The absolute ridge term lambda s_1^2 of all samples, relative to the fitting samples' s_1.
+  const double s1 = Eigen::JacobiSVD<Eigen::MatrixXd>(O).singularValues()(0);
+  const double s1fit = Eigen::JacobiSVD<Eigen::MatrixXd>(Ofit).singularValues()(0);
+  const Eigen::VectorXd K = augmentedLeastSquares(Ofit, OdFit, lambda * (s1 / s1fit) * (s1 / s1fit));
   return (OdHeld - K.transpose() * Oheld).norm() / std::sqrt(static_cast<double>(H));
 }
 
@@ -378,8 +381,8 @@ TEST(Regularisation, ChosenLambdaLiesNextToGridMinimumAndReplaysBitForBit) {
 }
 
 TEST(Regularisation, HoldoutCriterionUsesTheDocumentedColumns) {
-  // By hand: held out are j = 3, 7, 11, 15, 19 (k = 4); fit on the other 15 columns with lambda
-  // relative to their own s_1^2, RMS residual on the held-out 5.
+  // By hand: held out are j = 3, 7, 11, 15, 19 (k = 4); fit on the other 15 columns with the
+  // ridge term lambda s_1^2 of all 20, RMS residual on the held-out 5.
   const int every = 4;
   const Eigen::MatrixXd O = randomMatrix(3, 20, 9);
   const Eigen::RowVectorXd Od = randomMatrix(1, 20, 10);
