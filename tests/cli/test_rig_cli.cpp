@@ -147,6 +147,30 @@ TEST_F(Rig, TheLoopReproducesTheInProcessRunWithNoiseAndRepetitions) {
   EXPECT_EQ(worst, inProcess[QStringLiteral("metrics")][QStringLiteral("max_abs_error")].toDouble());
 }
 
+TEST_F(Rig, ThePapersDisturbedStudyLoopsToTheSameOperatorAndTrackingError) {
+  // Section V.B through the rig: 42 experiments with 5% disturbances, seed 1.
+  const QJsonObject measured = identifiedOnTheRig(*this, QStringLiteral("paper-disturbed"));
+  const Outcome run = ok({QStringLiteral("run"), QStringLiteral("paper-disturbed"), QStringLiteral("--json"), QStringLiteral("--no-report")});
+  const QJsonObject inProcess = firstEntry(run);
+  EXPECT_EQ(measured[QStringLiteral("K")], inProcess[QStringLiteral("K")]);  // bit for bit (acceptance: 1e-9 relative)
+  write(QStringLiteral("sine.json"), R"({"kind": "sine", "amplitude": 1, "frequency": 0.1})");
+  ok({QStringLiteral("feedforward"), QString::number(measured[QStringLiteral("run_id")].toInteger()), QStringLiteral("--reference"),
+      path(QStringLiteral("sine.json")), QStringLiteral("-o"), path(QStringLiteral("u.csv"))});
+  // Applied from t = 0, as koopinv run applies it, with the tracking disturbance of seed 1.
+  QByteArray fromZero = "t,u\n";
+  for (const std::vector<double>& row : rows(fileBytes(path(QStringLiteral("u.csv"))).value()))
+    if (row[0] >= -1e-12) fromZero += QByteArray::number(row[0], 'g', 17) + ',' + QByteArray::number(row[1], 'g', 17) + '\n';
+  write(QStringLiteral("u0.csv"), fromZero);
+  ok({QStringLiteral("simulate-rig"), QStringLiteral("paper-disturbed"), QStringLiteral("--apply"), path(QStringLiteral("u0.csv")),
+      QStringLiteral("-o"), path(QStringLiteral("y.csv"))});
+  double worst = 0.0;
+  for (const std::vector<double>& row : rows(fileBytes(path(QStringLiteral("y.csv"))).value()))
+    if (row[0] >= 50.5 - 1e-9) worst = std::max(worst, std::abs(row[1] - std::sin(0.1 * row[0])));
+  // The same max |y - y_d| over the window [50.5, 100] as koopinv run's (measured: equal to the
+  // last digit; y_d here is sin computed in the test, so 1e-15 leaves room for its rounding).
+  EXPECT_NEAR(worst, inProcess[QStringLiteral("metrics")][QStringLiteral("max_abs_error")].toDouble(), 1e-15);
+}
+
 TEST_F(Rig, TheShiftedDesignLoopsToo) {
   QJsonObject study = smallStudy();
   QJsonObject identification = study[QStringLiteral("identification")].toObject();
