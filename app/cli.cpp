@@ -216,12 +216,8 @@ StoredRun storedRun(const RunResult& run, const RunProvenance& environment) {
   stored.source = loaded.source;
   stored.seed = run.seed;
   stored.provenance = environment;
-  const auto utc = [](std::chrono::system_clock::time_point time) {
-    const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(time.time_since_epoch());
-    return QDateTime::fromMSecsSinceEpoch(ms.count(), Qt::UTC);
-  };
-  stored.provenance.started = utc(run.started);
-  stored.provenance.finished = utc(run.finished);
+  stored.provenance.started = utcTime(run.started);
+  stored.provenance.finished = utcTime(run.finished);
   stored.provenance.wallSeconds = std::chrono::duration<double>(run.finished - run.started).count();
   stored.provenance.computeSeconds = run.computeSeconds;
   const QJsonArray cases = loaded.resolved[QStringLiteral("cases")].toArray();

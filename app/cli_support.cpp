@@ -41,6 +41,11 @@ QString databasePath(const QCommandLineParser& parser) {
   return fromEnvironment.isEmpty() ? QStringLiteral("koopinv.sqlite") : fromEnvironment;
 }
 
+QDateTime utcTime(std::chrono::system_clock::time_point time) {
+  const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(time.time_since_epoch());
+  return QDateTime::fromMSecsSinceEpoch(ms.count(), Qt::UTC);
+}
+
 std::int64_t positiveInteger(const QString& text, const QString& what) {
   bool ok = false;
   const qlonglong value = text.toLongLong(&ok);

@@ -3,9 +3,11 @@
 /// What every command of the command line shares: output, usage errors, option parsing and the
 /// choice of the run database.
 
+#include <chrono>
 #include <cstdint>
 
 #include <QCommandLineParser>
+#include <QDateTime>
 #include <QJsonObject>
 #include <QString>
 #include <QStringList>
@@ -29,6 +31,9 @@ void parseOrThrow(QCommandLineParser& parser, const QStringList& arguments);
 void addDatabaseOption(QCommandLineParser& parser);
 /// --db PATH, else the environment variable KOOPINV_DB, else koopinv.sqlite here.
 QString databasePath(const QCommandLineParser& parser);
+
+/// A clock reading as a UTC date, to the millisecond (the precision the database stores).
+QDateTime utcTime(std::chrono::system_clock::time_point time);
 
 /// A positive integer argument such as a run id; `what` names it in the message.
 std::int64_t positiveInteger(const QString& text, const QString& what);

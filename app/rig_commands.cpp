@@ -681,11 +681,8 @@ int identify(const QStringList& arguments) {
   run.cases.push_back({overrides, result});
   run.provenance = currentProvenance();
   const auto finished = std::chrono::system_clock::now();
-  const auto utc = [](std::chrono::system_clock::time_point time) {
-    return QDateTime::fromMSecsSinceEpoch(std::chrono::duration_cast<std::chrono::milliseconds>(time.time_since_epoch()).count(), Qt::UTC);
-  };
-  run.provenance.started = utc(started);
-  run.provenance.finished = utc(finished);
+  run.provenance.started = utcTime(started);
+  run.provenance.finished = utcTime(finished);
   run.provenance.wallSeconds = std::chrono::duration<double>(finished - started).count();
   run.provenance.computeSeconds = run.provenance.wallSeconds;
   run.provenance.command = commandLine(QStringLiteral("identify"), arguments);
