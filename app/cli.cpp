@@ -83,14 +83,6 @@ const QString kRunUsage = QStringLiteral(
     "  --no-report    store the runs but render no report\n"
     "  -h, --help     this help\n");
 
-std::uint64_t parseSeed(const QString& text, const QString& option) {
-  bool ok = false;
-  const qulonglong value = text.toULongLong(&ok);
-  if (!ok || value > static_cast<qulonglong>(std::numeric_limits<qint64>::max()))
-    throw UsageError{QStringLiteral("%1: expected a non-negative integer, got '%2'").arg(option, text)};
-  return value;
-}
-
 int threadOption(const QCommandLineParser& parser) {
   if (!parser.isSet(QStringLiteral("threads"))) {
     const unsigned cores = std::thread::hardware_concurrency();

@@ -3,7 +3,13 @@
 
 #include <cstdio>
 
+#include <limits>
+
+#include <QFile>
 #include <QJsonDocument>
+#include <QSaveFile>
+
+#include "app/study_file.h"
 
 namespace koopinv::app {
 
@@ -44,6 +50,28 @@ QString databasePath(const QCommandLineParser& parser) {
 QDateTime utcTime(std::chrono::system_clock::time_point time) {
   const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(time.time_since_epoch());
   return QDateTime::fromMSecsSinceEpoch(ms.count(), Qt::UTC);
+}
+
+std::uint64_t parseSeed(const QString& text, const QString& option) {
+  bool ok = false;
+  const qulonglong value = text.toULongLong(&ok);
+  if (!ok || value > static_cast<qulonglong>(std::numeric_limits<qint64>::max()))
+    throw UsageError{QStringLiteral("%1: expected a non-negative integer, got '%2'").arg(option, text)};
+  return value;
+}
+
+QByteArray readWholeFile(const QString& path) {
+  QFile file(path);
+  if (!file.open(QIODevice::ReadOnly)) throw InputError(path, "cannot read the file: " + file.errorString());
+  const QByteArray bytes = file.readAll();
+  if (file.error() != QFileDevice::NoError) throw InputError(path, "cannot read the file: " + file.errorString());
+  return bytes;
+}
+
+void writeWholeFile(const QString& path, const QByteArray& bytes, const QString& field) {
+  QSaveFile file(path);
+  if (!file.open(QIODevice::WriteOnly) || file.write(bytes) != bytes.size() || !file.commit())
+    throw InputError(field, QStringLiteral("cannot write '%1': %2").arg(path, file.errorString()));
 }
 
 std::int64_t positiveInteger(const QString& text, const QString& what) {

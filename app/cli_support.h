@@ -35,6 +35,16 @@ QString databasePath(const QCommandLineParser& parser);
 /// A clock reading as a UTC date, to the millisecond (the precision the database stores).
 QDateTime utcTime(std::chrono::system_clock::time_point time);
 
+/// A seed argument: a non-negative integer up to 2^63 - 1; `option` names it in the message.
+std::uint64_t parseSeed(const QString& text, const QString& option);
+
+/// The bytes of the file at `path`; a file that cannot be read is an InputError naming it.
+QByteArray readWholeFile(const QString& path);
+
+/// Writes `bytes` to `path` whole or not at all (QSaveFile); a failure is an InputError on
+/// `field` (the option that named the path, or empty) naming the path and the reason.
+void writeWholeFile(const QString& path, const QByteArray& bytes, const QString& field);
+
 /// A positive integer argument such as a run id; `what` names it in the message.
 std::int64_t positiveInteger(const QString& text, const QString& what);
 

@@ -20,7 +20,6 @@
 #include <QFileInfo>
 #include <QJsonArray>
 #include <QJsonDocument>
-#include <QSaveFile>
 
 #include "app/cli_support.h"
 #include "app/csv_table.h"
@@ -69,18 +68,6 @@ QString sha256(const QByteArray& bytes) {
   return QString::fromLatin1(QCryptographicHash::hash(bytes, QCryptographicHash::Sha256).toHex());
 }
 
-QByteArray readBytes(const QString& path) {
-  QFile file(path);
-  if (!file.open(QIODevice::ReadOnly)) throw InputError(path, "cannot read the file: " + file.errorString());
-  return file.readAll();
-}
-
-void writeBytes(const QString& path, const QByteArray& bytes) {
-  QSaveFile file(path);
-  if (!file.open(QIODevice::WriteOnly) || file.write(bytes) != bytes.size() || !file.commit())
-    throw InputError(path, "cannot write the file: " + file.errorString());
-}
-
 /// A folder written whole or not at all: the files go into a hidden sibling that is renamed
 /// to `path` at the end; a failure removes it. `path` must not exist, or be an empty folder.
 class FolderWriter {
@@ -101,7 +88,7 @@ class FolderWriter {
   FolderWriter(const FolderWriter&) = delete;
   FolderWriter& operator=(const FolderWriter&) = delete;
 
-  void write(const QString& name, const QByteArray& bytes) { writeBytes(QDir(staging_).filePath(name), bytes); }
+  void write(const QString& name, const QByteArray& bytes) { writeWholeFile(QDir(staging_).filePath(name), bytes, QString()); }
   void commit() {
     // rename(2) replaces an empty folder in one step, so the user's empty folder is never lost.
     if (std::rename(QFile::encodeName(staging_).constData(), QFile::encodeName(path_).constData()) != 0)
@@ -208,7 +195,7 @@ Plan readPlan(const QString& directory, bool checkFiles) {
   if (!QFileInfo::exists(path))
     throw InputError(path, QStringLiteral("no experiment plan here: expected the manifest.json that koopinv design writes"));
   QJsonParseError error;
-  const QJsonDocument document = QJsonDocument::fromJson(readBytes(path), &error);
+  const QJsonDocument document = QJsonDocument::fromJson(readWholeFile(path), &error);
   if (error.error != QJsonParseError::NoError || !document.isObject())
     throw InputError(path, QStringLiteral("not valid JSON (%1)").arg(error.errorString()));
   plan.manifest = document.object();
@@ -233,7 +220,7 @@ Plan readPlan(const QString& directory, bool checkFiles) {
     if (!checkFiles) continue;
     const QString filePath = QDir(directory).filePath(file);
     if (!QFileInfo::exists(filePath)) throw InputError(filePath, QStringLiteral("missing: the plan lists it in manifest.json"));
-    const QString hash = sha256(readBytes(filePath));
+    const QString hash = sha256(readWholeFile(filePath));
     if (hash != entry[QStringLiteral("sha256")].toString())
       throw InputError(filePath, QStringLiteral("its SHA-256 is %1, the manifest says %2: the experiment was changed after it was designed")
                                      .arg(hash, entry[QStringLiteral("sha256")].toString()));
@@ -445,11 +432,7 @@ std::vector<double> checkedGrid(const CsvTable& table, double step, const QStrin
 
 std::uint64_t seedOf(const QCommandLineParser& parser, const LoadedStudy& loaded) {
   if (!parser.isSet(QStringLiteral("seed"))) return loaded.study.seed;
-  bool ok = false;
-  const qulonglong value = parser.value(QStringLiteral("seed")).toULongLong(&ok);
-  if (!ok || value > static_cast<qulonglong>(std::numeric_limits<qint64>::max()))
-    throw UsageError{QStringLiteral("--seed: expected a non-negative integer, got '%1'").arg(parser.value(QStringLiteral("seed")))};
-  return value;
+  return parseSeed(parser.value(QStringLiteral("seed")), QStringLiteral("--seed"));
 }
 
 int applyInput(const QCommandLineParser& parser, const LoadedStudy& loaded, const CaseSpec& spec) {
@@ -477,7 +460,7 @@ int applyInput(const QCommandLineParser& parser, const LoadedStudy& loaded, cons
     y[k] = result.measured(0, static_cast<Eigen::Index>(k));
     clean[k] = result.clean(0, static_cast<Eigen::Index>(k));
   }
-  writeBytes(parser.value(QStringLiteral("o")), csvText({QStringLiteral("t"), QStringLiteral("y"), QStringLiteral("y_clean")}, {t, y, clean}));
+  writeWholeFile(parser.value(QStringLiteral("o")), csvText({QStringLiteral("t"), QStringLiteral("y"), QStringLiteral("y_clean")}, {t, y, clean}), QStringLiteral("-o"));
   writeOut(QStringLiteral("koopinv: simulate-rig: applied %1 samples from t = %2 to %3 (from rest); output in %4\n")
                .arg(t.size())
                .arg(QString::fromStdString(numberText(t.front())), QString::fromStdString(numberText(t.back())), parser.value(QStringLiteral("o"))));
@@ -622,7 +605,7 @@ int identify(const QStringList& arguments) {
                                    .arg(plan.files[e - 1])
                                    .arg(m)
                                    .arg(p.repetitions));
-      const QByteArray bytes = readBytes(path);
+      const QByteArray bytes = readWholeFile(path);
       const CsvTable table = parseCsv(bytes, path, {QStringLiteral("t"), QStringLiteral("y")});
       readings.row(e - 1) = valuesAt(table, QStringLiteral("y"), read, p.step, parser.isSet(QStringLiteral("interpolate")));
       files.append(QJsonObject{{QStringLiteral("file"), QFileInfo(path).fileName()}, {QStringLiteral("sha256"), sha256(bytes)}});
@@ -879,7 +862,7 @@ int feedforward(const QStringList& arguments) {
                       QString::fromStdString(numberText(trajectory.values(0, n - 1))), QString::fromStdString(numberText(last))));
   } else {
     QJsonParseError error;
-    const QJsonDocument document = QJsonDocument::fromJson(readBytes(reference), &error);
+    const QJsonDocument document = QJsonDocument::fromJson(readWholeFile(reference), &error);
     if (error.error != QJsonParseError::NoError || !document.isObject())
       throw InputError(reference, QStringLiteral("expected a reference object such as {\"kind\": \"smooth-step\", ...} (JSON), or a .csv file"));
     const Reference ref = parseReference(document.object(), shape.r, reference);
@@ -915,7 +898,7 @@ int feedforward(const QStringList& arguments) {
       u.push_back(input(k - first));
     }
   }
-  writeBytes(parser.value(QStringLiteral("o")), csvText({QStringLiteral("t"), QStringLiteral("u")}, {t, u}));
+  writeWholeFile(parser.value(QStringLiteral("o")), csvText({QStringLiteral("t"), QStringLiteral("u")}, {t, u}), QStringLiteral("-o"));
   writeOut(QStringLiteral("koopinv: feedforward: u = <K, Phi> of run %1 (%2) on [%3, %4] in %5: it starts (N - 1) dt = %6 s before "
                           "the trajectory moves\n")
                .arg(id)

@@ -8,7 +8,6 @@
 
 #include <QJsonArray>
 #include <QJsonDocument>
-#include <QSaveFile>
 #include <QTimeZone>
 
 #include "app/cli_support.h"
@@ -420,9 +419,7 @@ int exportCommand(const QStringList& arguments) {
   }
   // Written whole or not at all.
   const QString path = parser.value(QStringLiteral("output"));
-  QSaveFile file(path);
-  if (!file.open(QIODevice::WriteOnly) || file.write(bytes) != bytes.size() || !file.commit())
-    throw InputError(QStringLiteral("-o"), QStringLiteral("cannot write '%1': %2").arg(path, file.errorString()));
+  writeWholeFile(path, bytes, QStringLiteral("-o"));
   writeErr(QStringLiteral("koopinv: wrote %1\n").arg(path));
   return kSuccess;
 }

@@ -20,6 +20,7 @@
 #include <QRegularExpression>
 
 #include "app/builtin_studies.h"
+#include "app/cli_support.h"
 
 namespace koopinv::app {
 
@@ -1003,13 +1004,7 @@ LoadedStudy loadStudy(const QString& nameOrPath) {
                      QStringLiteral("no built-in study or file named '%1' (built-in studies: %2)")
                          .arg(nameOrPath, known.join(QStringLiteral(", "))));
   }
-  QFile file(nameOrPath);
-  if (!file.open(QIODevice::ReadOnly))
-    throw InputError(nameOrPath, "cannot read the file: " + file.errorString());
-  const QByteArray text = file.readAll();
-  if (file.error() != QFileDevice::NoError)
-    throw InputError(nameOrPath, "cannot read the file: " + file.errorString());
-  return parseStudy(text, nameOrPath);
+  return parseStudy(readWholeFile(nameOrPath), nameOrPath);
 }
 
 }  // namespace koopinv::app
