@@ -262,7 +262,7 @@ TEST(Cli, MinimumPhasePlantRunsWithAWarning) {
   EXPECT_TRUE(run.err.contains("minimum phase")) << run.err.toStdString();
 }
 
-/// One row of the README's table of bad inputs: what is wrong, how to make it, the message.
+/// One row of the table of bad inputs (docs/study-files.md): what is wrong, how to make it, the message.
 struct BadInput {
   const char* name;
   std::function<QStringList(const QTemporaryDir&)> arguments;
@@ -369,14 +369,14 @@ TEST_P(BadInputTest, GetsItsMessageAndExitCode2AndDoesNothingElse) {
   EXPECT_EQ(outcome.exitCode, 2) << row.name;
   EXPECT_TRUE(outcome.err.contains(row.message)) << row.name << ": " << outcome.err.toStdString();
   EXPECT_TRUE(outcome.out.isEmpty()) << row.name << ": " << outcome.out.toStdString();
-  // The README's table documents every row with the same message.
-  static const QByteArray readme = readFile(QStringLiteral(KOOPINV_SOURCE_DIR "/README.md"));
+  // The table of bad input (docs/study-files.md) documents every row with the same message.
+  static const QByteArray readme = readFile(QStringLiteral(KOOPINV_SOURCE_DIR "/docs/study-files.md"));
   QByteArray documented = QByteArray(row.message);
   documented.replace("|", "\\|");
-  EXPECT_TRUE(readme.contains(documented)) << row.name << ": README.md lacks `" << row.message << "`";
+  EXPECT_TRUE(readme.contains(documented)) << row.name << ": docs/study-files.md lacks `" << row.message << "`";
 }
 
-INSTANTIATE_TEST_SUITE_P(Readme, BadInputTest, ::testing::Range<std::size_t>(0, badInputs().size()),
+INSTANTIATE_TEST_SUITE_P(Documented, BadInputTest, ::testing::Range<std::size_t>(0, badInputs().size()),
                          [](const auto& info) {
                            std::string name = badInputs()[info.param].name;
                            for (char& c : name)

@@ -349,7 +349,7 @@ TEST_F(PaperReport, RunPrintsTheReportPathAndWritesReportAndEveryFigureAsPngAndP
   }
   expectedFiles.sort();
   EXPECT_EQ(files, expectedFiles);
-  // The paper's Figures 1-3 first (README, Reports), and the identification of every case.
+  // The paper's Figures 1-3 first (docs/reports.md), and the identification of every case.
   EXPECT_EQ(pngs[0].stem, QStringLiteral("fig1-tracking"));
   EXPECT_EQ(pngs[1].stem, QStringLiteral("fig2-error"));
   EXPECT_EQ(pngs[2].stem, QStringLiteral("fig3-monte-carlo"));

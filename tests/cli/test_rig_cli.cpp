@@ -2,7 +2,7 @@
 // The real-plant commands end to end through the binary: design -> simulate-rig -> identify ->
 // feedforward -> simulate-rig --apply reproduces `koopinv run` (the same K, the same input, the
 // same tracking), with and without noise, for both designs; and every bad measurement of the
-// README's table ("Using koopinv on a real plant") gets its message, exit code 2 and nothing
+// table in docs/real-plant.md gets its message, exit code 2 and nothing
 // stored.
 
 #include <algorithm>
@@ -258,7 +258,7 @@ TEST_F(Rig, FeedforwardFromACsvHoldsItsEndsAndEstimatesMissingDerivatives) {
   EXPECT_GT(worst, 0.0);  // estimated, not copied
 }
 
-// ---- Bad measurements: one test per row of the README's table
+// ---- Bad measurements: one test per row of the table in docs/real-plant.md
 
 struct BadMeasurement {
   const char* name;
@@ -328,10 +328,10 @@ TEST_P(BadMeasurementTest, GetsItsMessageAndExitCode2AndNothingIsStored) {
   EXPECT_TRUE(outcome.err.startsWith(("koopinv: error: " + message).toUtf8())) << outcome.err.toStdString() << "\nexpected: " << message.toStdString();
   EXPECT_FALSE(QFileInfo::exists(path(QStringLiteral("runs.sqlite")))) << "a failed identification created the database";
 
-  // The README documents the message (its folder written as plan/ and measured/).
-  static const QByteArray readme = fileBytes(QStringLiteral(KOOPINV_SOURCE_DIR "/README.md")).value();
+  // docs/real-plant.md documents the message (its folder written as plan/ and measured/).
+  static const QByteArray readme = fileBytes(QStringLiteral(KOOPINV_SOURCE_DIR "/docs/real-plant.md")).value();
   const QByteArray documented = QString::fromLatin1(row.message).replace(QStringLiteral("{dir}/"), QString()).toUtf8();
-  EXPECT_TRUE(readme.contains(documented)) << row.name << ": README.md lacks `" << documented.toStdString() << "`";
+  EXPECT_TRUE(readme.contains(documented)) << row.name << ": docs/real-plant.md lacks `" << documented.toStdString() << "`";
 }
 
 INSTANTIATE_TEST_SUITE_P(Readme, BadMeasurementTest, ::testing::ValuesIn(kBadMeasurements),
