@@ -305,8 +305,8 @@ QString planText(const Plan& plan, const QString& label, const QStringList& file
               .arg(files.size() > 1 ? files.front() + QStringLiteral(" .. ") + files.back() : files.front())
               .arg(num(p.step))
               .arg(num(duration))
-              .arg(p.method == Hold::foh ? QStringLiteral("linearly") : QStringLiteral("as held steps"))
-              .arg(QString::fromUtf8(holdName(p.method)));
+              .arg(p.hold == Hold::foh ? QStringLiteral("linearly") : QStringLiteral("as held steps"))
+              .arg(QString::fromUtf8(holdName(p.hold)));
   text += QStringLiteral("  Repeat every experiment M = %1 time(s); koopinv averages the repetitions (Theorem 2).\n")
               .arg(p.repetitions);
   text += QStringLiteral("\nWhat to record\n"
@@ -378,7 +378,7 @@ int design(const QStringList& arguments) {
       {QStringLiteral("dt"), shape.dt},
       {QStringLiteral("r"), shape.r},
       {QStringLiteral("step"), plan.step},
-      {QStringLiteral("hold"), QString::fromUtf8(holdName(plan.method))},
+      {QStringLiteral("hold"), QString::fromUtf8(holdName(plan.hold))},
       {QStringLiteral("design"), QString::fromUtf8(designName(plan.design))},
       {QStringLiteral("derivatives"), QString::fromUtf8(derivativeSourceName(plan.derivatives))},
       {QStringLiteral("repetitions"), plan.repetitions},
@@ -449,7 +449,7 @@ int applyInput(const QCommandLineParser& parser, const LoadedStudy& loaded, cons
   request.disturbance = spec.tracking.disturbance;
   request.streams = {streamKey(seedOf(parser, loaded), Phase::tracking, 0, 0)};
   request.divergenceBound = std::numeric_limits<double>::infinity();
-  const Discretisation disc = discretise(spec.plant, spec.simulation.step, spec.simulation.track_with);
+  const Discretisation disc = discretise(spec.plant, spec.simulation.step, spec.simulation.trackWith);
   const BatchResult result = simulateBatch(spec.plant, disc, request);
   for (Eigen::Index k = 0; k < result.clean.cols(); ++k)
     if (!std::isfinite(result.measured(0, k)) || !std::isfinite(result.clean(0, k)))
@@ -518,7 +518,7 @@ int simulateRig(const QStringList& arguments) {
     for (Eigen::Index k = 0; k < inputs.cols(); ++k) inputs(e, k) = u[static_cast<std::size_t>(k)];
   }
   const std::uint64_t seed = seedOf(parser, plan.study);
-  const Discretisation disc = discretise(spec.plant, p.step, p.method);
+  const Discretisation disc = discretise(spec.plant, p.step, p.hold);
   std::vector<Eigen::Index> every(static_cast<std::size_t>(p.lastStep() + 1));
   for (std::size_t k = 0; k < every.size(); ++k) every[k] = static_cast<Eigen::Index>(k);
   std::vector<double> t(every.size());
@@ -631,8 +631,8 @@ int identify(const QStringList& arguments) {
   result.method = Method::koopman;
   result.design = id.design;
   result.status = CaseStatus::identified;
-  result.fit = id.regularisation.ridge ? ridgeFit(O, Od, id.rank_threshold, id.regularisation)
-                                       : fitOperator(O, Od, id.rank_threshold);
+  result.fit = id.regularisation.ridge ? ridgeFit(O, Od, id.rankThreshold, id.regularisation)
+                                       : fitOperator(O, Od, id.rankThreshold);
   result.experiments = p.repetitions * count;
 
   StoredRun run;
@@ -820,7 +820,7 @@ int feedforward(const QStringList& arguments) {
   for (const CaseSpec& c : stored.study.cases)
     if (c.label == chosen->result.caseLabel) spec = &c;
   if (spec == nullptr) throw InputError(QStringLiteral("run %1").arg(id), QStringLiteral("the stored study lacks the case of its K"));
-  const OperatorShape shape{spec->op.N, spec->op.dt, spec->relative_degree};
+  const OperatorShape shape{spec->op.N, spec->op.dt, spec->relativeDegree};
   const Eigen::VectorXd& K = chosen->result.fit.K;
   if (K.size() != shape.size())
     throw InputError(QStringLiteral("run %1").arg(id), QStringLiteral("K has %1 entries, its study's operator %2").arg(K.size()).arg(shape.size()));

@@ -79,9 +79,9 @@ QString plantSummary(const PlantProperties& p) {
   return QStringLiteral("order %1, relative degree %2; poles %3; zeros %4 (right half plane: %5); "
                         "high-frequency gain %6, DC gain %7")
       .arg(p.poles.size())
-      .arg(p.relative_degree)
+      .arg(p.relativeDegree)
       .arg(listText(p.poles), listText(p.zeros), listText(unstableZeros),
-           QString::number(p.high_frequency_gain, 'g', 6), QString::number(p.dc_gain, 'g', 6));
+           QString::number(p.highFrequencyGain, 'g', 6), QString::number(p.dcGain, 'g', 6));
 }
 
 QString runSummary(const RunResult& run) {
@@ -127,9 +127,9 @@ QString runSummary(const RunResult& run) {
       const TrackingMetrics& m = *result.tracking.metrics;
       out += QStringLiteral("    max_abs_error %1, rms_error %2, clean_max_abs_error %3, "
                             "clean_rms_error %4, sample_max_abs_error %5\n")
-                 .arg(metricText(m.max_abs_error), metricText(m.rms_error),
-                      metricText(m.clean_max_abs_error), metricText(m.clean_rms_error),
-                      metricText(m.sample_max_abs_error));
+                 .arg(metricText(m.maxAbsError), metricText(m.rmsError),
+                      metricText(m.cleanMaxAbsError), metricText(m.cleanRmsError),
+                      metricText(m.sampleMaxAbsError));
     } else {
       out += QStringLiteral("    diverged at t = %1 (|u| or |y| beyond tracking.divergence_bound, or not finite)\n")
                  .arg(result.tracking.divergedAt);

@@ -220,7 +220,7 @@ QJsonObject toJson(const Reference& reference) {
       break;
     }
     case ReferenceKind::schroeder_multisine:
-      json.insert("band", QJsonArray{reference.band_min, reference.band_max});
+      json.insert("band", QJsonArray{reference.bandMin, reference.bandMax});
       json.insert("tones", reference.tones);
       json.insert("amplitude", reference.amplitude);
       break;
@@ -238,8 +238,8 @@ QJsonObject toJson(const Disturbance& d) { return {{"w", d.w}, {"h", d.h}, {"hol
 
 QJsonObject toJson(const SimulationSpec& s) {
   return {{"step", s.step},
-          {"identify_with", holdName(s.identify_with)},
-          {"track_with", holdName(s.track_with)}};
+          {"identify_with", holdName(s.identifyWith)},
+          {"track_with", holdName(s.trackWith)}};
 }
 
 QJsonObject toJson(const RegularisationSpec& r) {
@@ -250,7 +250,7 @@ QJsonObject toJson(const RegularisationSpec& r) {
     case LambdaChoice::gcv: json.insert("lambda", "gcv"); break;
     case LambdaChoice::holdout:
       json.insert("lambda", "holdout");
-      json.insert("holdout_every", r.holdout_every);
+      json.insert("holdout_every", r.holdoutEvery);
       break;
   }
   return json;
@@ -265,7 +265,7 @@ QJsonObject toJson(const IdentificationSpec& id, const Reference& reference) {
                    {"samples", samples},
                    {"repetitions", id.repetitions},
                    {"disturbance", toJson(id.disturbance)},
-                   {"rank_threshold", id.rank_threshold},
+                   {"rank_threshold", id.rankThreshold},
                    {"regularisation", toJson(id.regularisation)}};
   if (id.design == Design::shifted) {
     json.insert("settle", id.settle);
@@ -276,15 +276,15 @@ QJsonObject toJson(const IdentificationSpec& id, const Reference& reference) {
 
 QJsonObject toJson(const TrackingSpec& t) {
   QJsonObject json{{"horizon", t.horizon},
-                   {"divergence_bound", t.divergence_bound},
+                   {"divergence_bound", t.divergenceBound},
                    {"disturbance", toJson(t.disturbance)},
-                   {"window", QJsonArray{t.window_begin, t.window_end}}};
+                   {"window", QJsonArray{t.windowBegin, t.windowEnd}}};
   if (!t.references.empty()) {
     QJsonArray references;
     for (const TestReference& test : t.references)
       references.append(QJsonObject{{"label", QString::fromStdString(test.label)},
                                     {"reference", toJson(test.reference)},
-                                    {"window", QJsonArray{test.window_begin, test.window_end}}});
+                                    {"window", QJsonArray{test.windowBegin, test.windowEnd}}});
     json.insert("references", references);
   }
   return json;
@@ -359,7 +359,7 @@ std::vector<std::string> checkPlant(const Plant& plant, const Node& plantNode, i
   } catch (const std::invalid_argument& e) {
     throw InputError(plantNode.path, QString::fromUtf8(e.what()));
   }
-  const AssumptionCheck intrinsic = checkAssumptions(properties, properties.relative_degree);
+  const AssumptionCheck intrinsic = checkAssumptions(properties, properties.relativeDegree);
   if (!intrinsic.errors.empty())
     throw InputError(plantNode.path, QString::fromStdString(intrinsic.errors.front()));
   const AssumptionCheck check = checkAssumptions(properties, relativeDegree);
@@ -446,8 +446,8 @@ SimulationSpec readSimulation(const Node& node) {
   if (node.missing()) return defaults;
   object(node, {"step", "identify_with", "track_with"});
   return {number(node.field("step"), Range::positive, defaults.step),
-          readHold(node.field("identify_with"), defaults.identify_with),
-          readHold(node.field("track_with"), defaults.track_with)};
+          readHold(node.field("identify_with"), defaults.identifyWith),
+          readHold(node.field("track_with"), defaults.trackWith)};
 }
 
 Disturbance readDisturbance(const Node& node) {
@@ -489,7 +489,7 @@ RegularisationSpec readRegularisation(const Node& node) {
                                            .arg(compact(lambdaNode.value)));
     const int every = positiveInteger(everyNode);
     if (every < 2) reject(everyNode, QStringLiteral("an integer >= 2 (every k-th sample is held out)"));
-    spec.holdout_every = every;
+    spec.holdoutEvery = every;
   }
   return spec;
 }
@@ -536,16 +536,16 @@ IdentificationSpec readIdentification(const Node& node, int relativeDegree,
                 positiveInteger(samplesNode.field("count"))};
   id.repetitions = positiveInteger(node.field("repetitions"), defaults.repetitions);
   id.disturbance = readDisturbance(node.field("disturbance"));
-  id.rank_threshold =
-      number(node.field("rank_threshold"), Range::unitInterval, defaults.rank_threshold);
+  id.rankThreshold =
+      number(node.field("rank_threshold"), Range::unitInterval, defaults.rankThreshold);
   id.regularisation = readRegularisation(node.field("regularisation"));
   if (id.regularisation.ridge && id.regularisation.choice == LambdaChoice::holdout) {
-    const int held = id.samples.count / id.regularisation.holdout_every;
+    const int held = id.samples.count / id.regularisation.holdoutEvery;
     if (held < 1 || id.samples.count - held < 2)
       throw InputError(node.field("regularisation").field("holdout_every").path,
                        QStringLiteral("expected a k that holds out at least one of the %1 samples and fits at least two, got %2")
                            .arg(id.samples.count)
-                           .arg(id.regularisation.holdout_every));
+                           .arg(id.regularisation.holdoutEvery));
   }
   if (id.design == Design::shifted && id.derivatives == DerivativeSource::finite_difference &&
       id.disturbance.active())
@@ -569,18 +569,18 @@ TrackingSpec readTracking(const Node& node, const SampleSpec& samples, int relat
   TrackingSpec tracking;
   const Node horizonNode = node.field("horizon");
   tracking.horizon = number(horizonNode, Range::positive);
-  tracking.divergence_bound =
-      number(node.field("divergence_bound"), Range::positive, defaults.divergence_bound);
+  tracking.divergenceBound =
+      number(node.field("divergence_bound"), Range::positive, defaults.divergenceBound);
   tracking.disturbance = readDisturbance(node.field("disturbance"));
   const Node windowNode = node.field("window");
   if (windowNode.missing()) {
     if (samples.first >= tracking.horizon)
       reject(horizonNode, "a number greater than identification.samples.first (" +
                               compact(samples.first) + "), where the default window begins");
-    tracking.window_begin = samples.first;
-    tracking.window_end = tracking.horizon;
+    tracking.windowBegin = samples.first;
+    tracking.windowEnd = tracking.horizon;
   } else {
-    std::tie(tracking.window_begin, tracking.window_end) = readWindow(windowNode, tracking.horizon);
+    std::tie(tracking.windowBegin, tracking.windowEnd) = readWindow(windowNode, tracking.horizon);
   }
   const Node referencesNode = node.field("references");
   if (!referencesNode.missing()) {
@@ -600,10 +600,10 @@ TrackingSpec readTracking(const Node& node, const SampleSpec& samples, int relat
       test.reference = readReference(entry.field("reference"), relativeDegree);
       const Node testWindow = entry.field("window");
       if (testWindow.missing()) {
-        test.window_begin = tracking.window_begin;
-        test.window_end = tracking.window_end;
+        test.windowBegin = tracking.windowBegin;
+        test.windowEnd = tracking.windowEnd;
       } else {
-        std::tie(test.window_begin, test.window_end) = readWindow(testWindow, tracking.horizon);
+        std::tie(test.windowBegin, test.windowEnd) = readWindow(testWindow, tracking.horizon);
       }
       tracking.references.push_back(std::move(test));
     }
@@ -643,16 +643,16 @@ CaseReading readCase(const QJsonObject& document, const QString& label) {
   const PlantReading plant = readPlant(plantNode);
   spec.plant = plant.plant;
   const Node relativeDegreeNode = root.field("relative_degree");
-  spec.relative_degree = positiveInteger(relativeDegreeNode);
-  spec.reference = readReference(root.field("reference"), spec.relative_degree);
+  spec.relativeDegree = positiveInteger(relativeDegreeNode);
+  spec.reference = readReference(root.field("reference"), spec.relativeDegree);
   spec.op = readOperator(root.field("operator"));
   spec.simulation = readSimulation(root.field("simulation"));
   std::vector<std::string> identificationWarnings;
-  spec.identification = readIdentification(root.field("identification"), spec.relative_degree,
+  spec.identification = readIdentification(root.field("identification"), spec.relativeDegree,
                                            identificationWarnings);
-  spec.tracking = readTracking(root.field("tracking"), spec.identification.samples, spec.relative_degree);
+  spec.tracking = readTracking(root.field("tracking"), spec.identification.samples, spec.relativeDegree);
 
-  reading.warnings = checkPlant(spec.plant, plantNode, spec.relative_degree, relativeDegreeNode);
+  reading.warnings = checkPlant(spec.plant, plantNode, spec.relativeDegree, relativeDegreeNode);
   if (spec.method == Method::koopman) {
     reading.fieldWarnings = identificationWarnings;
     const Reference& training = trainingReference(spec);
@@ -660,14 +660,14 @@ CaseReading readCase(const QJsonObject& document, const QString& label) {
     // leaves O with singular values that decay into the noise: the fit then swings by orders
     // of magnitude with the rank threshold.
     const double reach = std::numbers::pi / spec.op.dt;
-    if (training.kind == ReferenceKind::schroeder_multisine && training.band_max < 0.9 * reach) {
+    if (training.kind == ReferenceKind::schroeder_multisine && training.bandMax < 0.9 * reach) {
       const QString field = root.field("identification").field("reference").missing()
                                 ? QStringLiteral("reference.band")
                                 : QStringLiteral("identification.reference.band");
       reading.fieldWarnings.push_back(
           QStringLiteral("%1: the training band ends at %2 rad/s, short of pi/dt = %3 rad/s; K then depends "
                          "strongly on identification.rank_threshold")
-              .arg(field, compact(training.band_max), QString::number(reach, 'g', 4))
+              .arg(field, compact(training.bandMax), QString::number(reach, 'g', 4))
               .toStdString());
     }
   }
@@ -676,7 +676,7 @@ CaseReading readCase(const QJsonObject& document, const QString& label) {
 
   reading.json = {{"method", methodName(spec.method)},
                   {"plant", plant.json},
-                  {"relative_degree", spec.relative_degree},
+                  {"relative_degree", spec.relativeDegree},
                   {"reference", toJson(spec.reference)},
                   {"operator", QJsonObject{{"N", spec.op.N}, {"dt", spec.op.dt}}},
                   {"simulation", toJson(spec.simulation)},

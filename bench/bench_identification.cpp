@@ -23,7 +23,7 @@ using namespace koopinv;
 void basisExperiments(benchmark::State& state, const char* study) {
   const CaseSpec spec = app::loadStudy(QString::fromLatin1(study)).study.cases.front();
   const ExperimentPlan plan = experimentPlan(spec);
-  const Discretisation disc = discretise(spec.plant, plan.step, plan.method);
+  const Discretisation disc = discretise(spec.plant, plan.step, plan.hold);
   const Eigen::MatrixXd basis =
       basisOnGrid(spec.reference, plan.shape, plan.step, plan.dtSteps, plan.sampleSteps.back());
   for (auto _ : state) {

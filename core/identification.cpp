@@ -192,7 +192,7 @@ Eigen::MatrixXd averagedOutputs(const Plant& plant, const Discretisation& disc,
                                 std::uint64_t seed) {
   if (plan.sampleSteps.empty() || plan.repetitions < 1)
     throw std::invalid_argument("averagedOutputs: expected samples and at least one repetition");
-  if (disc.method != plan.method || disc.step != plan.step)
+  if (disc.hold != plan.hold || disc.step != plan.step)
     throw std::invalid_argument("averagedOutputs: the discretisation does not match the plan");
   Eigen::MatrixXd O = measureOutputs(plant, disc, inputs, plan, seed, 0);
   // Without disturbance every repetition is the same experiment: averaging would change

@@ -96,7 +96,7 @@ struct ExperimentPlan {
   std::vector<Eigen::Index> sampleSteps;  ///< t_j / step, increasing
   int repetitions = 1;            ///< M
   Disturbance disturbance;
-  Hold method = Hold::foh;
+  Hold hold = Hold::foh;
   Design design = Design::per_basis;
   DerivativeSource derivatives = DerivativeSource::experiments;  ///< shifted design only
 

@@ -6,8 +6,8 @@
 namespace koopinv {
 
 Eigen::MatrixXd basisOnGrid(const Reference& reference, const OperatorShape& shape, double step,
-                            Eigen::Index dtSteps, Eigen::Index K) {
-  return basisOnGrid(reference, shape, step, dtSteps, 0, K);
+                            Eigen::Index dtSteps, Eigen::Index last) {
+  return basisOnGrid(reference, shape, step, dtSteps, 0, last);
 }
 
 Eigen::MatrixXd basisOnGrid(const Reference& reference, const OperatorShape& shape, double step,

@@ -34,17 +34,17 @@ struct OperatorShape {
   int shiftOf(int i) const { return i - N + 1; }
 };
 
-/// The basis functions phi_i at the grid points t_k = k step, k = 0..K:
-/// a (2N+r) x (K+1) matrix, one row per basis function. dt must be `dtSteps` steps.
+/// The basis functions phi_i at the grid points t_k = k step, k = 0..last:
+/// a (2N+r) x (last+1) matrix, one row per basis function. dt must be `dtSteps` steps.
 Eigen::MatrixXd basisOnGrid(const Reference& reference, const OperatorShape& shape, double step,
-                            Eigen::Index dtSteps, Eigen::Index K);
+                            Eigen::Index dtSteps, Eigen::Index last);
 
 /// The same on the grid points k = first..last (first may be negative: the preview before t = 0);
 /// column k - first is t_k. The values at a grid point do not depend on first and last.
 Eigen::MatrixXd basisOnGrid(const Reference& reference, const OperatorShape& shape, double step,
                             Eigen::Index dtSteps, Eigen::Index first, Eigen::Index last);
 
-/// Eq. (9) on the grid: u_k = <K, Phi(t_k)>, a 1 x (K+1) row.
+/// Eq. (9) on the grid: u_k = <K, Phi(t_k)>, one value per column of `basis` (a row).
 Eigen::RowVectorXd operatorInput(const Eigen::VectorXd& K, const Eigen::Ref<const Eigen::MatrixXd>& basis);
 
 }  // namespace koopinv

@@ -59,13 +59,13 @@ NormalForm normalForm(const char* function, const Plant& plant, int relativeDegr
   // The relative degree and the zeros by the plant's own analysis (Markov parameters relative
   // to their scale), so this agrees with checkAssumptions.
   const PlantProperties properties = analysePlant(plant);
-  if (relativeDegree != properties.relative_degree)
+  if (relativeDegree != properties.relativeDegree)
     throw std::invalid_argument(std::string(function) + ": relativeDegree: expected " +
-                                std::to_string(properties.relative_degree) +
+                                std::to_string(properties.relativeDegree) +
                                 " (the relative degree computed from the plant), got " +
                                 std::to_string(relativeDegree));
   const int r = relativeDegree;
-  const double k = properties.high_frequency_gain;
+  const double k = properties.highFrequencyGain;
 
   NormalForm f;
   f.r = r;

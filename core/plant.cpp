@@ -67,14 +67,14 @@ PlantProperties analysePlant(const Plant& plant) {
     const double markov = plant.C.dot(AiB);
     if (std::abs(markov) > 1e-10 * scale) {
       r = static_cast<int>(i) + 1;
-      p.high_frequency_gain = markov;
+      p.highFrequencyGain = markov;
       break;
     }
     AiB = plant.A * AiB;
     scale *= normA;
   }
   if (r == 0) throw std::invalid_argument("the transfer function C (sI - A)^-1 B is zero");
-  p.relative_degree = r;
+  p.relativeDegree = r;
 
   // Zeros: eigenvalues of A - B k^-1 C A^r on ker[C; CA; ...; CA^(r-1)] (see the header).
   if (r < n) {
@@ -88,12 +88,12 @@ PlantProperties analysePlant(const Plant& plant) {
     Eigen::JacobiSVD<Eigen::MatrixXd> svd(observability, Eigen::ComputeFullV);
     const Eigen::MatrixXd Z = svd.matrixV().rightCols(n - r);
     const Eigen::MatrixXd zeroDynamics =
-        plant.A - plant.B * (CAi / p.high_frequency_gain);
+        plant.A - plant.B * (CAi / p.highFrequencyGain);
     p.zeros = sortedEigenvalues(Z.transpose() * zeroDynamics * Z);
   }
 
   Eigen::FullPivLU<Eigen::MatrixXd> lu(plant.A);
-  p.dc_gain = lu.isInvertible() ? -plant.C.dot(lu.solve(plant.B))
+  p.dcGain = lu.isInvertible() ? -plant.C.dot(lu.solve(plant.B))
                                 : std::numeric_limits<double>::infinity();
   return p;
 }
@@ -101,9 +101,9 @@ PlantProperties analysePlant(const Plant& plant) {
 AssumptionCheck checkAssumptions(const PlantProperties& properties, int givenRelativeDegree,
                                  double tolerance) {
   AssumptionCheck check;
-  if (givenRelativeDegree != properties.relative_degree) {
+  if (givenRelativeDegree != properties.relativeDegree) {
     std::ostringstream out;
-    out << "expected " << properties.relative_degree
+    out << "expected " << properties.relativeDegree
         << " (the relative degree computed from the plant), got " << givenRelativeDegree;
     check.errors.push_back(out.str());
   }

@@ -59,9 +59,9 @@ Plant plantFromTransferFunction(const std::vector<double>& numerator,
 struct PlantProperties {
   std::vector<std::complex<double>> poles;  ///< eigenvalues of A, sorted by real part
   std::vector<std::complex<double>> zeros;  ///< transmission zeros, sorted by real part
-  int relative_degree = 0;                  ///< r: first i + 1 with C A^i B != 0
-  double high_frequency_gain = 0.0;         ///< k = C A^(r-1) B
-  double dc_gain = 0.0;                     ///< -C A^-1 B (infinite when A is singular)
+  int relativeDegree = 0;                  ///< r: first i + 1 with C A^i B != 0
+  double highFrequencyGain = 0.0;         ///< k = C A^(r-1) B
+  double dcGain = 0.0;                     ///< -C A^-1 B (infinite when A is singular)
 };
 
 /// Poles, zeros, relative degree and gains. A zero transfer function (all Markov parameters

@@ -95,8 +95,8 @@ Reference Reference::schroederMultisine(double bandMin, double bandMax, int tone
     throw std::invalid_argument("schroeder-multisine: expected 0 <= w_min < w_max and tones >= 1");
   Reference r;
   r.kind = ReferenceKind::schroeder_multisine;
-  r.band_min = bandMin;
-  r.band_max = bandMax;
+  r.bandMin = bandMin;
+  r.bandMax = bandMax;
   r.tones = tones;
   r.amplitude = amplitude;
   const double pi = std::numbers::pi;

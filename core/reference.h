@@ -41,7 +41,7 @@ std::string referenceKindName(ReferenceKind kind);
 struct Reference {
   ReferenceKind kind = ReferenceKind::sine;
   std::vector<SineComponent> components;  ///< sine (one), multisine, schroeder-multisine
-  double band_min = 0.0, band_max = 0.0;  ///< schroeder-multisine: the band, rad/s
+  double bandMin = 0.0, bandMax = 0.0;  ///< schroeder-multisine: the band, rad/s
   int tones = 0;                          ///< schroeder-multisine
   double amplitude = 0.0;                 ///< schroeder-multisine: per tone
   double from = 0.0, to = 1.0, start = 0.0, end = 1.0;  ///< smooth-step

@@ -212,15 +212,15 @@ void validate(const Eigen::MatrixXd& O, const Eigen::RowVectorXd& Od, double rel
     case LambdaChoice::gcv:
       break;
     case LambdaChoice::holdout: {
-      if (spec.holdout_every < 2)
+      if (spec.holdoutEvery < 2)
         throw std::invalid_argument("ridgeFit: holdout_every is " +
-                                    std::to_string(spec.holdout_every) +
+                                    std::to_string(spec.holdoutEvery) +
                                     "; expected an integer >= 2");
-      const Eigen::Index held = O.cols() / spec.holdout_every;
+      const Eigen::Index held = O.cols() / spec.holdoutEvery;
       const Eigen::Index fitting = O.cols() - held;
       if (fitting < 2 || held < 1)
         throw std::invalid_argument(
-            "ridgeFit: holdout with holdout_every " + std::to_string(spec.holdout_every) +
+            "ridgeFit: holdout with holdout_every " + std::to_string(spec.holdoutEvery) +
             " on " + std::to_string(O.cols()) + " samples leaves " + std::to_string(fitting) +
             " for fitting and " + std::to_string(held) +
             " held out; expected at least 2 for fitting and 1 held out");
@@ -259,7 +259,7 @@ OperatorFit ridgeFit(const Eigen::MatrixXd& O, const Eigen::RowVectorXd& Od,
   }
 
   if (spec.choice == LambdaChoice::holdout) {
-    const Holdout split = holdoutSplit(O, Od, relativeThreshold, spec.holdout_every);
+    const Holdout split = holdoutSplit(O, Od, relativeThreshold, spec.holdoutEvery);
     // lambda is relative to the s_1^2 of all samples; the fit on the fitting samples alone has
     // its own s_1, so the same absolute ridge term lambda s_1^2 is lambda (s_1 / s_1,fit)^2 there.
     const double s1 = all.singularValues.size() > 0 ? all.singularValues(0) : 0.0;

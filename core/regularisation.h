@@ -46,7 +46,7 @@ struct RegularisationSpec {
   bool ridge = false;                 ///< false: the plain truncated SVD of Eq. (29)
   LambdaChoice choice = LambdaChoice::fixed;
   double lambda = 0.0;                ///< relative to s_1^2; used when choice is fixed
-  int holdout_every = 5;              ///< holdout: every k-th sample held out, k >= 2
+  int holdoutEvery = 5;              ///< holdout: every k-th sample held out, k >= 2
 };
 
 inline constexpr int kPathPoints = 113;          ///< 8 per decade over 14 decades, plus one

@@ -30,7 +30,7 @@ Eigen::Index wholeSteps(double span, double step) {
   return static_cast<Eigen::Index>(n);
 }
 
-Discretisation discretise(const Plant& plant, double step, Hold method) {
+Discretisation discretise(const Plant& plant, double step, Hold hold) {
   if (!(step > 0.0)) throw std::invalid_argument("discretise: expected a positive step");
   const Eigen::Index n = plant.order();
   // The augmented matrix of the header: states x, u, v (the slope of u over the step), w.
@@ -42,13 +42,13 @@ Discretisation discretise(const Plant& plant, double step, Hold method) {
   const Eigen::MatrixXd E = M.exp();
 
   Discretisation d;
-  d.method = method;
+  d.hold = hold;
   d.step = step;
   d.Phi = E.topLeftCorner(n, n);
   const Eigen::VectorXd Gz = E.block(0, n, n, 1);      // int_0^h e^(A s) ds B
   const Eigen::VectorXd Gr = E.block(0, n + 1, n, 1);  // int_0^h e^(A (h-s)) (s/h) ds B
   const Eigen::VectorXd Gw = E.block(0, n + 2, n, 1);  // int_0^h e^(A s) ds G
-  switch (method) {
+  switch (hold) {
     case Hold::foh:
       d.inputNow = Gz - Gr;
       d.inputNext = Gr;

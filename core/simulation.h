@@ -46,9 +46,9 @@ enum class Hold { foh, zoh, partition };
 /// The study-file name: "foh", "zoh", "partition".
 const char* holdName(Hold hold);
 
-/// The step-invariant matrices for one (plant, step, method). Plain value.
+/// The step-invariant matrices for one (plant, step, hold). Plain value.
 struct Discretisation {
-  Hold method = Hold::foh;
+  Hold hold = Hold::foh;
   double step = 0.0;
   Eigen::MatrixXd Phi;         ///< n x n, e^(A h)
   Eigen::VectorXd inputNow;    ///< n x 1, coefficient of u_k
@@ -56,7 +56,7 @@ struct Discretisation {
   Eigen::VectorXd disturbance; ///< n x 1, coefficient of w_k
 };
 
-Discretisation discretise(const Plant& plant, double step, Hold method);
+Discretisation discretise(const Plant& plant, double step, Hold hold);
 
 /// Disturbance levels a_w, a_h and the hold time of the variates.
 struct Disturbance {

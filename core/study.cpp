@@ -59,14 +59,14 @@ std::vector<std::string> gridProblems(const CaseSpec& spec) {
     problems.push_back(notOnGrid("tracking.horizon", spec.tracking.horizon, step));
   const std::vector<TestReference> tests = testReferences(spec);
   for (std::size_t q = 0; q < tests.size(); ++q) {
-    const Eigen::Index a = windowIndex(tests[q].window_begin, step, true);
-    const Eigen::Index b = windowIndex(tests[q].window_end, step, false);
+    const Eigen::Index a = windowIndex(tests[q].windowBegin, step, true);
+    const Eigen::Index b = windowIndex(tests[q].windowEnd, step, false);
     if (a > b) {
       const std::string field = spec.tracking.references.empty()
                                     ? "tracking.window"
                                     : "tracking.references[" + std::to_string(q) + "].window";
       problems.push_back(field + ": expected at least one grid point inside [" +
-                         numberText(tests[q].window_begin) + ", " + numberText(tests[q].window_end) +
+                         numberText(tests[q].windowBegin) + ", " + numberText(tests[q].windowEnd) +
                          "], got none");
     }
   }
@@ -77,7 +77,7 @@ std::vector<std::string> gridProblems(const CaseSpec& spec) {
     // (r + 1) / 2 steps either side of t_j): the earliest reading must lie past the start
     // transient, or the shifted readings are not shifted responses. Compared in whole steps.
     const Eigen::Index back = std::max<Eigen::Index>(
-        spec.op.N * dtSteps, id.derivatives == DerivativeSource::finite_difference ? (spec.relative_degree + 1) / 2 : 0);
+        spec.op.N * dtSteps, id.derivatives == DerivativeSource::finite_difference ? (spec.relativeDegree + 1) / 2 : 0);
     const double settleSteps = id.settle / step;
     const Eigen::Index settleStep = static_cast<Eigen::Index>(std::ceil(settleSteps - 1e-9 * std::max(1.0, settleSteps)));
     if (firstStep - back < settleStep) {
@@ -95,13 +95,13 @@ std::vector<std::string> gridProblems(const CaseSpec& spec) {
 
 ExperimentPlan experimentPlan(const CaseSpec& spec) {
   ExperimentPlan plan;
-  plan.shape = OperatorShape{spec.op.N, spec.op.dt, spec.relative_degree};
+  plan.shape = OperatorShape{spec.op.N, spec.op.dt, spec.relativeDegree};
   plan.step = spec.simulation.step;
   plan.dtSteps = wholeSteps(spec.op.dt, plan.step);
   plan.sampleSteps = sampleSteps(spec);
   plan.repetitions = spec.identification.repetitions;
   plan.disturbance = spec.identification.disturbance;
-  plan.method = spec.simulation.identify_with;
+  plan.hold = spec.simulation.identifyWith;
   plan.design = spec.identification.design;
   plan.derivatives = spec.identification.derivatives;
   return plan;
@@ -131,7 +131,7 @@ const Reference& trainingReference(const CaseSpec& spec) {
 
 std::vector<TestReference> testReferences(const CaseSpec& spec) {
   if (!spec.tracking.references.empty()) return spec.tracking.references;
-  return {TestReference{std::string(), spec.reference, spec.tracking.window_begin, spec.tracking.window_end}};
+  return {TestReference{std::string(), spec.reference, spec.tracking.windowBegin, spec.tracking.windowEnd}};
 }
 
 std::string entryLabel(const CaseSpec& spec, const TestReference& test) {
@@ -144,8 +144,8 @@ CaseSpec entrySpec(const CaseSpec& spec, std::size_t q) {
   CaseSpec entry = spec;
   entry.identification.reference = trainingReference(spec);
   entry.reference = tests[q].reference;
-  entry.tracking.window_begin = tests[q].window_begin;
-  entry.tracking.window_end = tests[q].window_end;
+  entry.tracking.windowBegin = tests[q].windowBegin;
+  entry.tracking.windowEnd = tests[q].windowEnd;
   entry.tracking.references.clear();
   entry.label = entryLabel(spec, tests[q]);
   return entry;
@@ -159,24 +159,24 @@ std::vector<CaseResult> runCase(const CaseSpec& spec, std::uint64_t seed) {
   const OperatorShape& shape = plan.shape;
   const Eigen::Index horizonSteps = wholeSteps(spec.tracking.horizon, step);
 
-  // The step-invariant matrices, once per (plant, step, method) of the case.
-  const Discretisation trackWith = discretise(spec.plant, step, spec.simulation.track_with);
+  // The step-invariant matrices, once per (plant, step, hold) of the case.
+  const Discretisation trackWith = discretise(spec.plant, step, spec.simulation.trackWith);
   OperatorFit fit;
   int experiments = 0;
   if (spec.method == Method::koopman) {
     // The experiments' inputs are the method's only knowledge besides the measured outputs.
     const Reference& training = trainingReference(spec);
     const Eigen::MatrixXd inputs = experimentInputs(training, plan);
-    const Discretisation identifyWith = spec.simulation.identify_with == spec.simulation.track_with
+    const Discretisation identifyWith = spec.simulation.identifyWith == spec.simulation.trackWith
                                             ? trackWith
-                                            : discretise(spec.plant, step, spec.simulation.identify_with);
+                                            : discretise(spec.plant, step, spec.simulation.identifyWith);
     const Eigen::MatrixXd O = averagedOutputs(spec.plant, identifyWith, inputs, plan, seed);
     Eigen::RowVectorXd Od(static_cast<Eigen::Index>(plan.sampleSteps.size()));
     for (Eigen::Index j = 0; j < Od.size(); ++j)  // Eq. (27), at the grid times of the samples
       Od(j) = referenceValue(training, static_cast<double>(plan.sampleSteps[static_cast<std::size_t>(j)]) * step, 0);
     const IdentificationSpec& id = spec.identification;
-    fit = id.regularisation.ridge ? ridgeFit(O, Od, id.rank_threshold, id.regularisation)
-                                  : fitOperator(O, Od, id.rank_threshold);
+    fit = id.regularisation.ridge ? ridgeFit(O, Od, id.rankThreshold, id.regularisation)
+                                  : fitOperator(O, Od, id.rankThreshold);
     experiments = plan.repetitions * plan.experiments();
   }
 
@@ -197,12 +197,12 @@ std::vector<CaseResult> runCase(const CaseSpec& spec, std::uint64_t seed) {
     tracking.step = step;
     tracking.horizonSteps = horizonSteps;
     tracking.dtSteps = plan.dtSteps;
-    tracking.windowBegin = windowIndex(test.window_begin, step, true);
-    tracking.windowEnd = std::min(windowIndex(test.window_end, step, false), horizonSteps);
+    tracking.windowBegin = windowIndex(test.windowBegin, step, true);
+    tracking.windowEnd = std::min(windowIndex(test.windowEnd, step, false), horizonSteps);
     tracking.sampleSteps = plan.sampleSteps;
     tracking.disturbance = spec.tracking.disturbance;
-    tracking.divergenceBound = spec.tracking.divergence_bound;
-    tracking.method = spec.simulation.track_with;
+    tracking.divergenceBound = spec.tracking.divergenceBound;
+    tracking.hold = spec.simulation.trackWith;
     const std::uint64_t stream = streamKey(seed, Phase::tracking, 0, static_cast<std::uint64_t>(q));
     switch (spec.method) {
       case Method::koopman: {
@@ -212,12 +212,12 @@ std::vector<CaseResult> runCase(const CaseSpec& spec, std::uint64_t seed) {
       }
       case Method::stable_inverse:
         result.tracking = trackInput(spec.plant, trackWith, test.reference,
-                                     stableInverseInput(spec.plant, spec.relative_degree, test.reference, step, horizonSteps),
+                                     stableInverseInput(spec.plant, spec.relativeDegree, test.reference, step, horizonSteps),
                                      tracking, stream);
         break;
       case Method::causal_inverse:
         result.tracking = trackInput(spec.plant, trackWith, test.reference,
-                                     causalInverseInput(spec.plant, spec.relative_degree, test.reference, step, horizonSteps),
+                                     causalInverseInput(spec.plant, spec.relativeDegree, test.reference, step, horizonSteps),
                                      tracking, stream);
         break;
     }

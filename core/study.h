@@ -47,8 +47,8 @@ struct OperatorSpec {
 
 struct SimulationSpec {
   double step = 0.01;
-  Hold identify_with = Hold::foh;
-  Hold track_with = Hold::foh;
+  Hold identifyWith = Hold::foh;
+  Hold trackWith = Hold::foh;
 };
 
 struct SampleSpec {
@@ -70,7 +70,7 @@ struct IdentificationSpec {
   SampleSpec samples;
   int repetitions = 1;  ///< M
   Disturbance disturbance;
-  double rank_threshold = 1e-8;
+  double rankThreshold = 1e-8;
   RegularisationSpec regularisation;
 };
 
@@ -78,14 +78,14 @@ struct IdentificationSpec {
 struct TestReference {
   std::string label;
   Reference reference;
-  double window_begin = 0.0, window_end = 0.0;
+  double windowBegin = 0.0, windowEnd = 0.0;
 };
 
 struct TrackingSpec {
   double horizon = 0.0;
-  double divergence_bound = 1e6;  ///< times max |y_d|
+  double divergenceBound = 1e6;  ///< times max |y_d|
   Disturbance disturbance;
-  double window_begin = 0.0, window_end = 0.0;
+  double windowBegin = 0.0, windowEnd = 0.0;
   /// The test references; empty: the case's reference on [window_begin, window_end].
   std::vector<TestReference> references;
 };
@@ -102,7 +102,7 @@ struct CaseSpec {
   std::string label;
   Method method = Method::koopman;
   Plant plant;
-  int relative_degree = 0;
+  int relativeDegree = 0;
   Reference reference;
   OperatorSpec op;
   SimulationSpec simulation;

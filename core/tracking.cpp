@@ -23,7 +23,7 @@ Tracking trackInput(const Plant& plant, const Discretisation& disc, const Refere
                     std::uint64_t stream) {
   const Eigen::Index steps = plan.horizonSteps;
   if (input.size() <= steps) throw std::invalid_argument("trackInput: the input is shorter than the horizon");
-  if (disc.method != plan.method || disc.step != plan.step)
+  if (disc.hold != plan.hold || disc.step != plan.step)
     throw std::invalid_argument("trackInput: the discretisation does not match the plan");
   const Eigen::MatrixXd u = input.head(steps + 1);
 
@@ -70,16 +70,16 @@ TrackingMetrics trackingMetrics(const Tracking& tracking, Eigen::Index windowBeg
   const Eigen::RowVectorXd c =
       tracking.yClean.segment(windowBegin, count) - tracking.yd.segment(windowBegin, count);
   TrackingMetrics m;
-  m.max_abs_error = e.cwiseAbs().maxCoeff();
-  m.rms_error = std::sqrt(e.squaredNorm() / static_cast<double>(count));
-  m.clean_max_abs_error = c.cwiseAbs().maxCoeff();
-  m.clean_rms_error = std::sqrt(c.squaredNorm() / static_cast<double>(count));
+  m.maxAbsError = e.cwiseAbs().maxCoeff();
+  m.rmsError = std::sqrt(e.squaredNorm() / static_cast<double>(count));
+  m.cleanMaxAbsError = c.cwiseAbs().maxCoeff();
+  m.cleanRmsError = std::sqrt(c.squaredNorm() / static_cast<double>(count));
   // NaN when no sample time lies in the window: the metric does not apply.
-  m.sample_max_abs_error = std::numeric_limits<double>::quiet_NaN();
+  m.sampleMaxAbsError = std::numeric_limits<double>::quiet_NaN();
   for (const Eigen::Index k : sampleSteps) {
     if (k < windowBegin || k > last) continue;
     const double error = std::abs(tracking.y(k) - tracking.yd(k));
-    if (!(m.sample_max_abs_error >= error)) m.sample_max_abs_error = error;
+    if (!(m.sampleMaxAbsError >= error)) m.sampleMaxAbsError = error;
   }
   return m;
 }

@@ -34,11 +34,11 @@
 namespace koopinv {
 
 struct TrackingMetrics {
-  double max_abs_error = 0.0;
-  double rms_error = 0.0;
-  double clean_max_abs_error = 0.0;
-  double clean_rms_error = 0.0;
-  double sample_max_abs_error = 0.0;
+  double maxAbsError = 0.0;
+  double rmsError = 0.0;
+  double cleanMaxAbsError = 0.0;
+  double cleanRmsError = 0.0;
+  double sampleMaxAbsError = 0.0;
 };
 
 /// The metrics by name, in the order of the table above: the names used in the JSON output,
@@ -48,11 +48,11 @@ struct MetricField {
   double TrackingMetrics::*value;
 };
 inline constexpr std::array<MetricField, 5> kTrackingMetrics{{
-    {"max_abs_error", &TrackingMetrics::max_abs_error},
-    {"rms_error", &TrackingMetrics::rms_error},
-    {"clean_max_abs_error", &TrackingMetrics::clean_max_abs_error},
-    {"clean_rms_error", &TrackingMetrics::clean_rms_error},
-    {"sample_max_abs_error", &TrackingMetrics::sample_max_abs_error},
+    {"max_abs_error", &TrackingMetrics::maxAbsError},
+    {"rms_error", &TrackingMetrics::rmsError},
+    {"clean_max_abs_error", &TrackingMetrics::cleanMaxAbsError},
+    {"clean_rms_error", &TrackingMetrics::cleanRmsError},
+    {"sample_max_abs_error", &TrackingMetrics::sampleMaxAbsError},
 }};
 
 struct TrackingPlan {
@@ -63,7 +63,7 @@ struct TrackingPlan {
   std::vector<Eigen::Index> sampleSteps;    ///< identification sample times (grid indices)
   Disturbance disturbance;
   double divergenceBound = 1e6;             ///< relative to max |y_d| over the horizon
-  Hold method = Hold::foh;
+  Hold hold = Hold::foh;
 };
 
 /// The simulated tracking run. Series are 1 x (number of grid points simulated): when the

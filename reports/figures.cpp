@@ -370,7 +370,7 @@ void monteCarloFigure(QCustomPlot& plot, const MonteCarloView& view) {
   QCPAxisRect* right = rects[1];
   std::map<int, std::vector<double>> byM;
   for (const CaseView& c : view.spread)
-    if (c.result->tracking.metrics) byM[c.repetitions].push_back(c.result->tracking.metrics->max_abs_error);
+    if (c.result->tracking.metrics) byM[c.repetitions].push_back(c.result->tracking.metrics->maxAbsError);
   auto* boxes = new QCPStatisticalBox(right->axis(QCPAxis::atBottom), right->axis(QCPAxis::atLeft));
   boxes->setPen(QPen(s.input, 1.2));
   boxes->setBrush(QColor(s.input.red(), s.input.green(), s.input.blue(), 60));
@@ -486,7 +486,7 @@ std::optional<SweepView> sweepOf(const std::vector<CaseView>& cases) {
     if (!c.result->tracking.metrics) continue;
     const auto col = std::find(view.N.begin(), view.N.end(), c.N) - view.N.begin();
     const auto row = std::find(view.dt.begin(), view.dt.end(), c.dt) - view.dt.begin();
-    view.error(row, col) = c.result->tracking.metrics->max_abs_error;
+    view.error(row, col) = c.result->tracking.metrics->maxAbsError;
   }
   return view;
 }
@@ -825,7 +825,7 @@ std::optional<RepetitionSweepView> repetitionSweepOf(const std::vector<CaseView>
     entriesByLevel[k][c.repetitions].push_back(c);
     runs.insert(c.runId);
     if (c.result->tracking.metrics) {
-      values.push_back(c.result->tracking.metrics->clean_rms_error);
+      values.push_back(c.result->tracking.metrics->cleanRmsError);
     } else {
       ++level->diverged;
     }

@@ -96,7 +96,7 @@ std::vector<PlottedSeries> trackingData(const CaseResult& r, bool errors) {
 CaseView caseView(const ReportRun& run, std::size_t i) {
   const CaseSpec& spec = run.specs[i];
   return {run.study, run.id, run.seed, QString::fromStdString(run.results[i].label), &run.results[i],
-          spec.tracking.window_begin, spec.tracking.window_end, spec.op.N, spec.op.dt,
+          spec.tracking.windowBegin, spec.tracking.windowEnd, spec.op.N, spec.op.dt,
           spec.identification.repetitions};
 }
 
@@ -304,7 +304,7 @@ std::vector<FigureJob> figureJobs(const Report& report) {
       const QString rule = choice == LambdaChoice::gcv       ? QStringLiteral("chosen by generalised cross-validation (GCV minimum)")
                            : choice == LambdaChoice::holdout ? QStringLiteral("chosen by hold-out (one sample in %1 held out; criterion "
                                                                               "the held-out RMS residual)")
-                                                                   .arg(run.specs[i].identification.regularisation.holdout_every)
+                                                                   .arg(run.specs[i].identification.regularisation.holdoutEvery)
                                                              : QStringLiteral("fixed in the study (the criterion drawn is GCV)");
       jobs.push_back({stem(QStringLiteral("regularisation")),
                       QStringLiteral("Ridge regularisation of case %1 (%2): lambda = %3 relative to s1^2, %4. Left the criterion "
@@ -334,7 +334,7 @@ std::vector<FigureJob> figureJobs(const Report& report) {
       Eigen::RowVectorXd spread(static_cast<Eigen::Index>(view.spread.size()));
       for (std::size_t k = 0; k < view.spread.size(); ++k) {
         const auto& m = view.spread[k].result->tracking.metrics;
-        spread(static_cast<Eigen::Index>(k)) = m ? m->max_abs_error : std::numeric_limits<double>::quiet_NaN();
+        spread(static_cast<Eigen::Index>(k)) = m ? m->maxAbsError : std::numeric_limits<double>::quiet_NaN();
       }
       data.push_back({QStringLiteral("max |C x - y_d| of every case of every run"), spread});
       for (const ReportRun& other : report.runs)
@@ -461,9 +461,9 @@ QString plantSection(const ReportRun& run) {
                    esc(matrixText(plant.C)), esc(matrixText(plant.G.transpose())), esc(matrixText(plant.x0.transpose())));
   html += QStringLiteral("<p>Poles: %1.<br>Zeros: %2.<br>Relative degree %3 (given: %4); high-frequency gain %5; DC gain %6.</p>")
               .arg(poles.join(QStringLiteral(", ")), zeros.isEmpty() ? QStringLiteral("none") : zeros.join(QStringLiteral(", ")))
-              .arg(p.relative_degree)
-              .arg(run.specs.front().relative_degree)
-              .arg(number(p.high_frequency_gain, 6), number(p.dc_gain, 6));
+              .arg(p.relativeDegree)
+              .arg(run.specs.front().relativeDegree)
+              .arg(number(p.highFrequencyGain, 6), number(p.dcGain, 6));
   return html;
 }
 
@@ -483,18 +483,18 @@ std::pair<QString, QString> paperClaim(const ReportRun& run, std::size_t i) {
   if (!r.tracking.metrics) return {QStringLiteral("-"), QStringLiteral("diverged")};
   const TrackingMetrics& m = *r.tracking.metrics;
   if (run.study == QStringLiteral("paper-nominal"))
-    return {QStringLiteral("max error at most 1e-8 (exact data)"), m.max_abs_error <= 1e-8 ? QStringLiteral("holds") : QStringLiteral("fails")};
+    return {QStringLiteral("max error at most 1e-8 (exact data)"), m.maxAbsError <= 1e-8 ? QStringLiteral("holds") : QStringLiteral("fails")};
   if (run.study == QStringLiteral("paper-disturbed")) {
     const double bound = 0.05 * maxAbsDesired(r);
     const auto verdict = [&](double value) { return value < bound ? QStringLiteral("yes") : QStringLiteral("no"); };
     return {QStringLiteral("error &lt; 0.05 max |y_d| (Section V.B)"),
             QStringLiteral("samples %1, noise-free %2, grid %3")
-                .arg(verdict(m.sample_max_abs_error), verdict(m.clean_max_abs_error), verdict(m.max_abs_error))};
+                .arg(verdict(m.sampleMaxAbsError), verdict(m.cleanMaxAbsError), verdict(m.maxAbsError))};
   }
   if (run.study == QStringLiteral("paper-monte-carlo") && i > 0 && run.results[i - 1].tracking.metrics) {
-    const double before = run.results[i - 1].tracking.metrics->max_abs_error;
+    const double before = run.results[i - 1].tracking.metrics->maxAbsError;
     return {QStringLiteral("error falls as M grows (Theorem 2)"),
-            m.max_abs_error < before ? QStringLiteral("holds against the previous M") : QStringLiteral("not for this seed")};
+            m.maxAbsError < before ? QStringLiteral("holds against the previous M") : QStringLiteral("not for this seed")};
   }
   if (run.study == QStringLiteral("paper-monte-carlo")) return {QStringLiteral("error falls as M grows (Theorem 2)"), QStringLiteral("-")};
   return {QStringLiteral("-"), QStringLiteral("-")};
@@ -587,8 +587,8 @@ QString seedSummary(const Report& report) {
     rows += QStringLiteral("<tr><td>%1 / %2</td><td>%3</td><td>%4</td><td>%5</td><td>%6</td></tr>")
                 .arg(esc(key.study), esc(key.label))
                 .arg(list.size())
-                .arg(stats(&TrackingMetrics::max_abs_error), stats(&TrackingMetrics::clean_max_abs_error),
-                     stats(&TrackingMetrics::sample_max_abs_error));
+                .arg(stats(&TrackingMetrics::maxAbsError), stats(&TrackingMetrics::cleanMaxAbsError),
+                     stats(&TrackingMetrics::sampleMaxAbsError));
   }
   if (rows.isEmpty()) return QString();
   return QStringLiteral("<h3>Over the seeds</h3><p>Mean (smallest to largest) over the runs of each study in this report.</p>"
@@ -662,8 +662,8 @@ QString resultsSection(const Report& report) {
         const TrackingMetrics& m = *r.tracking.metrics;
         metrics += QStringLiteral("<tr><td>%1</td><td>%2 / %3</td><td>%4</td><td>%5</td><td>%6</td><td>%7</td><td>%8</td><td>%9</td></tr>")
                        .arg(run.id)
-                       .arg(esc(run.study), esc(QString::fromStdString(r.label)), number(m.max_abs_error), number(m.rms_error),
-                            number(m.clean_max_abs_error), number(m.sample_max_abs_error), claim, verdict);
+                       .arg(esc(run.study), esc(QString::fromStdString(r.label)), number(m.maxAbsError), number(m.rmsError),
+                            number(m.cleanMaxAbsError), number(m.sampleMaxAbsError), claim, verdict);
       } else {
         metrics += QStringLiteral("<tr><td>%1</td><td>%2 / %3</td><td colspan=\"4\">diverged at t = %4 s</td><td>%5</td><td>%6</td></tr>")
                        .arg(run.id)

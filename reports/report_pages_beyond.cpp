@@ -15,8 +15,8 @@ namespace {
 QString entryError(const ReportRun& run, std::size_t i) {
   const Tracking& t = run.results[i].tracking;
   if (!t.metrics) return QStringLiteral("diverged at t = %1").arg(t.divergedAt, 0, 'f', 1);
-  const QString clean = shortNumber(t.metrics->clean_max_abs_error);
-  return run.specs[i].tracking.disturbance.active() ? QStringLiteral("%1 (y: %2)").arg(clean, shortNumber(t.metrics->max_abs_error)) : clean;
+  const QString clean = shortNumber(t.metrics->cleanMaxAbsError);
+  return run.specs[i].tracking.disturbance.active() ? QStringLiteral("%1 (y: %2)").arg(clean, shortNumber(t.metrics->maxAbsError)) : clean;
 }
 
 /// The entry of `c` on the test reference `reference`, or nothing.
@@ -47,13 +47,13 @@ QString lambdaText(const ReportRun& run, std::size_t i) {
 /// other cases' errors.
 QString floorText(const ReportRun& run, std::size_t f) {
   const auto& m = run.results[f].tracking.metrics;
-  return m ? shortNumber(m->clean_max_abs_error) : entryError(run, f);
+  return m ? shortNumber(m->cleanMaxAbsError) : entryError(run, f);
 }
 
 /// Whether entry i tracks better than the floor entry f (both with metrics).
 bool belowFloor(const ReportRun& run, std::size_t i, std::size_t f) {
   const auto &m = run.results[i].tracking.metrics, &floor = run.results[f].tracking.metrics;
-  return m && floor && m->clean_max_abs_error < floor->clean_max_abs_error;
+  return m && floor && m->cleanMaxAbsError < floor->cleanMaxAbsError;
 }
 
 /// One row of the methods table: the case's method and identification, and per test reference
@@ -114,7 +114,7 @@ QString methodsSection(const ReportRun& run) {
               .arg(QLatin1String(kTableStyle));
   for (const QString& reference : references) {
     const std::optional<std::size_t> q = entryOn(run, cases.front(), reference);
-    html += QStringLiteral("<th>%1<br>[%2, %3] s</th>").arg(esc(reference)).arg(q ? run.specs[*q].tracking.window_begin : 0.0).arg(q ? run.specs[*q].tracking.window_end : 0.0);
+    html += QStringLiteral("<th>%1<br>[%2, %3] s</th>").arg(esc(reference)).arg(q ? run.specs[*q].tracking.windowBegin : 0.0).arg(q ? run.specs[*q].tracking.windowEnd : 0.0);
   }
   html += QStringLiteral("</tr>");
   QStringList below;
@@ -137,7 +137,7 @@ bool sameReference(const Reference& a, const Reference& b) {
     const SineComponent &x = a.components[k], &y = b.components[k];
     if (x.amplitude != y.amplitude || x.frequency != y.frequency || x.phase != y.phase) return false;
   }
-  return a.band_min == b.band_min && a.band_max == b.band_max && a.tones == b.tones && a.amplitude == b.amplitude &&
+  return a.bandMin == b.bandMin && a.bandMax == b.bandMax && a.tones == b.tones && a.amplitude == b.amplitude &&
          a.from == b.from && a.to == b.to && a.start == b.start && a.end == b.end && a.smoothness == b.smoothness;
 }
 
@@ -147,13 +147,13 @@ bool sameTraining(const CaseSpec& a, const CaseSpec& b) {
   const IdentificationSpec &x = a.identification, &y = b.identification;
   const RegularisationSpec &p = x.regularisation, &q = y.regularisation;
   return sameMatrix(a.plant.A, b.plant.A) && sameMatrix(a.plant.B, b.plant.B) && sameMatrix(a.plant.C, b.plant.C) &&
-         sameMatrix(a.plant.G, b.plant.G) && sameMatrix(a.plant.x0, b.plant.x0) && a.relative_degree == b.relative_degree &&
+         sameMatrix(a.plant.G, b.plant.G) && sameMatrix(a.plant.x0, b.plant.x0) && a.relativeDegree == b.relativeDegree &&
          a.op.N == b.op.N && a.op.dt == b.op.dt && a.simulation.step == b.simulation.step &&
-         a.simulation.identify_with == b.simulation.identify_with && sameReference(trainingReference(a), trainingReference(b)) &&
+         a.simulation.identifyWith == b.simulation.identifyWith && sameReference(trainingReference(a), trainingReference(b)) &&
          x.samples.first == y.samples.first && x.samples.step == y.samples.step && x.samples.count == y.samples.count &&
          x.repetitions == y.repetitions && x.disturbance.w == y.disturbance.w && x.disturbance.h == y.disturbance.h &&
-         x.disturbance.hold == y.disturbance.hold && x.rank_threshold == y.rank_threshold && p.ridge == q.ridge &&
-         p.choice == q.choice && p.lambda == q.lambda && p.holdout_every == q.holdout_every;
+         x.disturbance.hold == y.disturbance.hold && x.rankThreshold == y.rankThreshold && p.ridge == q.ridge &&
+         p.choice == q.choice && p.lambda == q.lambda && p.holdoutEvery == q.holdoutEvery;
 }
 
 /// The per-basis case with the same training as the shifted case `shifted`, or nothing.
@@ -191,8 +191,8 @@ DesignComparison designComparison(const ReportRun& run, const std::vector<CaseEn
       c.ratios << (a && b ? QStringLiteral("%1 against %2").arg(entryError(run, *a), entryError(run, *b)) : QStringLiteral("-"));
       continue;
     }
-    const double ratio = ma->clean_max_abs_error / mb->clean_max_abs_error;
-    c.ratios << QStringLiteral("%1 (%2 / %3)").arg(QString::number(ratio, 'f', 2), shortNumber(ma->clean_max_abs_error), shortNumber(mb->clean_max_abs_error));
+    const double ratio = ma->cleanMaxAbsError / mb->cleanMaxAbsError;
+    c.ratios << QStringLiteral("%1 (%2 / %3)").arg(QString::number(ratio, 'f', 2), shortNumber(ma->cleanMaxAbsError), shortNumber(mb->cleanMaxAbsError));
     if (ratio > 1.01) c.worse << QStringLiteral("%1 (x%2)").arg(esc(reference), QString::number(ratio, 'f', 2));
     if (ratio < 0.99) c.better << QStringLiteral("%1 (x%2)").arg(esc(reference), QString::number(ratio, 'f', 2));
   }
@@ -219,7 +219,7 @@ QString designVerdict(const ReportRun& run, const DesignComparison& c) {
           .arg(2 * spec.op.N)
           .arg(spec.identification.derivatives == DerivativeSource::finite_difference
                    ? QStringLiteral("the derivative rows by finite differences of it")
-                   : QStringLiteral("and %1 more for the derivative rows").arg(spec.relative_degree));
+                   : QStringLiteral("and %1 more for the derivative rows").arg(spec.relativeDegree));
   if (!c.worse.isEmpty())
     return QStringLiteral("<p>%1: <b>under noise the shifted design is worse</b> on %2; %3. The operators differ by %4 relative.%5</p>")
         .arg(pair, c.worse.join(QStringLiteral(", ")), samples, shortNumber(c.difference),
@@ -330,9 +330,9 @@ QString repetitionRow(int M, const std::vector<CaseView>& entries) {
       ++diverged;
       continue;
     }
-    measured.push_back(r.tracking.metrics->max_abs_error);
-    clean.push_back(r.tracking.metrics->clean_max_abs_error);
-    rms.push_back(r.tracking.metrics->clean_rms_error);
+    measured.push_back(r.tracking.metrics->maxAbsError);
+    clean.push_back(r.tracking.metrics->cleanMaxAbsError);
+    rms.push_back(r.tracking.metrics->cleanRmsError);
   }
   return QStringLiteral("<tr><td>%1</td><td>%2</td><td>%3</td><td>%4</td><td>%5</td><td>%6</td><td>%7</td><td>%8</td><td>%9</td>"
                         "<td>%10</td></tr>")

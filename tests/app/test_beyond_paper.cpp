@@ -35,7 +35,7 @@ const CaseResult& entryOn(const std::vector<CaseResult>& entries, const std::str
 double smoothStepError(const std::vector<CaseResult>& entries) {
   const CaseResult& e = entryOn(entries, "smooth step");
   EXPECT_TRUE(e.tracking.metrics.has_value()) << e.label;
-  return e.tracking.metrics ? e.tracking.metrics->max_abs_error : INFINITY;
+  return e.tracking.metrics ? e.tracking.metrics->maxAbsError : INFINITY;
 }
 
 class Generalization : public ::testing::Test {
@@ -82,7 +82,7 @@ TEST_F(Generalization, ThePapersSineTrainedOperatorDoesNotGeneralise) {
   const std::vector<CaseResult> paper = runCase(caseOf(*n20, "sine-trained (paper)"), 1);
   EXPECT_EQ(paper.front().fit.rank, 2);
   EXPECT_GT(smoothStepError(paper), 0.1);
-  EXPECT_GT(entryOn(paper, "multisine").tracking.metrics->max_abs_error, 0.1);
+  EXPECT_GT(entryOn(paper, "multisine").tracking.metrics->maxAbsError, 0.1);
 }
 
 TEST_F(Generalization, StableInverseTracksToItsFloorAndCausalInverseDiverges) {
@@ -136,7 +136,7 @@ TEST_F(Generalization, ShiftedDesignRejectsSamplesInsideTheStartTransient) {
   // Finite differences reach (r + 1) / 2 steps before t_1: with N dt below that reach, the
   // differences bound the earliest reading (r = 3: 2 steps before t_1 = 0.02, so t = 0).
   spec.op = OperatorSpec{1, 0.01};
-  spec.relative_degree = 3;
+  spec.relativeDegree = 3;
   spec.identification.settle = 0.0;
   spec.identification.derivatives = DerivativeSource::finite_difference;
   spec.identification.samples = SampleSpec{0.02, 0.01, 10};
@@ -151,7 +151,7 @@ TEST_F(Generalization, ShiftedDesignRejectsSamplesInsideTheStartTransient) {
 TEST_F(Generalization, RidgeWithDataChosenLambdaBeatsThePlainFitUnderNoiseOverTenSeeds) {
   // 5% process and measurement noise, M = 1. Mean smooth-step error over seeds 1-10, measured:
   // plain 0.05632, gcv 0.05628, holdout 0.05628. The margin is small: the error is dominated by
-  // the errors-in-variables bias of noisy regressors, which no shrinkage removes (README).
+  // the errors-in-variables bias of noisy regressors, which no shrinkage removes (docs/beyond-the-paper.md).
   const CaseSpec& plain = caseOf(*n20, "multisine 5% noise");
   const CaseSpec& gcv = caseOf(*n20, "ridge gcv 5% noise");
   const CaseSpec& holdout = caseOf(*n20, "ridge holdout 5% noise");
@@ -185,7 +185,7 @@ TEST(NoiseSweep, ErrorFallsLikeOneOverSqrtM) {
   const auto error = [&](const std::string& label) {
     double sum = 0.0;
     for (std::uint64_t seed = 1; seed <= 10; ++seed)
-      sum += runCase(caseOf(loaded, label), seed).front().tracking.metrics->clean_rms_error;
+      sum += runCase(caseOf(loaded, label), seed).front().tracking.metrics->cleanRmsError;
     return sum / 10.0;
   };
   const double ratio = error("20% repetitions=1") / error("20% repetitions=100");

@@ -210,7 +210,7 @@ TEST_F(RunDatabaseTest, EveryStoredFieldComesBackToTheBit) {
   for (Eigen::Index i = 0; i < 6; ++i) K(i) = awkward[i + 1];  // finite and not -0.0: see the test below
   run.cases[0].result.fit.singularValues(41) = 4.9406564584124654e-324;
   // A sample metric that does not apply.
-  run.cases[1].result.tracking.metrics->sample_max_abs_error = std::nan("");
+  run.cases[1].result.tracking.metrics->sampleMaxAbsError = std::nan("");
   // A diverged case: status, time, no metrics, the series up to the divergence.
   CaseResult& diverged = run.cases[2].result;
   diverged.label = "M=10, \"diverged\" ü";
@@ -227,7 +227,7 @@ TEST_F(RunDatabaseTest, EveryStoredFieldComesBackToTheBit) {
   EXPECT_EQ(loaded.id, id);
   expectSameRun(run, loaded, true);
   EXPECT_EQ(loaded.provenance.finished.timeSpec(), Qt::UTC);
-  EXPECT_TRUE(std::isnan(loaded.cases[1].result.tracking.metrics->sample_max_abs_error));
+  EXPECT_TRUE(std::isnan(loaded.cases[1].result.tracking.metrics->sampleMaxAbsError));
   EXPECT_EQ(loaded.cases[2].result.status, CaseStatus::diverged);
   EXPECT_FALSE(loaded.cases[2].result.tracking.metrics.has_value());
 
@@ -337,7 +337,7 @@ INSERT INTO metrics VALUES (1, 1, 'max_abs_error', 8.7e-12);
   EXPECT_EQ(c.design, Design::per_basis);
   EXPECT_EQ(c.fit.lambda, 0.0);
   EXPECT_EQ(c.fit.K, Eigen::VectorXd::Ones(1));
-  EXPECT_EQ(c.tracking.metrics->max_abs_error, 8.7e-12);
+  EXPECT_EQ(c.tracking.metrics->maxAbsError, 8.7e-12);
   const std::int64_t id = db.storeRun(computedRun(QStringLiteral("paper-nominal"), 1));
   EXPECT_EQ(id, 2);
   RawFile raw(file());

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Study files: the built-in studies, defaults, case merging, the resolved document, and every
-// row of the README's table of bad inputs with its exact message.
+// row of the table of bad inputs in docs/study-files.md with its exact message.
 
 #include <string>
 
@@ -99,8 +99,8 @@ void expectSameReference(const Reference& a, const Reference& b) {
   EXPECT_EQ(a.start, b.start);
   EXPECT_EQ(a.end, b.end);
   EXPECT_EQ(a.smoothness, b.smoothness);
-  EXPECT_EQ(a.band_min, b.band_min);
-  EXPECT_EQ(a.band_max, b.band_max);
+  EXPECT_EQ(a.bandMin, b.bandMin);
+  EXPECT_EQ(a.bandMax, b.bandMax);
   EXPECT_EQ(a.tones, b.tones);
   EXPECT_EQ(a.amplitude, b.amplitude);
 }
@@ -115,38 +115,38 @@ void expectSameCase(const CaseSpec& a, const CaseSpec& b) {
   EXPECT_EQ(a.identification.regularisation.ridge, b.identification.regularisation.ridge);
   EXPECT_EQ(a.identification.regularisation.choice, b.identification.regularisation.choice);
   EXPECT_EQ(a.identification.regularisation.lambda, b.identification.regularisation.lambda);
-  EXPECT_EQ(a.identification.regularisation.holdout_every, b.identification.regularisation.holdout_every);
+  EXPECT_EQ(a.identification.regularisation.holdoutEvery, b.identification.regularisation.holdoutEvery);
   const std::vector<TestReference> ta = testReferences(a), tb = testReferences(b);
   ASSERT_EQ(ta.size(), tb.size());
   for (std::size_t q = 0; q < ta.size(); ++q) {
     EXPECT_EQ(ta[q].label, tb[q].label);
     expectSameReference(ta[q].reference, tb[q].reference);
-    EXPECT_EQ(ta[q].window_begin, tb[q].window_begin);
-    EXPECT_EQ(ta[q].window_end, tb[q].window_end);
+    EXPECT_EQ(ta[q].windowBegin, tb[q].windowBegin);
+    EXPECT_EQ(ta[q].windowEnd, tb[q].windowEnd);
   }
   EXPECT_EQ(a.plant.A, b.plant.A);
   EXPECT_EQ(a.plant.B, b.plant.B);
   EXPECT_EQ(a.plant.C, b.plant.C);
   EXPECT_EQ(a.plant.G, b.plant.G);
   EXPECT_EQ(a.plant.x0, b.plant.x0);
-  EXPECT_EQ(a.relative_degree, b.relative_degree);
+  EXPECT_EQ(a.relativeDegree, b.relativeDegree);
   expectSameReference(a.reference, b.reference);
   EXPECT_EQ(a.op.N, b.op.N);
   EXPECT_EQ(a.op.dt, b.op.dt);
   EXPECT_EQ(a.simulation.step, b.simulation.step);
-  EXPECT_EQ(a.simulation.identify_with, b.simulation.identify_with);
-  EXPECT_EQ(a.simulation.track_with, b.simulation.track_with);
+  EXPECT_EQ(a.simulation.identifyWith, b.simulation.identifyWith);
+  EXPECT_EQ(a.simulation.trackWith, b.simulation.trackWith);
   EXPECT_EQ(a.identification.samples.first, b.identification.samples.first);
   EXPECT_EQ(a.identification.samples.step, b.identification.samples.step);
   EXPECT_EQ(a.identification.samples.count, b.identification.samples.count);
   EXPECT_EQ(a.identification.repetitions, b.identification.repetitions);
   expectSameDisturbance(a.identification.disturbance, b.identification.disturbance);
-  EXPECT_EQ(a.identification.rank_threshold, b.identification.rank_threshold);
+  EXPECT_EQ(a.identification.rankThreshold, b.identification.rankThreshold);
   EXPECT_EQ(a.tracking.horizon, b.tracking.horizon);
-  EXPECT_EQ(a.tracking.divergence_bound, b.tracking.divergence_bound);
+  EXPECT_EQ(a.tracking.divergenceBound, b.tracking.divergenceBound);
   expectSameDisturbance(a.tracking.disturbance, b.tracking.disturbance);
-  EXPECT_EQ(a.tracking.window_begin, b.tracking.window_begin);
-  EXPECT_EQ(a.tracking.window_end, b.tracking.window_end);
+  EXPECT_EQ(a.tracking.windowBegin, b.tracking.windowBegin);
+  EXPECT_EQ(a.tracking.windowEnd, b.tracking.windowEnd);
 }
 
 void expectSameStudy(const Study& a, const Study& b) {
@@ -208,7 +208,7 @@ TEST(BuiltinStudies, PaperDisturbedHasThePapersNumbers) {
   EXPECT_EQ(c.plant.C, kPaperC);
   EXPECT_EQ(c.plant.G, kLastUnit);
   EXPECT_EQ(c.plant.x0, Eigen::VectorXd::Zero(4));
-  EXPECT_EQ(c.relative_degree, 2);
+  EXPECT_EQ(c.relativeDegree, 2);
   EXPECT_EQ(c.reference.kind, ReferenceKind::sine);
   ASSERT_EQ(c.reference.components.size(), 1u);
   EXPECT_EQ(c.reference.components[0].amplitude, 1.0);
@@ -217,20 +217,20 @@ TEST(BuiltinStudies, PaperDisturbedHasThePapersNumbers) {
   EXPECT_EQ(c.op.N, 20);
   EXPECT_EQ(c.op.dt, 0.5);
   EXPECT_EQ(c.simulation.step, 0.01);
-  EXPECT_EQ(c.simulation.identify_with, Hold::foh);
-  EXPECT_EQ(c.simulation.track_with, Hold::foh);
+  EXPECT_EQ(c.simulation.identifyWith, Hold::foh);
+  EXPECT_EQ(c.simulation.trackWith, Hold::foh);
   EXPECT_EQ(c.identification.samples.first, 50.5);
   EXPECT_EQ(c.identification.samples.step, 0.5);
   EXPECT_EQ(c.identification.samples.count, 100);
   EXPECT_EQ(c.identification.samples.last(), 100.0);
   EXPECT_EQ(c.identification.repetitions, 1);
   expectSameDisturbance(c.identification.disturbance, {0.05, 0.05, 0.01});
-  EXPECT_EQ(c.identification.rank_threshold, 1e-8);
+  EXPECT_EQ(c.identification.rankThreshold, 1e-8);
   EXPECT_EQ(c.tracking.horizon, 100.0);
-  EXPECT_EQ(c.tracking.divergence_bound, 1e6);
+  EXPECT_EQ(c.tracking.divergenceBound, 1e6);
   expectSameDisturbance(c.tracking.disturbance, {0.05, 0.05, 0.01});
-  EXPECT_EQ(c.tracking.window_begin, 50.5);
-  EXPECT_EQ(c.tracking.window_end, 100.0);
+  EXPECT_EQ(c.tracking.windowBegin, 50.5);
+  EXPECT_EQ(c.tracking.windowEnd, 100.0);
 }
 
 TEST(BuiltinStudies, PaperNominalHasNoDisturbance) {
@@ -278,9 +278,9 @@ TEST(Resolved, FillsEveryDefault) {
   EXPECT_EQ(r["tracking"]["window"], json("[50.5, 100]"));
   EXPECT_EQ(r["cases"], json(R"([{"label": "default"}])"));
   const CaseSpec& c = loaded.study.cases.at(0);
-  EXPECT_EQ(c.tracking.window_begin, 50.5);
-  EXPECT_EQ(c.tracking.window_end, 100.0);
-  EXPECT_EQ(c.identification.rank_threshold, 1e-8);
+  EXPECT_EQ(c.tracking.windowBegin, 50.5);
+  EXPECT_EQ(c.tracking.windowEnd, 100.0);
+  EXPECT_EQ(c.identification.rankThreshold, 1e-8);
   EXPECT_EQ(loaded.study.seed, 1u);
 }
 
@@ -305,7 +305,7 @@ TEST(Resolved, ReparsesToTheSameStudy) {
   }
   // The derived defaults of a case (window from its horizon, G and x0 of its order) survive.
   const Study study = parse(withCases).study;
-  EXPECT_EQ(study.cases.at(1).tracking.window_end, 150.0);
+  EXPECT_EQ(study.cases.at(1).tracking.windowEnd, 150.0);
   EXPECT_EQ(study.cases.at(2).plant.x0, Eigen::VectorXd::Zero(3));
 }
 
@@ -331,9 +331,9 @@ TEST(StudyFile, TestReferencesTakeTheTrackingWindowUnlessTheyGiveTheirOwn) {
     {"label": "slow sine", "reference": {"kind": "sine", "amplitude": 1, "frequency": 0.05}}])")));
   const std::vector<TestReference> tests = testReferences(loaded.study.cases.at(0));
   ASSERT_EQ(tests.size(), 2u);
-  EXPECT_EQ(tests[0].window_begin, 0.0);
-  EXPECT_EQ(tests[1].window_begin, 50.5);  // the default window: from the first sample
-  EXPECT_EQ(tests[1].window_end, 100.0);
+  EXPECT_EQ(tests[0].windowBegin, 0.0);
+  EXPECT_EQ(tests[1].windowBegin, 50.5);  // the default window: from the first sample
+  EXPECT_EQ(tests[1].windowEnd, 100.0);
   EXPECT_EQ(entryLabel(loaded.study.cases.at(0), tests[1]), "default / slow sine");
   EXPECT_EQ(tests[0].reference.smoothness, 3);  // q = max(3, r)
 }
@@ -426,8 +426,8 @@ TEST(Cases, ObjectsMergeKeyByKeyAndArraysReplace) {
   EXPECT_EQ(c.identification.samples.first, 50.5);  // kept from the study
   EXPECT_EQ(c.identification.samples.step, 0.5);
   EXPECT_EQ(c.identification.disturbance.w, 0.05);
-  EXPECT_EQ(c.tracking.window_begin, 60.0);
-  EXPECT_EQ(c.tracking.window_end, 90.0);
+  EXPECT_EQ(c.tracking.windowBegin, 60.0);
+  EXPECT_EQ(c.tracking.windowEnd, 90.0);
   EXPECT_EQ(c.tracking.horizon, 100.0);
   EXPECT_EQ(c.plant.x0, Eigen::VectorXd::Unit(4, 0));
   EXPECT_EQ(c.plant.A, paperA());
@@ -442,7 +442,7 @@ TEST(Cases, AnArrayOverrideReplacesTheWholeArray) {
             "plant.B: expected an array of 1 numbers, got [0,0,0,1] (in cases[0])");
 }
 
-// ---- Bad input: one test per row of the README's table
+// ---- Bad input: one test per row of the table in docs/study-files.md
 
 struct BadInput {
   const char* name;     ///< test name

@@ -346,8 +346,8 @@ const CaseSpec& disturbedSpec() {
 
 CaseView viewOf(const CaseResult& result) {
   const CaseSpec& spec = disturbedSpec();
-  return {QStringLiteral("paper-disturbed"), 2, 1, QStringLiteral("default"), &result, spec.tracking.window_begin,
-          spec.tracking.window_end, spec.op.N, spec.op.dt, spec.identification.repetitions};
+  return {QStringLiteral("paper-disturbed"), 2, 1, QStringLiteral("default"), &result, spec.tracking.windowBegin,
+          spec.tracking.windowEnd, spec.op.N, spec.op.dt, spec.identification.repetitions};
 }
 
 /// A figure drawn as savePng draws it (the logical size at device pixel ratio 2: 1600 x 1000);

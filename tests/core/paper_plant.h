@@ -39,17 +39,17 @@ inline CaseSpec paperCase() {
   CaseSpec spec;
   spec.label = "paper";
   spec.plant = paperPlant();
-  spec.relative_degree = 2;
+  spec.relativeDegree = 2;
   spec.reference = Reference::sine(1.0, 0.1, 0.0);
   spec.op = OperatorSpec{20, 0.5};
   spec.simulation = SimulationSpec{0.01, Hold::foh, Hold::foh};
   spec.identification.samples = SampleSpec{50.5, 0.5, 100};
   spec.identification.repetitions = 1;
-  spec.identification.rank_threshold = 1e-8;
+  spec.identification.rankThreshold = 1e-8;
   spec.tracking.horizon = 100.0;
-  spec.tracking.divergence_bound = 1e6;
-  spec.tracking.window_begin = 50.5;
-  spec.tracking.window_end = 100.0;
+  spec.tracking.divergenceBound = 1e6;
+  spec.tracking.windowBegin = 50.5;
+  spec.tracking.windowEnd = 100.0;
   return spec;
 }
 

@@ -132,7 +132,7 @@ TEST(Identification, FitRejectsBadArguments) {
 /// sum_i K_i c_i = 1 / G(j w): two real equations P K = b. Minimum norm: K = P^T (P P^T)^-1 b.
 Eigen::VectorXd analyticMinimumNormK(const CaseSpec& spec) {
   const double w = spec.reference.components.at(0).frequency;
-  const OperatorShape shape{spec.op.N, spec.op.dt, spec.relative_degree};
+  const OperatorShape shape{spec.op.N, spec.op.dt, spec.relativeDegree};
   Eigen::MatrixXd P(2, shape.size());
   for (int i = 0; i < shape.size(); ++i) {
     const Complex c = i < 2 * shape.N ? std::exp(Complex(0.0, -w * shape.shiftOf(i) * shape.dt))
@@ -187,7 +187,7 @@ TEST(Identification, MonteCarloAveragesAreNested) {
   ExperimentPlan plan = experimentPlan(spec);
   const Eigen::MatrixXd basis =
       basisOnGrid(spec.reference, plan.shape, plan.step, plan.dtSteps, plan.sampleSteps.back());
-  const Discretisation disc = discretise(spec.plant, plan.step, plan.method);
+  const Discretisation disc = discretise(spec.plant, plan.step, plan.hold);
   const std::uint64_t seed = 7;
 
   std::vector<Eigen::MatrixXd> repetitions;
@@ -214,7 +214,7 @@ TEST(Identification, NoiseFreeRepetitionsAreNotAveraged) {
   ExperimentPlan plan = experimentPlan(spec);
   const Eigen::MatrixXd basis =
       basisOnGrid(spec.reference, plan.shape, plan.step, plan.dtSteps, plan.sampleSteps.back());
-  const Discretisation disc = discretise(spec.plant, plan.step, plan.method);
+  const Discretisation disc = discretise(spec.plant, plan.step, plan.hold);
   const Eigen::MatrixXd once = averagedOutputs(spec.plant, disc, basis, plan, 1);
   plan.repetitions = 10;
   EXPECT_TRUE(testing::sameBits(averagedOutputs(spec.plant, disc, basis, plan, 1), once));
@@ -239,7 +239,7 @@ TEST(Identification, RunCaseReplaysBitForBitAndDependsOnSeed) {
   EXPECT_TRUE(testing::sameBits(a.tracking.y, b.tracking.y));
   EXPECT_TRUE(testing::sameBits(a.tracking.u, b.tracking.u));
   ASSERT_TRUE(a.tracking.metrics && b.tracking.metrics);
-  EXPECT_EQ(a.tracking.metrics->max_abs_error, b.tracking.metrics->max_abs_error);
+  EXPECT_EQ(a.tracking.metrics->maxAbsError, b.tracking.metrics->maxAbsError);
   // Another seed: other disturbances, so another K and another measured output.
   EXPECT_GT((a.fit.K - c.fit.K).norm(), 1e-6);
   EXPECT_GT((a.tracking.y - c.tracking.y).cwiseAbs().maxCoeff(), 1e-4);
@@ -281,7 +281,7 @@ CaseSpec richCase() {
   spec.op.N = 5;
   spec.identification.reference = Reference::schroederMultisine(0.02, 6.0, 40, 0.15);
   spec.identification.samples = SampleSpec{20.25, 0.25, 120};
-  spec.identification.rank_threshold = 1e-12;
+  spec.identification.rankThreshold = 1e-12;
   return spec;
 }
 
@@ -293,7 +293,7 @@ TEST(ShiftedDesign, RowsAreTheShiftedResponseOfOneLongExperiment) {
   EXPECT_EQ(plan.lastStep(), 2025 + 119 * 25 + 4 * 50);  // t_J + (N - 1) dt
   const Eigen::MatrixXd inputs = experimentInputs(*spec.identification.reference, plan);
   ASSERT_EQ(inputs.rows(), 3);  // y_d, y_d', y_d''
-  const Discretisation disc = discretise(spec.plant, plan.step, plan.method);
+  const Discretisation disc = discretise(spec.plant, plan.step, plan.hold);
   const Eigen::MatrixXd O = measureOutputs(spec.plant, disc, inputs, plan, 1, 0);
 
   // The long experiment itself, read on the whole grid.
@@ -325,7 +325,7 @@ TEST(ShiftedDesign, FiniteDifferencesNeedOneExperimentAndApproximateTheDerivativ
   spec.identification.derivatives = DerivativeSource::finite_difference;
   const ExperimentPlan withDifferences = experimentPlan(spec);
   EXPECT_EQ(withDifferences.experiments(), 1);
-  const Discretisation disc = discretise(spec.plant, withExperiments.step, withExperiments.method);
+  const Discretisation disc = discretise(spec.plant, withExperiments.step, withExperiments.hold);
   const Reference& training = *spec.identification.reference;
   const Eigen::MatrixXd a = measureOutputs(spec.plant, disc, experimentInputs(training, withExperiments), withExperiments, 1, 0);
   const Eigen::MatrixXd b = measureOutputs(spec.plant, disc, experimentInputs(training, withDifferences), withDifferences, 1, 0);

@@ -271,7 +271,7 @@ std::vector<InverseCase> inverseCases() {
 TEST(StableInverse, OtherPlantsTrackTheSmoothStep) {
   for (const InverseCase& c : inverseCases()) {
     const Plant plant = plantFromTransferFunction(c.numerator, c.denominator);
-    ASSERT_EQ(analysePlant(plant).relative_degree, c.r) << c.name;
+    ASSERT_EQ(analysePlant(plant).relativeDegree, c.r) << c.name;
     const Reference ref = step40(c.r);
     const Eigen::RowVectorXd u = stableInverseInput(plant, c.r, ref, kStep, kSteps);
     ASSERT_TRUE(u.allFinite()) << c.name;

@@ -18,7 +18,7 @@ namespace {
 constexpr int kSeeds = 20;  // runCase takes ~5 ms per experiment set: 20 seeds are cheap
 
 struct Means {
-  double max_abs_error = 0.0, clean_max_abs_error = 0.0, sample_max_abs_error = 0.0;
+  double maxAbsError = 0.0, cleanMaxAbsError = 0.0, sampleMaxAbsError = 0.0;
 };
 
 /// Metric means over seeds 1..kSeeds; every run must succeed.
@@ -28,9 +28,9 @@ Means meansOverSeeds(const CaseSpec& spec) {
     const CaseResult r = runCase(spec, seed).front();
     EXPECT_EQ(r.status, CaseStatus::ok) << "seed " << seed;
     if (!r.tracking.metrics) continue;
-    m.max_abs_error += r.tracking.metrics->max_abs_error / kSeeds;
-    m.clean_max_abs_error += r.tracking.metrics->clean_max_abs_error / kSeeds;
-    m.sample_max_abs_error += r.tracking.metrics->sample_max_abs_error / kSeeds;
+    m.maxAbsError += r.tracking.metrics->maxAbsError / kSeeds;
+    m.cleanMaxAbsError += r.tracking.metrics->cleanMaxAbsError / kSeeds;
+    m.sampleMaxAbsError += r.tracking.metrics->sampleMaxAbsError / kSeeds;
   }
   return m;
 }
@@ -41,19 +41,19 @@ TEST(PaperNumbers, NominalTracksToRoundOff) {
   EXPECT_EQ(r.fit.rank, 2);
   // Measured 8.7e-12: the transient (e^(-0.5 * 50.5)) and the first-order hold of the sampled
   // sine, both captured in K by identification. 1e-8 is the product's promise.
-  EXPECT_LE(r.tracking.metrics->max_abs_error, 1e-8);
+  EXPECT_LE(r.tracking.metrics->maxAbsError, 1e-8);
 }
 
 TEST(PaperNumbers, PartitionIdentifiedFohTrackedIsAbout4e6) {
   CaseSpec spec = testing::paperCase();
-  spec.simulation.identify_with = Hold::partition;
-  spec.simulation.track_with = Hold::foh;
+  spec.simulation.identifyWith = Hold::partition;
+  spec.simulation.trackWith = Hold::foh;
   const CaseResult r = runCase(spec, 1).front();
   ASSERT_TRUE(r.tracking.metrics.has_value());
   // ERRATA: the partition method is off by ~4e-6 (measured 4.3e-6, an O(step^2) output error on
   // this relative-degree-2 plant). [1e-6, 1e-5] keeps a factor ~2.5-4 either side.
-  EXPECT_GE(r.tracking.metrics->max_abs_error, 1e-6);
-  EXPECT_LE(r.tracking.metrics->max_abs_error, 1e-5);
+  EXPECT_GE(r.tracking.metrics->maxAbsError, 1e-6);
+  EXPECT_LE(r.tracking.metrics->maxAbsError, 1e-5);
 }
 
 TEST(PaperNumbers, DisturbedMeansOverSeeds) {
@@ -63,15 +63,15 @@ TEST(PaperNumbers, DisturbedMeansOverSeeds) {
   const Means m = meansOverSeeds(spec);
   // Noise-free part of the output: measured 0.003154. The identification noise perturbs K by a
   // few 1e-3; [0.0015, 0.006] is a factor 2 either side.
-  EXPECT_GE(m.clean_max_abs_error, 0.0015);
-  EXPECT_LE(m.clean_max_abs_error, 0.006);
+  EXPECT_GE(m.cleanMaxAbsError, 0.0015);
+  EXPECT_LE(m.cleanMaxAbsError, 0.006);
   // Measured error on the fine grid: measured 0.05119. The 5% output noise alone reaches
   // 0.05 |y| ~ 0.05 somewhere in 4951 points, plus the clean error: just above 0.05 (ERRATA).
-  EXPECT_GE(m.max_abs_error, 0.050);
-  EXPECT_LE(m.max_abs_error, 0.054);
+  EXPECT_GE(m.maxAbsError, 0.050);
+  EXPECT_LE(m.maxAbsError, 0.054);
   // At the paper's 100 sample points only: measured 0.04622, the paper's "< 0.05".
-  EXPECT_GE(m.sample_max_abs_error, 0.040);
-  EXPECT_LE(m.sample_max_abs_error, 0.050);
+  EXPECT_GE(m.sampleMaxAbsError, 0.040);
+  EXPECT_LE(m.sampleMaxAbsError, 0.050);
 }
 
 TEST(PaperNumbers, MonteCarloErrorFallsAsOneOverSqrtM) {
@@ -81,7 +81,7 @@ TEST(PaperNumbers, MonteCarloErrorFallsAsOneOverSqrtM) {
   const int repetitions[3] = {1, 5, 10};
   for (int i = 0; i < 3; ++i) {
     spec.identification.repetitions = repetitions[i];
-    mean[i] = meansOverSeeds(spec).max_abs_error;
+    mean[i] = meansOverSeeds(spec).maxAbsError;
   }
   // Measured: M = 1: 4.28e-3, M = 5: 2.07e-3, M = 10: 1.38e-3.
   EXPECT_GT(mean[0], mean[1]);

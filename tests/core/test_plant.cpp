@@ -63,10 +63,10 @@ TEST(Plant, PaperPlantProperties) {
   const PlantProperties props = analysePlant(testing::paperPlant());
   expectRoots(props.poles, {{-1, 0}, {-1, 1}, {-1, -1}, {-0.5, 0}});
   expectRoots(props.zeros, {{1, 0}, {-2, 0}});
-  EXPECT_EQ(props.relative_degree, 2);
+  EXPECT_EQ(props.relativeDegree, 2);
   // k = C A B and G(0) = (-1)(2) / (0.5 * 1 * 2): small integers, round-off only.
-  EXPECT_NEAR(props.high_frequency_gain, 1.0, 1e-14);
-  EXPECT_NEAR(props.dc_gain, -2.0, 1e-12);
+  EXPECT_NEAR(props.highFrequencyGain, 1.0, 1e-14);
+  EXPECT_NEAR(props.dcGain, -2.0, 1e-12);
   // Poles sorted by real part, as documented.
   for (std::size_t i = 1; i < props.poles.size(); ++i)
     EXPECT_LE(props.poles[i - 1].real(), props.poles[i].real());
@@ -75,18 +75,18 @@ TEST(Plant, PaperPlantProperties) {
 TEST(Plant, RelativeDegreeOneAndThree) {
   // r = 1: 3 (s - 1) / ((s + 1)(s + 2)) = (3 s - 3) / (s^2 + 3 s + 2), k = 3, dc = -1.5.
   const PlantProperties one = analysePlant(plantFromTransferFunction({3.0, -3.0}, {1.0, 3.0, 2.0}));
-  EXPECT_EQ(one.relative_degree, 1);
-  EXPECT_NEAR(one.high_frequency_gain, 3.0, 1e-14);  // round-off of C B
-  EXPECT_NEAR(one.dc_gain, -1.5, 1e-12);              // round-off of an LU solve
+  EXPECT_EQ(one.relativeDegree, 1);
+  EXPECT_NEAR(one.highFrequencyGain, 3.0, 1e-14);  // round-off of C B
+  EXPECT_NEAR(one.dcGain, -1.5, 1e-12);              // round-off of an LU solve
   expectRoots(one.zeros, {{1, 0}});
   expectRoots(one.poles, {{-1, 0}, {-2, 0}});
 
   // r = 3: -0.5 (s - 2) / (s + 1)^4, k = -0.5, dc = 1.
   const PlantProperties three =
       analysePlant(plantFromTransferFunction({-0.5, 1.0}, {1.0, 4.0, 6.0, 4.0, 1.0}));
-  EXPECT_EQ(three.relative_degree, 3);
-  EXPECT_NEAR(three.high_frequency_gain, -0.5, 1e-14);  // round-off of C A^2 B
-  EXPECT_NEAR(three.dc_gain, 1.0, 1e-12);
+  EXPECT_EQ(three.relativeDegree, 3);
+  EXPECT_NEAR(three.highFrequencyGain, -0.5, 1e-14);  // round-off of C A^2 B
+  EXPECT_NEAR(three.dcGain, 1.0, 1e-12);
   expectRoots(three.zeros, {{2, 0}});
   // A fourfold pole is ill-conditioned: the computed roots scatter by about eps^(1/4) ~ 1e-4.
   ASSERT_EQ(three.poles.size(), 4u);
@@ -109,14 +109,14 @@ TEST(Plant, NonCanonicalCoordinatesGiveSameProperties) {
   q.G = T * paper.G;
   const PlantProperties a = analysePlant(paper);
   const PlantProperties b = analysePlant(q);
-  EXPECT_EQ(b.relative_degree, a.relative_degree);
+  EXPECT_EQ(b.relativeDegree, a.relativeDegree);
   ASSERT_EQ(b.poles.size(), a.poles.size());
   ASSERT_EQ(b.zeros.size(), a.zeros.size());
   expectRoots(b.poles, a.poles);
   expectRoots(b.zeros, a.zeros);
   // Invariants of the transfer function, computed through T: round-off of the transform.
-  EXPECT_NEAR(b.high_frequency_gain, a.high_frequency_gain, 1e-12);
-  EXPECT_NEAR(b.dc_gain, a.dc_gain, 1e-12);
+  EXPECT_NEAR(b.highFrequencyGain, a.highFrequencyGain, 1e-12);
+  EXPECT_NEAR(b.dcGain, a.dcGain, 1e-12);
   // Not the paper's coordinates: the test would be vacuous if T had been the identity.
   EXPECT_GT((q.A - paper.A).norm(), 1.0);
 }

@@ -42,7 +42,7 @@ RegularisationSpec ridgeSpec(LambdaChoice choice, double lambda = 0.0, int every
   spec.ridge = true;
   spec.choice = choice;
   spec.lambda = lambda;
-  spec.holdout_every = every;
+  spec.holdoutEvery = every;
   return spec;
 }
 
@@ -472,7 +472,7 @@ PaperData paperData(double level, std::uint64_t seed) {
   CaseSpec spec = testing::paperCase();
   spec.identification.disturbance = Disturbance{level, level, spec.simulation.step};
   const ExperimentPlan plan = experimentPlan(spec);
-  const Discretisation disc = discretise(spec.plant, plan.step, plan.method);
+  const Discretisation disc = discretise(spec.plant, plan.step, plan.hold);
   PaperData data;
   data.O = averagedOutputs(spec.plant, disc, experimentInputs(spec.reference, plan), plan, seed);
   const SampleSpec& samples = spec.identification.samples;

@@ -236,11 +236,11 @@ TEST(Simulation, PartitionDiffersFromFohByOrderStep) {
   // is a factor ~4-5 either side of the documented value: it catches a changed method (FOH
   // everywhere gives ~1e-11, ZOH ~1e-3) but not a harmless change in the last digit.
   CaseSpec spec = testing::paperCase();
-  spec.simulation.identify_with = Hold::partition;
+  spec.simulation.identifyWith = Hold::partition;
   const CaseResult result = runCase(spec, 1).front();
   ASSERT_TRUE(result.tracking.metrics.has_value());
-  EXPECT_GE(result.tracking.metrics->max_abs_error, 1e-6);
-  EXPECT_LE(result.tracking.metrics->max_abs_error, 2e-5);
+  EXPECT_GE(result.tracking.metrics->maxAbsError, 1e-6);
+  EXPECT_LE(result.tracking.metrics->maxAbsError, 2e-5);
 }
 
 TEST(Simulation, ExperimentIsIndependentOfItsBatch) {

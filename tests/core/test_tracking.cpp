@@ -39,28 +39,28 @@ TEST(Tracking, MetricsByHand) {
   const TrackingMetrics m = trackingMetrics(syntheticTracking(), 2, 7, {0, 3, 6, 9});
   // The offsets pass through 1 + e - 1, which rounds: a few ulps of 1.
   const double ulps = 1e-15;
-  EXPECT_NEAR(m.max_abs_error, 0.4, ulps);
-  EXPECT_NEAR(m.rms_error, std::sqrt((0.09 + 0.04 + 0.16 + 0.01 + 0.0625) / 6), ulps);
-  EXPECT_NEAR(m.clean_max_abs_error, 0.2, ulps);
-  EXPECT_NEAR(m.clean_rms_error, std::sqrt((0.01 + 0.04 + 0.0025 + 0.01 + 0.01) / 6), ulps);
-  EXPECT_NEAR(m.sample_max_abs_error, 0.25, ulps);
+  EXPECT_NEAR(m.maxAbsError, 0.4, ulps);
+  EXPECT_NEAR(m.rmsError, std::sqrt((0.09 + 0.04 + 0.16 + 0.01 + 0.0625) / 6), ulps);
+  EXPECT_NEAR(m.cleanMaxAbsError, 0.2, ulps);
+  EXPECT_NEAR(m.cleanRmsError, std::sqrt((0.01 + 0.04 + 0.0025 + 0.01 + 0.01) / 6), ulps);
+  EXPECT_NEAR(m.sampleMaxAbsError, 0.25, ulps);
 }
 
 TEST(Tracking, MetricsWindowIsInclusiveAndClippedToSeries) {
   // [8, 20] is clipped to the last point 9: e = 9, 7.
   const TrackingMetrics m = trackingMetrics(syntheticTracking(), 8, 20, {9});
-  EXPECT_NEAR(m.max_abs_error, 9.0, 1e-14);
-  EXPECT_NEAR(m.rms_error, std::sqrt((81.0 + 49.0) / 2), 1e-14);
-  EXPECT_NEAR(m.sample_max_abs_error, 7.0, 1e-14);
+  EXPECT_NEAR(m.maxAbsError, 9.0, 1e-14);
+  EXPECT_NEAR(m.rmsError, std::sqrt((81.0 + 49.0) / 2), 1e-14);
+  EXPECT_NEAR(m.sampleMaxAbsError, 7.0, 1e-14);
   // A single point.
-  EXPECT_NEAR(trackingMetrics(syntheticTracking(), 4, 4, {}).rms_error, 0.4, 1e-15);
+  EXPECT_NEAR(trackingMetrics(syntheticTracking(), 4, 4, {}).rmsError, 0.4, 1e-15);
 }
 
 TEST(Tracking, SampleMetricIsNaNWithoutSampleInWindow) {
   const TrackingMetrics m = trackingMetrics(syntheticTracking(), 2, 7, {0, 1, 8, 9});
-  EXPECT_TRUE(std::isnan(m.sample_max_abs_error));
-  EXPECT_NEAR(m.max_abs_error, 0.4, 1e-15);  // the other metrics are unaffected
-  EXPECT_TRUE(std::isnan(trackingMetrics(syntheticTracking(), 2, 7, {}).sample_max_abs_error));
+  EXPECT_TRUE(std::isnan(m.sampleMaxAbsError));
+  EXPECT_NEAR(m.maxAbsError, 0.4, 1e-15);  // the other metrics are unaffected
+  EXPECT_TRUE(std::isnan(trackingMetrics(syntheticTracking(), 2, 7, {}).sampleMaxAbsError));
 }
 
 TEST(Tracking, MetricsRejectEmptyWindow) {
@@ -79,7 +79,7 @@ TrackingPlan paperTrackingPlan() {
   plan.windowEnd = 10000;
   for (int j = 0; j < 100; ++j) plan.sampleSteps.push_back(5050 + 50 * j);
   plan.divergenceBound = 1e6;
-  plan.method = Hold::foh;
+  plan.hold = Hold::foh;
   return plan;
 }
 
@@ -93,7 +93,7 @@ TEST(Tracking, HugeOperatorDivergesWithTimeAndNoMetrics) {
   const Eigen::VectorXd K = 1e9 * runCase(spec, 1).front().fit.K;
   const TrackingPlan plan = paperTrackingPlan();
   const Eigen::MatrixXd basis = paperBasis();
-  const Discretisation disc = discretise(spec.plant, plan.step, plan.method);
+  const Discretisation disc = discretise(spec.plant, plan.step, plan.hold);
   const Tracking tr = trackReference(spec.plant, disc, spec.reference, basis, K, plan, 1);
   ASSERT_TRUE(tr.diverged);
   EXPECT_FALSE(tr.metrics.has_value());
@@ -124,7 +124,7 @@ TEST(Tracking, HugeOperatorDivergesWithTimeAndNoMetrics) {
 
 TEST(Tracking, DivergedCaseIsAnOutcomeOfRunCase) {
   CaseSpec spec = testing::paperCase();
-  spec.tracking.divergence_bound = 0.1;  // |u| ~ 0.5 > 0.1 max|y_d|: stops at once
+  spec.tracking.divergenceBound = 0.1;  // |u| ~ 0.5 > 0.1 max|y_d|: stops at once
   const CaseResult result = runCase(spec, 1).front();
   EXPECT_EQ(result.status, CaseStatus::diverged);
   EXPECT_TRUE(result.tracking.diverged);
@@ -144,13 +144,13 @@ TEST(Tracking, AnalyticOperatorTracksTheReference) {
   K(20) = -inverse.imag() / std::sin(w * dt);  // entry 20: d = 1
   K(19) = inverse.real() - K(20) * std::cos(w * dt);  // entry 19: d = 0
   const TrackingPlan plan = paperTrackingPlan();
-  const Discretisation disc = discretise(spec.plant, plan.step, plan.method);
+  const Discretisation disc = discretise(spec.plant, plan.step, plan.hold);
   const Tracking tr = trackReference(spec.plant, disc, spec.reference, paperBasis(), K, plan, 1);
   ASSERT_TRUE(tr.metrics.has_value());
   // After the transient (e^(-0.5 * 50.5) ~ 1e-11 of ~|K|) only the first-order hold of the
   // sampled input errs, ~ w^2 h^2 / 12 = 8e-8 relative: 1e-6.
-  EXPECT_LT(tr.metrics->max_abs_error, 1e-6);
-  EXPECT_EQ(tr.metrics->max_abs_error, tr.metrics->clean_max_abs_error);  // no disturbance
+  EXPECT_LT(tr.metrics->maxAbsError, 1e-6);
+  EXPECT_EQ(tr.metrics->maxAbsError, tr.metrics->cleanMaxAbsError);  // no disturbance
   // The run is long enough to show the transient: the error before the window is far larger.
   EXPECT_GT(std::abs(tr.y(100) - tr.yd(100)), 1e-3);
 }
@@ -160,7 +160,7 @@ TEST(Tracking, OutputNoiseUsesTheTrackingStream) {
   TrackingPlan plan = paperTrackingPlan();
   plan.disturbance = Disturbance{0.0, 0.05, 0.02};
   const Eigen::VectorXd K = runCase(spec, 1).front().fit.K;
-  const Discretisation disc = discretise(spec.plant, plan.step, plan.method);
+  const Discretisation disc = discretise(spec.plant, plan.step, plan.hold);
   const std::uint64_t seed = 9;
   const Tracking tr = trackReference(spec.plant, disc, spec.reference, paperBasis(), K, plan,
                                      streamKey(seed, Phase::tracking, 0, 0));

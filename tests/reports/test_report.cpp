@@ -56,15 +56,15 @@ CaseSpec smallSpec() {
   CaseSpec spec;
   spec.label = "default";
   spec.plant = paperPlant();
-  spec.relative_degree = 2;
+  spec.relativeDegree = 2;
   spec.reference = Reference::sine(1.0, 0.3, 0.0);
   spec.op = OperatorSpec{kN, 0.5};
   spec.simulation = SimulationSpec{0.1, Hold::foh, Hold::foh};
   spec.identification.samples = SampleSpec{5.0, 0.5, 20};
-  spec.identification.rank_threshold = 1e-8;
+  spec.identification.rankThreshold = 1e-8;
   spec.tracking.horizon = 30.0;
-  spec.tracking.window_begin = 10.0;
-  spec.tracking.window_end = 30.0;
+  spec.tracking.windowBegin = 10.0;
+  spec.tracking.windowEnd = 30.0;
   return spec;
 }
 
@@ -99,11 +99,11 @@ CaseResult smallResult() {
     tr.u(k) = std::cos(0.3 * t);
   }
   TrackingMetrics m;
-  m.max_abs_error = 0.03;
-  m.rms_error = 0.014;
-  m.clean_max_abs_error = 1e-3;
-  m.clean_rms_error = 5e-4;
-  m.sample_max_abs_error = 0.02;
+  m.maxAbsError = 0.03;
+  m.rmsError = 0.014;
+  m.cleanMaxAbsError = 1e-3;
+  m.cleanRmsError = 5e-4;
+  m.sampleMaxAbsError = 0.02;
   tr.metrics = m;
   return r;
 }
