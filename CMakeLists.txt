@@ -37,6 +37,7 @@ add_custom_target(koopinv_version_header
   COMMENT "Recording the code version")
 
 add_subdirectory(core)
+add_subdirectory(common)
 add_subdirectory(reports)
 add_subdirectory(app)
 

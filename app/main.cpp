@@ -11,7 +11,7 @@
 
 #include <unistd.h>
 
-#include "app/cli.h"
+#include "app/cli/cli.h"
 
 namespace {
 

@@ -10,8 +10,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include "app/builtin_studies.h"
-#include "app/study_file.h"
+#include "app/study/builtin_studies.h"
+#include "app/study/study_file.h"
 #include "core/study.h"
 
 namespace {

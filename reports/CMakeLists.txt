@@ -1,4 +1,5 @@
-# reports: figures and report documents, drawn from stored runs; the OSMesa surface renderer.
+# reports: figures and report documents, drawn from stored runs; the OSMesa surface renderer
+# (surface/); figure comparison (compare/).
 #
 # OSMesa link order: Qt6::Gui brings GLVND's libOpenGL, which exports the same gl* symbols as
 # libOSMesa. The renderer therefore calls GL only through OSMesaGetProcAddress, and OSMesa is
@@ -10,14 +11,15 @@ add_library(koopinv_reports STATIC
   figure_export.cpp
   report.cpp
   report_pages_beyond.cpp
-  surface_renderer.cpp
-  figure_compare.cpp
 )
+add_subdirectory(surface)
+add_subdirectory(compare)
 # Poppler's Qt 6 bindings rasterise PDF figures in process for koopinv compare.
 pkg_check_modules(PopplerQt6 REQUIRED IMPORTED_TARGET GLOBAL poppler-qt6)
 target_include_directories(koopinv_reports PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(koopinv_reports PUBLIC
   PkgConfig::OSMesa
+  koopinv_common
   koopinv_core
   Qt6::Widgets Qt6::PrintSupport QCustomPlotQt6::QCustomPlotQt6
   PkgConfig::PopplerQt6)

@@ -7,17 +7,12 @@
 #include <QBuffer>
 #include <QImage>
 #include <QPdfWriter>
-#include <QSaveFile>
 
 #include <qcustomplot.h>
 
-namespace koopinv::reports {
+#include "common/files.h"
 
-void writeFileAtomically(const QString& path, const QByteArray& bytes) {
-  QSaveFile file(path);
-  if (!file.open(QIODevice::WriteOnly) || file.write(bytes) != bytes.size() || !file.commit())
-    throw std::runtime_error("cannot write " + path.toStdString() + ": " + file.errorString().toStdString());
-}
+namespace koopinv::reports {
 
 void savePng(QCustomPlot& plot, const QString& path, QSize pixels) {
   const QPixmap image = plot.toPixmap(pixels.width() / 2, pixels.height() / 2, 2.0);

@@ -41,7 +41,4 @@ void configurePdfWriter(QPdfWriter& writer, const QString& title);
 /// place, so no byte offset moves. Throws std::runtime_error when the field is not found.
 void pinPdfCreationDate(QByteArray& pdf, const QDateTime& created);
 
-/// Writes `bytes` to `path` whole or not at all; throws std::runtime_error naming the file.
-void writeFileAtomically(const QString& path, const QByteArray& bytes);
-
 }  // namespace koopinv::reports

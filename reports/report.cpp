@@ -24,13 +24,14 @@
 
 #include <qcustomplot.h>
 
-#include "core/float64_bytes.h"
+#include "common/files.h"
+#include "common/float64_bytes.h"
 #include "core/number_text.h"
 #include "reports/figure_export.h"
 #include "reports/figures.h"
 #include "reports/report_pages_beyond.h"
 #include "reports/style.h"
-#include "reports/surface_renderer.h"
+#include "reports/surface/surface_renderer.h"
 
 namespace koopinv::reports {
 namespace pages {

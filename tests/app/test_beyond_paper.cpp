@@ -13,7 +13,7 @@
 
 #include <gtest/gtest.h>
 
-#include "app/study_file.h"
+#include "app/study/study_file.h"
 #include "core/study.h"
 
 namespace koopinv::app {

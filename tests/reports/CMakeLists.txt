@@ -1,39 +1,14 @@
-# Rendering tests of reports/: real offscreen Qt, real OSMesa. The test program has its own
-# main(): it chooses the offscreen platform unless one is set, constructs the QApplication and
-# registers the bundled fonts before any test runs.
-add_executable(koopinv_reports_tests
-  test_surface_renderer.cpp
-)
-target_link_libraries(koopinv_reports_tests PRIVATE koopinv_reports GTest::gtest)
-gtest_discover_tests(koopinv_reports_tests DISCOVERY_TIMEOUT 60)
+# Rendering tests of reports/: real offscreen Qt, real OSMesa, real poppler. Each test program
+# has its own main(): it chooses the offscreen platform unless one is set, constructs the
+# QApplication and registers the bundled fonts before any test runs.
 
-# reports::renderReport on a hand-built Report, the PDF date, the fonts and the colour map. Its
-# own main() sets up the offscreen QApplication and registers the fonts (and, run as
-# --font-probe, reports what registerFonts changes in a process that has no fonts).
+# reports::renderReport on a hand-built Report, the PDF date, the fonts and the colour map (and,
+# run as --font-probe, what registerFonts changes in a process that has no fonts).
 add_executable(koopinv_report_tests
   test_report.cpp
 )
 target_link_libraries(koopinv_report_tests PRIVATE koopinv_reports GTest::gtest)
 gtest_discover_tests(koopinv_report_tests DISCOVERY_TIMEOUT 60)
 
-# The surface renderer must call GL only through OSMesaGetProcAddress (Qt's libOpenGL exports
-# the same gl* symbols; see reports/surface_renderer.h): its object file may not reference any
-# gl* symbol directly.
-set(_gl_symbol_check ${CMAKE_CURRENT_BINARY_DIR}/check_no_direct_gl_calls.cmake)
-file(WRITE ${_gl_symbol_check} [=[
-execute_process(COMMAND "${NM}" -u "${OBJECT}" OUTPUT_VARIABLE undefined RESULT_VARIABLE rc)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "${NM} -u ${OBJECT} failed (${rc})")
-endif()
-if(NOT undefined MATCHES "OSMesaGetProcAddress")
-  message(FATAL_ERROR "${OBJECT} does not use OSMesaGetProcAddress: is it the surface renderer?")
-endif()
-string(REGEX MATCHALL "[ \t]gl[A-Z][A-Za-z0-9_]*" direct "${undefined}")
-if(direct)
-  message(FATAL_ERROR "direct GL calls in ${OBJECT}: ${direct}; call GL through OSMesaGetProcAddress")
-endif()
-]=])
-add_test(NAME SurfaceRenderer.NoDirectGlCalls
-  COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM}
-          "-DOBJECT=$<FILTER:$<TARGET_OBJECTS:koopinv_reports>,INCLUDE,surface_renderer>"
-          -P ${_gl_symbol_check})
+add_subdirectory(surface)
+add_subdirectory(compare)

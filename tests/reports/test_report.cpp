@@ -34,6 +34,7 @@
 #include <QProcess>
 #include <QTemporaryDir>
 
+#include "common/files.h"
 #include "reports/figure_export.h"
 #include "reports/report.h"
 #include "reports/style.h"

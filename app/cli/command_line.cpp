@@ -1,0 +1,67 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "app/cli/command_line.h"
+
+#include <cstdio>
+
+#include <limits>
+
+#include <QJsonDocument>
+
+
+namespace koopinv::app {
+
+void writeOut(const QString& text) {
+  const QByteArray bytes = text.toUtf8();
+  std::fwrite(bytes.constData(), 1, static_cast<std::size_t>(bytes.size()), stdout);
+  std::fflush(stdout);
+}
+
+void writeErr(const QString& text) {
+  const QByteArray bytes = text.toUtf8();
+  std::fwrite(bytes.constData(), 1, static_cast<std::size_t>(bytes.size()), stderr);
+}
+
+void writeJson(const QJsonObject& object) {
+  writeOut(QString::fromUtf8(QJsonDocument(object).toJson(QJsonDocument::Indented)));
+}
+
+void parseOrThrow(QCommandLineParser& parser, const QStringList& arguments) {
+  parser.setOptionsAfterPositionalArgumentsMode(QCommandLineParser::ParseAsOptions);
+  if (!parser.parse(arguments)) throw UsageError{parser.errorText()};
+}
+
+void addDatabaseOption(QCommandLineParser& parser) {
+  parser.addOption({QStringLiteral("db"), QStringLiteral("the run database"), QStringLiteral("PATH")});
+}
+
+QString databasePath(const QCommandLineParser& parser) {
+  if (parser.isSet(QStringLiteral("db"))) {
+    const QString path = parser.value(QStringLiteral("db"));
+    if (path.isEmpty()) throw UsageError{QStringLiteral("--db: expected a file path, got ''")};
+    return path;
+  }
+  const QString fromEnvironment = qEnvironmentVariable("KOOPINV_DB");
+  return fromEnvironment.isEmpty() ? QStringLiteral("koopinv.sqlite") : fromEnvironment;
+}
+
+QDateTime utcTime(std::chrono::system_clock::time_point time) {
+  const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(time.time_since_epoch());
+  return QDateTime::fromMSecsSinceEpoch(ms.count(), Qt::UTC);
+}
+
+std::uint64_t parseSeed(const QString& text, const QString& option) {
+  bool ok = false;
+  const qulonglong value = text.toULongLong(&ok);
+  if (!ok || value > static_cast<qulonglong>(std::numeric_limits<qint64>::max()))
+    throw UsageError{QStringLiteral("%1: expected a non-negative integer, got '%2'").arg(option, text)};
+  return value;
+}
+
+std::int64_t positiveInteger(const QString& text, const QString& what) {
+  bool ok = false;
+  const qlonglong value = text.toLongLong(&ok);
+  if (!ok || value < 1) throw UsageError{QStringLiteral("%1: expected a positive integer, got '%2'").arg(what, text)};
+  return value;
+}
+
+}  // namespace koopinv::app

@@ -1,0 +1,115 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "app/run/report_builder.h"
+
+#include <set>
+
+#include <QDir>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QRegularExpression>
+
+#include "app/study/builtin_studies.h"
+#include "common/json_text.h"
+#include "app/study/study_file.h"
+#include "common/version.h"
+
+namespace koopinv::app {
+namespace {
+
+/// A folder as a shell reads it: quoted when it holds anything but letters, digits and ./_-.
+QString shellWord(const QString& path) {
+  static const QRegularExpression plain(QStringLiteral("^[A-Za-z0-9_./-]+$"));
+  if (plain.match(path).hasMatch()) return path;
+  return QLatin1Char('\'') + QString(path).replace(QLatin1Char('\''), QStringLiteral("'\\''")) + QLatin1Char('\'');
+}
+
+/// The measurement of a run of koopinv identify (app/rig_commands.cpp), as the report shows it.
+reports::Measurement measurementOf(const QJsonObject& stored) {
+  reports::Measurement m;
+  m.plan = stored[QStringLiteral("plan")].toString();
+  m.measured = stored[QStringLiteral("measured")].toString();
+  m.interpolated = stored[QStringLiteral("interpolated")].toBool();
+  m.files = static_cast<int>(stored[QStringLiteral("files")].toArray().size());
+  const QJsonObject manifest = stored[QStringLiteral("manifest")].toObject();
+  m.experiments = static_cast<int>(manifest[QStringLiteral("experiments")].toArray().size());
+  m.repetitions = manifest[QStringLiteral("repetitions")].toInt(1);
+  return m;
+}
+
+reports::ReportRun reportRun(const StoredRun& stored) {
+  reports::ReportRun run;
+  run.id = stored.id;
+  run.study = stored.study;
+  run.source = stored.source;
+  run.seed = stored.seed;
+  const RunProvenance& p = stored.provenance;
+  run.command = p.command;
+  if (!stored.measurement.isEmpty()) {
+    // Identified from measured files: replayed from the same files, not by a simulation.
+    run.measurement = measurementOf(stored.measurement);
+    run.replay = QStringLiteral("koopinv identify %1 --measured %2%3")
+                     .arg(shellWord(run.measurement->plan), shellWord(run.measurement->measured),
+                          run.measurement->interpolated ? QStringLiteral(" --interpolate") : QString());
+  } else {
+    const QString study = stored.source == QStringLiteral("built-in") ? stored.study : stored.source;
+    run.replay = QStringLiteral("koopinv run %1 --seed %2").arg(study).arg(stored.seed);
+  }
+  run.started = p.started;
+  run.finished = p.finished;
+  run.wallSeconds = p.wallSeconds;
+  run.computeSeconds = p.computeSeconds;
+  run.threads = p.threads;
+  run.codeVersion = p.codeVersion;
+  run.codeDirty = p.codeDirty;
+  run.eigenVersion = p.eigenVersion;
+  run.qtVersion = p.qtVersion;
+  run.sqliteVersion = p.sqliteVersion;
+  run.compiler = p.compiler;
+  run.host = p.host;
+  // The stored study, read back: the cases exactly as they were run.
+  const LoadedStudy loaded = parseStudy(QJsonDocument(stored.document).toJson(), QStringLiteral("run %1").arg(stored.id));
+  run.description = QString::fromStdString(loaded.study.description);
+  // One spec per stored entry: a case with test references has one entry per reference.
+  for (const CaseSpec& spec : loaded.study.cases)
+    for (std::size_t q = 0; q < testReferences(spec).size(); ++q) run.specs.push_back(entrySpec(spec, q));
+  QJsonObject settings = stored.document;
+  settings.remove(QStringLiteral("name"));
+  settings.remove(QStringLiteral("description"));
+  // A training reference that is the study's reference is said once.
+  QJsonObject identification = settings[QStringLiteral("identification")].toObject();
+  if (identification[QStringLiteral("reference")] == settings[QStringLiteral("reference")]) {
+    identification.remove(QStringLiteral("reference"));
+    settings[QStringLiteral("identification")] = identification;
+  }
+  for (const auto& [path, value] : jsonLeaves(settings, false)) run.settings.emplace_back(path, compactJson(value));
+  for (const StoredCase& c : stored.cases) run.results.push_back(c.result);
+  if (run.specs.size() != run.results.size())
+    throw InputError(QStringLiteral("run %1").arg(stored.id),
+                     QStringLiteral("the stored study has %1 entries but the run stores %2; the database was changed by hand")
+                         .arg(run.specs.size())
+                         .arg(run.results.size()));
+  return run;
+}
+
+}  // namespace
+
+reports::Report reportFromDatabase(RunDatabase& database, const std::vector<std::int64_t>& ids) {
+  reports::Report report;
+  report.databasePath = database.path();
+  report.software = softwareName();
+  std::set<QString> studies;
+  for (const std::int64_t id : ids) {
+    report.runs.push_back(reportRun(database.loadRun(id, true)));
+    studies.insert(report.runs.back().study);
+  }
+  const QStringList paper = expandStudyName(QStringLiteral("paper"));
+  const bool allPaper = std::all_of(studies.begin(), studies.end(), [&](const QString& s) { return paper.contains(s); });
+  report.name = studies.size() > 1 && allPaper ? QStringLiteral("paper") : report.runs.front().study;
+  return report;
+}
+
+QString reportDirectory(const QString& out, const reports::Report& report) {
+  return QDir(out).filePath(QStringLiteral("%1-%2").arg(report.name).arg(report.runs.front().id));
+}
+
+}  // namespace koopinv::app

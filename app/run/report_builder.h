@@ -1,0 +1,23 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// Reports from the run database: the stored runs become reports::Report (series, K, the
+/// resolved study read back into its cases), so a report draws what was stored and never
+/// recomputes a study.
+
+#include <cstdint>
+#include <vector>
+
+#include <QString>
+
+#include "app/store/run_database.h"
+#include "reports/report.h"
+
+namespace koopinv::app {
+
+/// The runs `ids` of `database`, in that order. Unknown ids throw InputError.
+reports::Report reportFromDatabase(RunDatabase& database, const std::vector<std::int64_t>& ids);
+
+/// The report's folder under `out`: <name>-<first run id>.
+QString reportDirectory(const QString& out, const reports::Report& report);
+
+}  // namespace koopinv::app

@@ -1,0 +1,141 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "app/run/run_output.h"
+
+#include <cmath>
+
+#include <QJsonArray>
+#include <QStringList>
+
+#include "common/json_text.h"
+#include "core/number_text.h"
+
+namespace koopinv::app {
+namespace {
+
+QJsonArray numbers(const Eigen::VectorXd& values) {
+  QJsonArray array;
+  for (Eigen::Index i = 0; i < values.size(); ++i) array.append(jsonNumber(values(i)));
+  return array;
+}
+
+QString listText(const std::vector<std::complex<double>>& values) {
+  QStringList parts;
+  for (const auto& z : values) parts << QString::fromStdString(complexText(z));
+  return parts.isEmpty() ? QStringLiteral("none") : parts.join(QStringLiteral(", "));
+}
+
+QString metricText(double value) {
+  return std::isfinite(value) ? QString::number(value, 'g', 4) : QStringLiteral("n/a");
+}
+
+}  // namespace
+
+QJsonObject caseJson(const CaseResult& result) {
+  QJsonObject c;
+  c[QStringLiteral("label")] = QString::fromStdString(result.label);
+  c[QStringLiteral("case")] = QString::fromStdString(result.caseLabel);
+  c[QStringLiteral("reference")] =
+      result.reference.empty() ? QJsonValue() : QJsonValue(QString::fromStdString(result.reference));
+  c[QStringLiteral("method")] = QString::fromUtf8(methodName(result.method));
+  c[QStringLiteral("status")] =
+      QString::fromUtf8(statusName(result.status));
+  const bool identified = result.method == Method::koopman;
+  c[QStringLiteral("design")] = identified ? QJsonValue(QString::fromUtf8(designName(result.design))) : QJsonValue();
+  c[QStringLiteral("K")] = identified ? QJsonValue(numbers(result.fit.K)) : QJsonValue();
+  c[QStringLiteral("rank")] = identified ? QJsonValue(result.fit.rank) : QJsonValue();
+  c[QStringLiteral("threshold")] = identified ? QJsonValue(result.fit.threshold) : QJsonValue();
+  c[QStringLiteral("singular_values")] = identified ? QJsonValue(numbers(result.fit.singularValues)) : QJsonValue();
+  c[QStringLiteral("residual")] = identified ? jsonNumber(result.fit.residual) : QJsonValue();
+  c[QStringLiteral("lambda")] = identified && result.fit.lambda > 0.0 ? QJsonValue(result.fit.lambda) : QJsonValue();
+  c[QStringLiteral("experiments")] = result.experiments;
+  c[QStringLiteral("diverged_at")] =
+      result.tracking.diverged ? QJsonValue(result.tracking.divergedAt) : QJsonValue();
+  if (result.tracking.metrics) {
+    const TrackingMetrics& m = *result.tracking.metrics;
+    QJsonObject metrics;
+    for (const MetricField& field : kTrackingMetrics) metrics[QLatin1String(field.name)] = jsonNumber(m.*field.value);
+    c[QStringLiteral("metrics")] = metrics;
+  } else {
+    c[QStringLiteral("metrics")] = QJsonValue();
+  }
+  return c;
+}
+
+QJsonObject runJson(const RunResult& run) {
+  QJsonObject r;
+  r[QStringLiteral("study")] = QString::fromStdString(run.study->study.name);
+  r[QStringLiteral("seed")] = static_cast<qint64>(run.seed);
+  r[QStringLiteral("status")] = QStringLiteral("ok");
+  QJsonArray cases;
+  for (const CaseResult& c : run.cases) cases.append(caseJson(c));
+  r[QStringLiteral("cases")] = cases;
+  return r;
+}
+
+QString plantSummary(const PlantProperties& p) {
+  std::vector<std::complex<double>> unstableZeros;
+  for (const auto& z : p.zeros)
+    if (z.real() > 0.0) unstableZeros.push_back(z);
+  return QStringLiteral("order %1, relative degree %2; poles %3; zeros %4 (right half plane: %5); "
+                        "high-frequency gain %6, DC gain %7")
+      .arg(p.poles.size())
+      .arg(p.relativeDegree)
+      .arg(listText(p.poles), listText(p.zeros), listText(unstableZeros),
+           QString::number(p.highFrequencyGain, 'g', 6), QString::number(p.dcGain, 'g', 6));
+}
+
+QString runSummary(const RunResult& run) {
+  const Study& study = run.study->study;
+  QString out;
+  out += QStringLiteral("%1 (seed %2)").arg(QString::fromStdString(study.name)).arg(run.seed);
+  if (!study.description.empty()) out += QStringLiteral(": ") + QString::fromStdString(study.description);
+  out += QLatin1Char('\n');
+  const Plant* previous = nullptr;
+  for (std::size_t i = 0; i < run.cases.size(); ++i) {
+    const CaseSpec& spec = study.cases[run.caseOf[i]];
+    const CaseResult& result = run.cases[i];
+    const bool samePlant = previous && previous->A == spec.plant.A && previous->B == spec.plant.B &&
+                           previous->C == spec.plant.C;
+    if (!samePlant) out += QStringLiteral("  plant: ") + plantSummary(analysePlant(spec.plant)) + QLatin1Char('\n');
+    previous = &spec.plant;
+
+    const OperatorFit& fit = result.fit;
+    const Eigen::Index p = fit.singularValues.size();
+    const bool firstOfCase = i == 0 || run.caseOf[i - 1] != run.caseOf[i];
+    if (spec.method != Method::koopman) {
+      if (firstOfCase || result.reference.empty())
+        out += QStringLiteral("  case %1: %2 (model-based baseline, no identification)\n")
+                   .arg(QString::fromStdString(result.caseLabel), QString::fromUtf8(methodName(spec.method)));
+    } else if (firstOfCase || result.reference.empty()) {
+      out += QStringLiteral("  case %1: N %2, dt %3, %4 design, %5 experiments; rank %6 of %7 (threshold %8), "
+                            "singular values %9 .. %10, residual %11%12\n")
+                 .arg(QString::fromStdString(result.caseLabel))
+                 .arg(spec.op.N)
+                 .arg(spec.op.dt)
+                 .arg(QString::fromUtf8(designName(result.design)))
+                 .arg(result.experiments)
+                 .arg(fit.rank)
+                 .arg(p)
+                 .arg(fit.threshold)
+                 .arg(p > 0 ? QString::number(fit.singularValues(0), 'g', 4) : QStringLiteral("-"),
+                      p > 0 ? QString::number(fit.singularValues(p - 1), 'g', 4) : QStringLiteral("-"),
+                      QString::number(fit.residual, 'g', 4),
+                      fit.lambda > 0.0 ? QStringLiteral(", ridge lambda %1").arg(fit.lambda, 0, 'g', 4) : QString());
+    }
+    if (!result.reference.empty()) out += QStringLiteral("   %1:\n").arg(QString::fromStdString(result.label));
+    if (result.tracking.metrics) {
+      const TrackingMetrics& m = *result.tracking.metrics;
+      out += QStringLiteral("    max_abs_error %1, rms_error %2, clean_max_abs_error %3, "
+                            "clean_rms_error %4, sample_max_abs_error %5\n")
+                 .arg(metricText(m.maxAbsError), metricText(m.rmsError),
+                      metricText(m.cleanMaxAbsError), metricText(m.cleanRmsError),
+                      metricText(m.sampleMaxAbsError));
+    } else {
+      out += QStringLiteral("    diverged at t = %1 (|u| or |y| beyond tracking.divergence_bound, or not finite)\n")
+                 .arg(result.tracking.divergedAt);
+    }
+  }
+  return out;
+}
+
+}  // namespace koopinv::app

@@ -1,0 +1,5 @@
+# The run database: SQLite through a checked RAII layer.
+target_sources(koopinv_app PRIVATE
+  sqlite.cpp
+  run_database.cpp
+)

@@ -1,0 +1,514 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "app/store/run_database.h"
+
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include <QFileInfo>
+#include <QJsonDocument>
+#include <QStringList>
+#include <QSysInfo>
+#include <QTimeZone>
+
+#include <Eigen/Core>
+#include <sqlite3.h>
+
+#include "app/study/study_file.h"
+#include "common/float64_bytes.h"
+#include "common/version.h"
+
+namespace koopinv::app {
+namespace {
+
+constexpr const char* kSchema = R"sql(
+CREATE TABLE runs (
+  id              INTEGER PRIMARY KEY AUTOINCREMENT,
+  study           TEXT    NOT NULL,
+  study_document  TEXT    NOT NULL,   -- the resolved study (JSON): the run can be replayed
+  source          TEXT    NOT NULL,   -- "built-in" or the study file's path
+  seed            INTEGER NOT NULL,
+  status          TEXT    NOT NULL,
+  started_at      TEXT    NOT NULL,   -- ISO 8601, UTC
+  finished_at     TEXT    NOT NULL,
+  wall_seconds    REAL    NOT NULL,
+  compute_seconds REAL    NOT NULL,
+  threads         INTEGER NOT NULL,
+  command         TEXT    NOT NULL,
+  code_version    TEXT    NOT NULL,   -- git describe of the build
+  code_dirty      INTEGER NOT NULL,   -- 1 when the build's tree had uncommitted changes
+  eigen_version   TEXT    NOT NULL,
+  qt_version      TEXT    NOT NULL,
+  sqlite_version  TEXT    NOT NULL,
+  compiler        TEXT    NOT NULL,
+  host            TEXT    NOT NULL,
+  measurement     TEXT                -- koopinv identify: the plan's manifest and the measured files' hashes (JSON); NULL when simulated
+);
+CREATE INDEX runs_by_study ON runs (study, started_at);
+CREATE TABLE cases (
+  id              INTEGER PRIMARY KEY,
+  run_id          INTEGER NOT NULL REFERENCES runs (id) ON DELETE CASCADE,
+  position        INTEGER NOT NULL,   -- order in the study
+  label           TEXT    NOT NULL,   -- "<case>" or "<case> / <reference>"
+  overrides       TEXT    NOT NULL,   -- the case as written in the study (JSON)
+  method          TEXT    NOT NULL,   -- koopman | stable-inverse | causal-inverse
+  status          TEXT    NOT NULL,   -- ok | diverged | identified (measured, nothing tracked)
+  experiments     INTEGER NOT NULL,
+  rank            INTEGER,            -- NULL for a baseline (no identification)
+  threshold       REAL,
+  residual        REAL,
+  K               BLOB,               -- little-endian IEEE 754 float64, like series.data
+  singular_values BLOB,               -- little-endian IEEE 754 float64
+  diverged_at     REAL,
+  case_label      TEXT    NOT NULL,   -- the case the entry belongs to
+  reference       TEXT,               -- the test reference's label; NULL for the default
+  design          TEXT,               -- per-basis | shifted; NULL for a baseline
+  lambda          REAL,               -- ridge lambda relative to s_1^2; NULL without ridge
+  UNIQUE (run_id, position),
+  UNIQUE (run_id, label)
+);
+CREATE TABLE metrics (
+  run_id          INTEGER NOT NULL REFERENCES runs (id) ON DELETE CASCADE,
+  case_id         INTEGER NOT NULL REFERENCES cases (id) ON DELETE CASCADE,
+  name            TEXT    NOT NULL,
+  value           REAL,               -- NULL when the metric does not apply
+  PRIMARY KEY (case_id, name)
+);
+CREATE INDEX metrics_by_run ON metrics (run_id);
+CREATE TABLE series (
+  case_id         INTEGER NOT NULL REFERENCES cases (id) ON DELETE CASCADE,
+  name            TEXT    NOT NULL,   -- t | y_d | u | y | y_clean | ridge.lambda | ridge.criterion | ridge.residual | ridge.norm
+  count           INTEGER NOT NULL,
+  data            BLOB    NOT NULL,   -- count little-endian IEEE 754 float64
+  PRIMARY KEY (case_id, name)
+);
+)sql";
+
+/// From schema version 1: the entries of a case (one per test reference), the identification
+/// design and the ridge lambda. Rows of version 1 are single entries of the per-basis design.
+constexpr const char* kMigrationTo2 = R"sql(
+ALTER TABLE cases ADD COLUMN case_label TEXT NOT NULL DEFAULT '';
+UPDATE cases SET case_label = label;
+ALTER TABLE cases ADD COLUMN reference TEXT;
+ALTER TABLE cases ADD COLUMN design TEXT;
+UPDATE cases SET design = 'per-basis' WHERE method = 'koopman';
+ALTER TABLE cases ADD COLUMN lambda REAL;
+ALTER TABLE runs ADD COLUMN measurement TEXT;
+)sql";
+
+/// The ridge trade-off as series of its case.
+struct PathField {
+  const char* name;
+  std::vector<double> RegularisationPath::*values;
+};
+constexpr std::array<PathField, 4> kPathSeries{{
+    {"ridge.lambda", &RegularisationPath::lambda},
+    {"ridge.criterion", &RegularisationPath::criterion},
+    {"ridge.residual", &RegularisationPath::residual},
+    {"ridge.norm", &RegularisationPath::norm},
+}};
+
+const QString kIso = QStringLiteral("yyyy-MM-ddTHH:mm:ss.zzzZ");
+
+QString isoText(const QDateTime& time) { return time.toUTC().toString(kIso); }
+
+QDateTime fromIso(const QString& text) {
+  QDateTime time = QDateTime::fromString(text, kIso);
+  time.setTimeSpec(Qt::UTC);
+  return time;
+}
+
+QByteArray encode(const Eigen::Ref<const Eigen::RowVectorXd>& values) {
+  return QByteArray::fromStdString(float64Bytes(values));
+}
+
+Eigen::RowVectorXd decode(const QByteArray& bytes, std::int64_t count) {
+  if (bytes.size() != count * 8) throw DatabaseError("a stored series has the wrong length", SQLITE_CORRUPT);
+  return fromFloat64Bytes(bytes.constData(), static_cast<std::size_t>(bytes.size()));
+}
+
+QString objectText(const QJsonObject& object) {
+  return QString::fromUtf8(QJsonDocument(object).toJson(QJsonDocument::Compact));
+}
+
+QJsonObject objectFromText(const QString& text) { return QJsonDocument::fromJson(text.toUtf8()).object(); }
+
+/// A database problem the user can act on: InputError (exit code 2) naming the file.
+[[noreturn]] void refuse(const QString& path, const QString& reason) { throw InputError(path, reason); }
+
+}  // namespace
+
+RunProvenance currentProvenance() {
+  RunProvenance p;
+  p.codeVersion = codeVersion();
+  p.codeDirty = codeDirty();
+  p.eigenVersion = QStringLiteral("%1.%2.%3").arg(EIGEN_WORLD_VERSION).arg(EIGEN_MAJOR_VERSION).arg(EIGEN_MINOR_VERSION);
+  p.qtVersion = QString::fromLatin1(qVersion());
+  p.sqliteVersion = sqliteVersion();
+  p.compiler = QStringLiteral("GCC " __VERSION__);
+  p.host = QSysInfo::machineHostName();
+  return p;
+}
+
+RunDatabase::RunDatabase(const QString& path, Access access) : path_(path) {
+  const QFileInfo info(path);
+  if (access == Access::existing && !info.exists())
+    refuse(path, QStringLiteral("no such database (koopinv run creates it; --db PATH or KOOPINV_DB choose another)"));
+  if (info.exists() && !info.isFile()) refuse(path, QStringLiteral("expected a database file, got a directory or special file"));
+  try {
+    connection_.emplace(path, access == Access::create ? Connection::Mode::readWriteCreate
+                                                       : Connection::Mode::readWrite);
+  } catch (const DatabaseError& error) {
+    refuse(path, QStringLiteral("cannot open or create the database here (%1)").arg(QString::fromUtf8(error.what())));
+  }
+  try {
+    prepareSchema(access);
+  } catch (const DatabaseError& error) {
+    if (error.code() == SQLITE_NOTADB) refuse(path, QStringLiteral("not an SQLite database (%1)").arg(QString::fromUtf8(error.what())));
+    if (error.code() == SQLITE_CORRUPT) refuse(path, QStringLiteral("the database is corrupt (%1)").arg(QString::fromUtf8(error.what())));
+    if (error.code() == SQLITE_READONLY || error.code() == SQLITE_CANTOPEN || error.code() == SQLITE_PERM)
+      refuse(path, QStringLiteral("cannot write the database here (%1)").arg(QString::fromUtf8(error.what())));
+    throw;
+  }
+}
+
+void RunDatabase::prepareSchema(Access access) {
+  Connection& db = *connection_;
+  sqlite3_busy_timeout(db.handle(), 60000);
+  const auto header = [&] {
+    Statement id = db.prepare("PRAGMA application_id");
+    id.step();
+    Statement version = db.prepare("PRAGMA user_version");
+    version.step();
+    Statement tables = db.prepare("SELECT count(*) FROM sqlite_master WHERE name NOT LIKE 'sqlite_%'");
+    tables.step();
+    return std::tuple{static_cast<std::int32_t>(id.integer(0)), static_cast<int>(version.integer(0)), tables.integer(0)};
+  };
+  auto [applicationId, version, objects] = header();
+  // Empty: no application id, no schema version and nothing in it (a new or 0-byte file).
+  if (applicationId == 0 && version == 0 && objects == 0) {
+    if (access == Access::existing) refuse(path_, QStringLiteral("not a koopinv database (it is empty)"));
+    db.execute("PRAGMA journal_mode = WAL");
+    Transaction transaction(db);
+    std::tie(applicationId, version, objects) = header();  // another process may have been first
+    if (applicationId == 0 && version == 0 && objects == 0) {
+      db.execute(kSchema);
+      // Pragmas take no bound parameters; the values are the constants of this class.
+      db.execute(("PRAGMA application_id = " + std::to_string(kApplicationId)).c_str());
+      db.execute(("PRAGMA user_version = " + std::to_string(kSchemaVersion)).c_str());
+      applicationId = kApplicationId;
+      version = kSchemaVersion;
+    }
+    transaction.commit();
+  }
+  if (applicationId != kApplicationId) {
+    refuse(path_, QStringLiteral("not a koopinv database (application_id 0x%1, expected 0x%2); the file is left as it was")
+                      .arg(static_cast<std::uint32_t>(applicationId), 8, 16, QLatin1Char('0'))
+                      .arg(static_cast<std::uint32_t>(kApplicationId), 8, 16, QLatin1Char('0')));
+  }
+  if (version > kSchemaVersion) {
+    refuse(path_, QStringLiteral("schema version %1 is newer than this koopinv's (%2): use a newer koopinv")
+                      .arg(version)
+                      .arg(kSchemaVersion));
+  }
+  if (version < 1) refuse(path_, QStringLiteral("unknown koopinv schema version %1").arg(version));
+  // Migrations from version v to v + 1, each inside a transaction with the version bump (a
+  // failed or interrupted migration leaves the file at version v).
+  if (version == 1) {
+    Transaction transaction(db);
+    Statement current = db.prepare("PRAGMA user_version");
+    current.step();
+    if (current.integer(0) == 1) {  // another process may have migrated it meanwhile
+      db.execute(kMigrationTo2);
+      db.execute("PRAGMA user_version = 2");
+    }
+    transaction.commit();
+  }
+  db.execute("PRAGMA foreign_keys = ON");
+}
+
+std::int64_t RunDatabase::storeRun(const StoredRun& run) {
+  Connection& db = *connection_;
+  Transaction transaction(db);
+  const RunProvenance& p = run.provenance;
+  Statement insertRun = db.prepare(
+        "INSERT INTO runs (study, study_document, source, seed, status, started_at, finished_at, "
+        "wall_seconds, compute_seconds, threads, command, code_version, code_dirty, eigen_version, "
+        "qt_version, sqlite_version, compiler, host, measurement) "
+        "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19)");
+  insertRun.bind(1, run.study)
+      .bind(2, objectText(run.document))
+      .bind(3, run.source)
+      .bind(4, static_cast<std::int64_t>(run.seed))
+      .bind(5, run.status)
+      .bind(6, isoText(p.started))
+      .bind(7, isoText(p.finished))
+      .bind(8, p.wallSeconds)
+      .bind(9, p.computeSeconds)
+      .bind(10, static_cast<std::int64_t>(p.threads))
+      .bind(11, p.command)
+      .bind(12, p.codeVersion)
+      .bind(13, static_cast<std::int64_t>(p.codeDirty))
+      .bind(14, p.eigenVersion)
+      .bind(15, p.qtVersion)
+      .bind(16, p.sqliteVersion)
+      .bind(17, p.compiler)
+      .bind(18, p.host);
+  if (run.measurement.isEmpty()) {
+    insertRun.bindNull(19);
+  } else {
+    insertRun.bind(19, objectText(run.measurement));
+  }
+  insertRun.run();
+  const std::int64_t runId = db.lastInsertId();
+
+  Statement insertCase = db.prepare(
+      "INSERT INTO cases (run_id, position, label, overrides, method, status, experiments, rank, "
+      "threshold, residual, K, singular_values, diverged_at, case_label, reference, design, lambda) "
+      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17)");
+  Statement insertMetric = db.prepare("INSERT INTO metrics (run_id, case_id, name, value) VALUES (?1, ?2, ?3, ?4)");
+  Statement insertSeries = db.prepare("INSERT INTO series (case_id, name, count, data) VALUES (?1, ?2, ?3, ?4)");
+  for (std::size_t i = 0; i < run.cases.size(); ++i) {
+    const CaseResult& c = run.cases[i].result;
+    insertCase.reset();
+    insertCase.bind(1, runId)
+        .bind(2, static_cast<std::int64_t>(i))
+        .bind(3, QString::fromStdString(c.label))
+        .bind(4, objectText(run.cases[i].overrides))
+        .bind(5, QString::fromUtf8(methodName(c.method)))
+        .bind(6, QString::fromUtf8(statusName(c.status)))
+        .bind(7, static_cast<std::int64_t>(c.experiments))
+        .bind(14, QString::fromStdString(c.caseLabel));
+    if (c.method == Method::koopman) {
+      insertCase.bind(8, static_cast<std::int64_t>(c.fit.rank))
+          .bind(9, c.fit.threshold)
+          .bind(10, c.fit.residual)
+          .bind(11, encode(c.fit.K.transpose()))
+          .bind(12, encode(c.fit.singularValues.transpose()))
+          .bind(16, QString::fromUtf8(designName(c.design)));
+    } else {
+      for (const int column : {8, 9, 10, 11, 12, 16}) insertCase.bindNull(column);
+    }
+    if (c.tracking.diverged) {
+      insertCase.bind(13, c.tracking.divergedAt);
+    } else {
+      insertCase.bindNull(13);
+    }
+    if (c.reference.empty()) {
+      insertCase.bindNull(15);
+    } else {
+      insertCase.bind(15, QString::fromStdString(c.reference));
+    }
+    if (c.fit.lambda > 0.0) {
+      insertCase.bind(17, c.fit.lambda);
+    } else {
+      insertCase.bindNull(17);
+    }
+    insertCase.run();
+    const std::int64_t caseId = db.lastInsertId();
+    for (const MetricField& field : kTrackingMetrics) {
+      insertMetric.reset();
+      insertMetric.bind(1, runId).bind(2, caseId).bind(3, QLatin1String(field.name));
+      if (c.tracking.metrics) {
+        insertMetric.bind(4, (*c.tracking.metrics).*field.value);
+      } else {
+        insertMetric.bindNull(4);
+      }
+      insertMetric.run();
+    }
+    for (const SeriesField& field : kTrackingSeries) {
+      const Eigen::RowVectorXd& values = c.tracking.*field.values;
+      if (values.size() == 0) continue;  // not kept (store_series), or diverged at once
+      insertSeries.reset();
+      insertSeries.bind(1, caseId)
+          .bind(2, QLatin1String(field.name))
+          .bind(3, static_cast<std::int64_t>(values.size()))
+          .bind(4, encode(values))
+          .run();
+    }
+    for (const PathField& field : kPathSeries) {
+      const std::vector<double>& values = c.fit.path.*field.values;
+      if (values.empty()) continue;  // not regularised
+      const Eigen::Map<const Eigen::RowVectorXd> row(values.data(), static_cast<Eigen::Index>(values.size()));
+      insertSeries.reset();
+      insertSeries.bind(1, caseId)
+          .bind(2, QLatin1String(field.name))
+          .bind(3, static_cast<std::int64_t>(values.size()))
+          .bind(4, encode(row))
+          .run();
+    }
+  }
+  transaction.commit();
+  return runId;
+}
+
+std::vector<RunListing> RunDatabase::listRuns(const RunFilter& filter) {
+  Connection& db = *connection_;
+  Statement select = db.prepare(
+      "SELECT id, started_at, study, seed, status FROM runs "
+      "WHERE (?1 IS NULL OR study = ?1) AND (?2 IS NULL OR started_at >= ?2) "
+      "ORDER BY started_at DESC, id DESC LIMIT ?3");
+  if (filter.study) {
+    select.bind(1, *filter.study);
+  } else {
+    select.bindNull(1);
+  }
+  if (filter.since) {
+    select.bind(2, isoText(*filter.since));
+  } else {
+    select.bindNull(2);
+  }
+  select.bind(3, static_cast<std::int64_t>(filter.limit ? *filter.limit : -1));
+  std::vector<RunListing> runs;
+  while (select.step()) {
+    runs.push_back({select.integer(0), fromIso(select.text(1)), select.text(2),
+                    static_cast<std::uint64_t>(select.integer(3)), select.text(4), {}});
+  }
+  Statement headline = db.prepare(
+      "SELECT c.label, m.value FROM cases c LEFT JOIN metrics m ON m.case_id = c.id AND "
+      "m.name = 'max_abs_error' WHERE c.run_id = ?1 ORDER BY c.position");
+  for (RunListing& run : runs) {
+    headline.reset();
+    headline.bind(1, run.id);
+    while (headline.step()) run.headline.emplace_back(headline.text(0), headline.real(1));
+  }
+  return runs;
+}
+
+bool RunDatabase::runExists(std::int64_t id) {
+  Statement select = connection_->prepare("SELECT 1 FROM runs WHERE id = ?1");
+  select.bind(1, id);
+  return select.step();
+}
+
+StoredRun RunDatabase::loadRun(std::int64_t id, bool withSeries) {
+  Connection& db = *connection_;
+  Statement select = db.prepare(
+      "SELECT study, study_document, source, seed, status, started_at, finished_at, wall_seconds, "
+      "compute_seconds, threads, command, code_version, code_dirty, eigen_version, qt_version, "
+      "sqlite_version, compiler, host, measurement FROM runs WHERE id = ?1");
+  select.bind(1, id);
+  if (!select.step()) refuse(QStringLiteral("run %1").arg(id), QStringLiteral("no such run in %1").arg(path_));
+  StoredRun run;
+  run.id = id;
+  run.study = select.text(0);
+  run.document = objectFromText(select.text(1));
+  run.source = select.text(2);
+  run.seed = static_cast<std::uint64_t>(select.integer(3));
+  run.status = select.text(4);
+  RunProvenance& p = run.provenance;
+  p.started = fromIso(select.text(5));
+  p.finished = fromIso(select.text(6));
+  p.wallSeconds = select.real(7);
+  p.computeSeconds = select.real(8);
+  p.threads = static_cast<int>(select.integer(9));
+  p.command = select.text(10);
+  p.codeVersion = select.text(11);
+  p.codeDirty = select.integer(12) != 0;
+  p.eigenVersion = select.text(13);
+  p.qtVersion = select.text(14);
+  p.sqliteVersion = select.text(15);
+  p.compiler = select.text(16);
+  p.host = select.text(17);
+  if (!select.isNull(18)) run.measurement = objectFromText(select.text(18));
+
+  Statement cases = db.prepare(
+      "SELECT id, label, overrides, method, status, experiments, rank, threshold, residual, K, "
+      "singular_values, diverged_at, case_label, reference, design, lambda FROM cases "
+      "WHERE run_id = ?1 ORDER BY position");
+  cases.bind(1, id);
+  Statement metrics = db.prepare("SELECT name, value FROM metrics WHERE case_id = ?1");
+  Statement series = db.prepare("SELECT name, count, data FROM series WHERE case_id = ?1");
+  while (cases.step()) {
+    StoredCase stored;
+    const std::int64_t caseId = cases.integer(0);
+    CaseResult& c = stored.result;
+    c.label = cases.text(1).toStdString();
+    stored.overrides = objectFromText(cases.text(2));
+    const QString method = cases.text(3);
+    c.method = method == QLatin1String(methodName(Method::stable_inverse))   ? Method::stable_inverse
+               : method == QLatin1String(methodName(Method::causal_inverse)) ? Method::causal_inverse
+                                                                             : Method::koopman;
+    const QString status = cases.text(4);
+    c.status = status == QLatin1String(statusName(CaseStatus::diverged))     ? CaseStatus::diverged
+               : status == QLatin1String(statusName(CaseStatus::identified)) ? CaseStatus::identified
+                                                                             : CaseStatus::ok;
+    c.experiments = static_cast<int>(cases.integer(5));
+    c.caseLabel = cases.text(12).toStdString();
+    c.reference = cases.isNull(13) ? std::string() : cases.text(13).toStdString();
+    c.design = cases.text(14) == QLatin1String(designName(Design::shifted)) ? Design::shifted : Design::per_basis;
+    c.fit.lambda = cases.isNull(15) ? 0.0 : cases.real(15);
+    if (c.method == Method::koopman) {
+      c.fit.rank = static_cast<int>(cases.integer(6));
+      c.fit.threshold = cases.real(7);
+      c.fit.residual = cases.real(8);
+      const QByteArray K = cases.blob(9), singularValues = cases.blob(10);
+      c.fit.K = decode(K, K.size() / 8).transpose();
+      c.fit.singularValues = decode(singularValues, singularValues.size() / 8).transpose();
+    }
+    c.tracking.diverged = c.status == CaseStatus::diverged;
+    if (c.tracking.diverged) c.tracking.divergedAt = cases.real(11);
+
+    metrics.reset();
+    metrics.bind(1, caseId);
+    TrackingMetrics values;
+    while (metrics.step()) {
+      const QString name = metrics.text(0);
+      for (const MetricField& field : kTrackingMetrics)
+        if (name == QLatin1String(field.name)) values.*field.value = metrics.real(1);
+    }
+    if (c.status == CaseStatus::ok) c.tracking.metrics = values;
+
+    series.reset();
+    series.bind(1, caseId);
+    while (series.step()) {
+      const QString name = series.text(0);
+      for (const PathField& field : kPathSeries) {
+        if (name != QLatin1String(field.name)) continue;
+        const Eigen::RowVectorXd values = decode(series.blob(2), series.integer(1));
+        c.fit.path.*field.values = std::vector<double>(values.data(), values.data() + values.size());
+      }
+      if (!withSeries) continue;
+      for (const SeriesField& field : kTrackingSeries)
+        if (name == QLatin1String(field.name)) c.tracking.*field.values = decode(series.blob(2), series.integer(1));
+    }
+    run.cases.push_back(std::move(stored));
+  }
+  return run;
+}
+
+void RunDatabase::deleteRuns(const std::vector<std::int64_t>& ids) {
+  Transaction transaction(*connection_);
+  for (const std::int64_t id : ids)
+    if (!runExists(id)) refuse(QStringLiteral("run %1").arg(id), QStringLiteral("no such run in %1; nothing was deleted").arg(path_));
+  Statement remove = connection_->prepare("DELETE FROM runs WHERE id = ?1");
+  for (const std::int64_t id : ids) {
+    remove.reset();
+    remove.bind(1, id).run();
+  }
+  transaction.commit();
+}
+
+DatabaseCheck RunDatabase::check() {
+  Connection& db = *connection_;
+  DatabaseCheck result;
+  QStringList findings;
+  Statement integrity = db.prepare("PRAGMA integrity_check");
+  while (integrity.step()) findings << integrity.text(0);
+  Statement keys = db.prepare("PRAGMA foreign_key_check");
+  while (keys.step()) findings << QStringLiteral("row %1 of %2 refers to a missing %3").arg(keys.integer(1)).arg(keys.text(0), keys.text(2));
+  result.integrity = findings == QStringList{QStringLiteral("ok")} ? QStringLiteral("ok") : findings.join(QStringLiteral("; "));
+  Statement version = db.prepare("PRAGMA user_version");
+  version.step();
+  result.schemaVersion = static_cast<int>(version.integer(0));
+  Statement runs = db.prepare("SELECT (SELECT count(*) FROM runs), (SELECT count(*) FROM cases)");
+  runs.step();
+  result.runs = runs.integer(0);
+  result.cases = runs.integer(1);
+  return result;
+}
+
+}  // namespace koopinv::app

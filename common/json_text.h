@@ -1,0 +1,53 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// JSON values as the command line writes them: numbers that are not finite as null, a value
+/// as compact JSON text, and the leaves of a document by their JSON path (a.b[2].c).
+
+#include <cmath>
+#include <utility>
+#include <vector>
+
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QJsonValue>
+#include <QString>
+
+namespace koopinv {
+
+/// The number, or null when it is not finite (JSON has no NaN or infinity).
+inline QJsonValue jsonNumber(double value) { return std::isfinite(value) ? QJsonValue(value) : QJsonValue(); }
+
+/// `value` as compact JSON text: 0.5, "foh", [50.5,100], {"w":0}.
+inline QString compactJson(const QJsonValue& value) {
+  return QString::fromUtf8(QJsonDocument(QJsonArray{value}).toJson(QJsonDocument::Compact)).mid(1).chopped(1);
+}
+
+namespace detail {
+inline void collectLeaves(const QJsonValue& value, const QString& path, bool intoArrays,
+                          std::vector<std::pair<QString, QJsonValue>>& leaves) {
+  if (value.isObject()) {
+    const QJsonObject object = value.toObject();
+    for (auto it = object.begin(); it != object.end(); ++it)
+      collectLeaves(it.value(), path.isEmpty() ? it.key() : path + QLatin1Char('.') + it.key(), intoArrays, leaves);
+    return;
+  }
+  const QJsonArray array = value.toArray();
+  if (intoArrays && value.isArray() && !array.isEmpty() && (array.first().isObject() || array.first().isArray())) {
+    for (qsizetype i = 0; i < array.size(); ++i)
+      collectLeaves(array[i], QStringLiteral("%1[%2]").arg(path).arg(i), intoArrays, leaves);
+    return;
+  }
+  leaves.emplace_back(path, value);
+}
+}  // namespace detail
+
+/// The leaves of `value` by JSON path, in document order. Objects are always entered; arrays of
+/// objects or arrays (the cases, a matrix) only when `intoArrays`, otherwise they are leaves.
+inline std::vector<std::pair<QString, QJsonValue>> jsonLeaves(const QJsonValue& value, bool intoArrays) {
+  std::vector<std::pair<QString, QJsonValue>> leaves;
+  detail::collectLeaves(value, QString(), intoArrays, leaves);
+  return leaves;
+}
+
+}  // namespace koopinv

@@ -1,0 +1,10 @@
+# Unit tests of app/: study files, the run database on real SQLite files, the CSV formats, and
+# the acceptance numbers of the built-in studies as `koopinv run` computes them.
+add_executable(koopinv_app_tests
+  study/test_study_file.cpp
+  store/test_run_database.cpp
+  rig/test_csv_table.cpp
+  test_beyond_paper.cpp
+)
+target_link_libraries(koopinv_app_tests PRIVATE koopinv_app GTest::gtest_main)
+gtest_discover_tests(koopinv_app_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,25 @@
+# End-to-end tests: the real binary on real studies, databases, reports and figures.
+koopinv_cli_test(koopinv_cli_tests SOURCES test_cli.cpp test_rig_cli.cpp LIBRARIES Qt6::Core)
+
+# The run database; opens the files with SQLite itself to look inside.
+koopinv_cli_test(koopinv_runs_cli_tests SOURCES test_runs_cli.cpp LIBRARIES Qt6::Core SQLite::SQLite3)
+
+# Reports: report.pdf and the figures checked with poppler (pdfinfo, pdffonts, pdftoppm,
+# pdftotext) and by their pixels; the database changed with SQLite itself to show that a report
+# draws what is stored.
+koopinv_cli_test(koopinv_report_cli_tests SOURCES test_report_cli.cpp test_report_beyond_cli.cpp
+                 LIBRARIES Qt6::Core Qt6::Gui SQLite::SQLite3 TIMEOUT 120)
+
+# koopinv compare on real reports, the database changed with SQLite itself to make a report
+# whose data differs.
+koopinv_cli_test(koopinv_compare_cli_tests SOURCES test_compare_cli.cpp
+                 LIBRARIES Qt6::Core Qt6::Gui SQLite::SQLite3 TIMEOUT 120)
+
+# The golden figures of the paper's studies, drawn again and compared (assets/golden/README.md).
+add_test(NAME Golden.PaperFigures
+  COMMAND ${CMAKE_COMMAND}
+          -DKOOPINV=$<TARGET_FILE:koopinv>
+          -DGOLDEN=${CMAKE_SOURCE_DIR}/assets/golden/paper-1
+          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/golden
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/golden_check.cmake)
+set_tests_properties(Golden.PaperFigures PROPERTIES TIMEOUT 300)
