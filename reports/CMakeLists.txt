@@ -11,6 +11,7 @@ add_library(koopinv_reports STATIC
   figure_export.cpp
   report.cpp
   report_pages_beyond.cpp
+  sidecar.cpp
 )
 add_subdirectory(surface)
 add_subdirectory(compare)

@@ -14,7 +14,6 @@
 #include <stdexcept>
 
 #include <QBuffer>
-#include <QCryptographicHash>
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
@@ -25,11 +24,11 @@
 #include <qcustomplot.h>
 
 #include "common/files.h"
-#include "common/float64_bytes.h"
 #include "core/number_text.h"
 #include "reports/figure_export.h"
 #include "reports/figures.h"
 #include "reports/report_pages_beyond.h"
+#include "reports/sidecar.h"
 #include "reports/style.h"
 #include "reports/surface/surface_renderer.h"
 
@@ -65,12 +64,6 @@ QStringList referencesOf(const ReportRun& run) {
 namespace {
 
 using namespace pages;
-
-/// A series a figure plots, by name: what its sidecar records.
-struct PlottedSeries {
-  QString name;
-  Eigen::RowVectorXd values;
-};
 
 /// One figure: a plot (draw), or a raster image (image, such as the OSMesa surface), with the
 /// runs and data it shows.
@@ -876,50 +869,11 @@ QByteArray reportPdf(const Report& report, const std::vector<FigureJob>& jobs) {
   return bytes;
 }
 
-/// What a figure shows, beside it: its runs, its data (with a hash, summary statistics and the
-/// values themselves), and the software that drew it. A comparison of figures can then tell
-/// a change of the numbers from a change of the rasterisation.
+/// The sidecar of one figure of the report.
 QJsonObject sidecarJson(const Report& report, const FigureJob& job) {
-  QJsonArray runs;
-  for (const ReportRun* run : job.runs)
-    runs.append(QJsonObject{{QStringLiteral("run_id"), static_cast<qint64>(run->id)},
-                            {QStringLiteral("study"), run->study},
-                            {QStringLiteral("seed"), static_cast<qint64>(run->seed)}});
-  QJsonArray series;
-  for (const PlottedSeries& s : job.data) {
-    const QByteArray bytes = QByteArray::fromStdString(float64Bytes(s.values));
-    double lo = std::numeric_limits<double>::quiet_NaN(), hi = lo, sum = 0.0;
-    Eigen::Index finite = 0;
-    for (Eigen::Index i = 0; i < s.values.size(); ++i) {
-      const double v = s.values(i);
-      if (!std::isfinite(v)) continue;
-      lo = finite ? std::min(lo, v) : v;
-      hi = finite ? std::max(hi, v) : v;
-      sum += v;
-      ++finite;
-    }
-    const auto number = [](double v) { return std::isfinite(v) ? QJsonValue(v) : QJsonValue(); };
-    series.append(QJsonObject{{QStringLiteral("name"), s.name},
-                              {QStringLiteral("count"), static_cast<qint64>(s.values.size())},
-                              {QStringLiteral("sha256"), QString::fromLatin1(QCryptographicHash::hash(bytes, QCryptographicHash::Sha256).toHex())},
-                              {QStringLiteral("min"), number(lo)},
-                              {QStringLiteral("max"), number(hi)},
-                              {QStringLiteral("mean"), number(finite ? sum / static_cast<double>(finite) : std::nan(""))},
-                              {QStringLiteral("float64_le_base64"), QString::fromLatin1(bytes.toBase64())}});
-  }
-  const Style& s = style();
-  return QJsonObject{{QStringLiteral("figure"), job.stem},
-                     {QStringLiteral("kind"), job.stem.section(QLatin1Char('-'), 1)},
-                     {QStringLiteral("caption"), job.caption},
-                     {QStringLiteral("report"), report.name},
-                     {QStringLiteral("runs"), runs},
-                     {QStringLiteral("series"), series},
-                     {QStringLiteral("png_size"), QJsonArray{s.pngSize.width(), s.pngSize.height()}},
-                     {QStringLiteral("renderer"), report.software},
-                     {QStringLiteral("font"), QStringLiteral("%1 %2").arg(s.family, s.fontVersion)},
-                     {QStringLiteral("qt_version"), QString::fromLatin1(qVersion())},
-                     {QStringLiteral("qcustomplot_version"), QStringLiteral(QCUSTOMPLOT_VERSION_STR)},
-                     {QStringLiteral("rasteriser"), job.image ? QStringLiteral("OSMesa (llvmpipe)") : QStringLiteral("Qt raster (QCustomPlot)")}};
+  Sidecar sidecar{job.stem, job.caption, report.name, {}, job.data, report.software, static_cast<bool>(job.image)};
+  for (const ReportRun* run : job.runs) sidecar.runs.push_back({run->id, run->study, run->seed});
+  return sidecarJson(sidecar);
 }
 
 }  // namespace
