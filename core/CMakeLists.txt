@@ -6,6 +6,7 @@ add_library(koopinv_core STATIC
   simulation.cpp
   koopman_operator.cpp
   identification.cpp
+  operator_fit.cpp
   tracking.cpp
   study.cpp
   model_inverse.cpp

@@ -12,28 +12,6 @@
 
 namespace koopinv {
 
-OperatorFit fitOperator(const Eigen::MatrixXd& O, const Eigen::RowVectorXd& Od,
-                        double relativeThreshold) {
-  if (O.cols() != Od.size()) throw std::invalid_argument("fitOperator: O and O_d differ in samples");
-  if (!(relativeThreshold > 0.0 && relativeThreshold < 1.0))
-    throw std::invalid_argument("fitOperator: expected a relative threshold in (0, 1)");
-  OperatorFit fit;
-  fit.threshold = relativeThreshold;
-  // O = U S V^T, O^+ = V S^+ U^T, so K = (O_d O^+)^T = U S^+ V^T O_d^T (Eq. (29)).
-  Eigen::BDCSVD<Eigen::MatrixXd> svd(O, Eigen::ComputeThinU | Eigen::ComputeThinV);
-  fit.singularValues = svd.singularValues();
-  const double cutoff =
-      fit.singularValues.size() > 0 ? relativeThreshold * fit.singularValues(0) : 0.0;
-  int rank = 0;
-  while (rank < fit.singularValues.size() && fit.singularValues(rank) > cutoff) ++rank;
-  fit.rank = rank;
-  const Eigen::VectorXd projected = svd.matrixV().leftCols(rank).transpose() * Od.transpose();
-  const Eigen::VectorXd scaled = projected.cwiseQuotient(fit.singularValues.head(rank));
-  fit.K = svd.matrixU().leftCols(rank) * scaled;
-  fit.residual = (Od - fit.K.transpose() * O).norm();
-  return fit;
-}
-
 const char* designName(Design design) {
   switch (design) {
     case Design::per_basis: return "per-basis";
@@ -132,7 +110,7 @@ std::vector<Eigen::Index> readingSteps(const ExperimentPlan& plan) {
   return read;
 }
 
-Eigen::MatrixXd assembleOutputs(const ExperimentPlan& plan, const Eigen::MatrixXd& readings) {
+Eigen::MatrixXd assembleOutputs(const ExperimentPlan& plan, const Eigen::Ref<const Eigen::MatrixXd>& readings) {
   const OperatorShape& shape = plan.shape;
   const std::vector<Eigen::Index> read = readingSteps(plan);
   if (readings.rows() != plan.experiments() || readings.cols() != static_cast<Eigen::Index>(read.size()))
@@ -187,6 +165,14 @@ Eigen::MatrixXd measureOutputs(const Plant& plant, const Discretisation& discret
                                                 readingSteps(plan)));
 }
 
+Eigen::MatrixXd averagedOutputs(const ExperimentPlan& plan, int count, const RepetitionReadings& readingsOf) {
+  if (count < 1) throw std::invalid_argument("averagedOutputs: expected at least one repetition");
+  Eigen::MatrixXd O = assembleOutputs(plan, readingsOf(0));
+  for (int m = 1; m < count; ++m) O += assembleOutputs(plan, readingsOf(m));
+  if (count > 1) O /= static_cast<double>(count);  // Theorem 2: the Monte Carlo mean
+  return O;
+}
+
 Eigen::MatrixXd averagedOutputs(const Plant& plant, const Discretisation& disc,
                                 const Eigen::MatrixXd& inputs, const ExperimentPlan& plan,
                                 std::uint64_t seed) {
@@ -194,13 +180,18 @@ Eigen::MatrixXd averagedOutputs(const Plant& plant, const Discretisation& disc,
     throw std::invalid_argument("averagedOutputs: expected samples and at least one repetition");
   if (disc.hold != plan.hold || disc.step != plan.step)
     throw std::invalid_argument("averagedOutputs: the discretisation does not match the plan");
-  Eigen::MatrixXd O = measureOutputs(plant, disc, inputs, plan, seed, 0);
+  const std::vector<Eigen::Index> read = readingSteps(plan);
   // Without disturbance every repetition is the same experiment: averaging would change
   // nothing but round-off.
-  if (!plan.disturbance.active()) return O;
-  for (int m = 1; m < plan.repetitions; ++m) O += measureOutputs(plant, disc, inputs, plan, seed, m);
-  O /= static_cast<double>(plan.repetitions);  // Theorem 2: the Monte Carlo mean
-  return O;
+  const int count = plan.disturbance.active() ? plan.repetitions : 1;
+  return averagedOutputs(plan, count, [&](int m) { return simulateReadings(plant, disc, inputs, plan, seed, m, read); });
+}
+
+Eigen::RowVectorXd desiredOutputs(const Reference& training, const ExperimentPlan& plan) {
+  Eigen::RowVectorXd Od(static_cast<Eigen::Index>(plan.sampleSteps.size()));
+  for (Eigen::Index j = 0; j < Od.size(); ++j)  // Eq. (27), at the grid times of the samples
+    Od(j) = referenceValue(training, static_cast<double>(plan.sampleSteps[static_cast<std::size_t>(j)]) * plan.step, 0);
+  return Od;
 }
 
 }  // namespace koopinv

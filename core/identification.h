@@ -1,34 +1,34 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file identification.h
-/// Data-driven identification of K (Section IV.B, Eqs. (25)-(29)) with the Monte Carlo
-/// improvement of Section IV.C (Theorem 2, Eq. (32)).
+/// The identification experiments and the output matrix O (Section IV.B, Eqs. (25)-(27)), with
+/// the Monte Carlo improvement of Section IV.C (Theorem 2, Eq. (32)). The fit of K from O,
+/// Eqs. (28)-(29), is operator_fit.h (and regularisation.h).
 ///
 /// | symbol | size        | meaning                                                  |
 /// |--------|-------------|----------------------------------------------------------|
 /// | t_j    | J           | sample times, t_j = first + (j-1) step                   |
-/// | O_i    | 1 x J       | measured outputs y_i(t_j) of the experiment driven by phi_i (Eq. (25); ERRATA: outputs, not inputs) |
+/// | O_i    | 1 x J       | the measured outputs y_i(t_j) of the experiment driven by phi_i (Eq. (25); the paper writes them as inputs u_i, they are the plant's outputs) |
 /// | O      | (2N+r) x J  | the O_i stacked (Eq. (26)), averaged over M repetitions  |
 /// | O_d    | 1 x J       | y_d(t_j) (Eq. (27))                                      |
-/// | K      | (2N+r) x 1  | minimiser of ||O_d - K^T O|| (Eq. (28))                  |
+/// | M      | scalar      | repetitions of every experiment (Theorem 2)              |
 ///
 /// Procedure:
 ///
 ///     for m = 1..M:                                  // Theorem 2: repetitions
-///         for each basis function phi_i:             // one experiment each, from x0
-///             apply u = phi_i, record y at t_1..t_J  // stream (seed, identification, m, i)
-///         O^m = the recorded rows
-///     O = (1/M) sum_m O^m                            // Eq. (32): the averaged output matrix
-///     K^T = O_d O^+                                  // Eq. (29), truncated SVD of O^T:
-///         s_1 >= s_2 >= ...  singular values of O
-///         keep s_i > threshold * s_1                 // explicit relative rank threshold
-///         K = V_k S_k^-1 U_k^T O_d^T
+///         for each experiment e of the design:       // per-basis: u = phi_i, one per row of O
+///             apply u from x0, read y at the plan's  // simulated: stream (seed, identification, m, e)
+///             reading times                          // measured: the rig's files
+///         O^m = assembleOutputs(the readings)
+///     O   = (1/M) sum_m O^m                          // Eq. (32), averagedOutputs
+///     O_d = y_d(t_j)                                 // Eq. (27), desiredOutputs
+///     K   = fitOperator(O, O_d, tau)                 // Eq. (29), operator_fit.h
 ///
-/// The relative threshold is explicit because the paper's O is numerically rank deficient
-/// (rank 2 for a single sinusoid): a default of the kind max(size) eps s_1 can keep a round-off
-/// singular value and change K wildly (ERRATA.md).
+/// Simulated and measured outputs go through the same assembly and the same average, so the same
+/// numbers give the same O and the same K.
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -39,30 +39,6 @@
 #include "core/simulation.h"
 
 namespace koopinv {
-
-/// The result of Eq. (29): K with its numerical quality. Plain value.
-/// The trade-off of a regularised fit over its lambda grid (regularisation.h); empty when the
-/// fit is not regularised.
-struct RegularisationPath {
-  std::vector<double> lambda;     ///< relative to s_1^2, increasing
-  std::vector<double> criterion;  ///< GCV, or the held-out RMS residual
-  std::vector<double> residual;   ///< ||O_d - K_lambda^T O||_2 on all samples
-  std::vector<double> norm;       ///< ||K_lambda||_2
-};
-
-struct OperatorFit {
-  Eigen::VectorXd K;               ///< (2N+r) x 1
-  Eigen::VectorXd singularValues;  ///< of O, decreasing
-  int rank = 0;                    ///< number of singular values kept
-  double threshold = 0.0;          ///< relative threshold used
-  double residual = 0.0;           ///< ||O_d - K^T O||_2
-  double lambda = 0.0;             ///< ridge lambda relative to s_1^2; 0 without regularisation
-  RegularisationPath path;         ///< the ridge trade-off; empty without regularisation
-};
-
-/// Eq. (29) through a truncated SVD with the relative threshold. O is p x J, Od is 1 x J.
-OperatorFit fitOperator(const Eigen::MatrixXd& O, const Eigen::RowVectorXd& Od,
-                        double relativeThreshold);
 
 /// How the experiments of one repetition are designed.
 ///
@@ -126,28 +102,49 @@ std::vector<Eigen::Index> readingSteps(const ExperimentPlan& plan);
 /// O of one repetition from the experiments' outputs read at readingSteps(plan):
 /// `readings` is experiments() x readingSteps(plan).size(). Simulated or measured, the same
 /// numbers give the same O.
-Eigen::MatrixXd assembleOutputs(const ExperimentPlan& plan, const Eigen::MatrixXd& readings);
+Eigen::MatrixXd assembleOutputs(const ExperimentPlan& plan, const Eigen::Ref<const Eigen::MatrixXd>& readings);
 
 /// The experiments of repetition m simulated on the plant, their outputs y = C x + h recorded at
 /// the grid indices `recordAt` (increasing, each <= lastStep()): experiments() x recordAt.size().
+///
+/// @param plant           the plant the experiments run on (the method never sees it)
+/// @param discretisation  discretise(plant, plan.step, plan.hold)
+/// @param inputs          experimentInputs(training reference, plan)
+/// @param plan            the experiments: design, grid, disturbance
+/// @param seed, repetition  name the streams: experiment e draws from (seed, identification,
+///                        repetition, streamRows(plan)[e])
+/// @param recordAt        the grid indices at which y is recorded
 Eigen::MatrixXd simulateReadings(const Plant& plant, const Discretisation& discretisation,
                                  const Eigen::MatrixXd& inputs, const ExperimentPlan& plan,
                                  std::uint64_t seed, int repetition,
                                  const std::vector<Eigen::Index>& recordAt);
 
-/// The measured output matrix O^m of one repetition m (0-based): p x J, assembled from the
-/// experiments of the plan's design. `inputs` is experimentInputs(...). Experiment e of
-/// repetition m draws from stream (seed, identification, m, e'), e' the row of O it stands for
-/// (per-basis: e; shifted: 0 for the long experiment, 2N + k - 1 for the k-th derivative).
-/// Simulates the plant; the method itself only sees the returned numbers.
+/// The measured output matrix O^m of one repetition m (0-based): p x J, the experiments of
+/// simulateReadings read at readingSteps(plan) and assembled (assembleOutputs). Simulates the
+/// plant; the method itself only sees the returned numbers.
 Eigen::MatrixXd measureOutputs(const Plant& plant, const Discretisation& discretisation,
                                const Eigen::MatrixXd& inputs, const ExperimentPlan& plan,
                                std::uint64_t seed, int repetition);
 
-/// O averaged over the plan's M repetitions (Theorem 2). Repetition m always uses the same
-/// streams, so the average over M = 5 includes the repetition of M = 1.
+/// The readings of repetition m (0-based) of a plan's experiments, experiments() x
+/// readingSteps(plan).size(): simulated (simulateReadings) or measured on a rig.
+using RepetitionReadings = std::function<Eigen::MatrixXd(int repetition)>;
+
+/// Theorem 2, Eq. (32): O averaged over repetitions 0..count-1. Each repetition's readings are
+/// assembled (assembleOutputs), the O^m summed in order and the sum divided by `count`
+/// (count >= 1).
+Eigen::MatrixXd averagedOutputs(const ExperimentPlan& plan, int count, const RepetitionReadings& readingsOf);
+
+/// O of the plan's experiments simulated on the plant, averaged over its M repetitions
+/// (Theorem 2). Repetition m always uses the same streams, so the average over M = 5 includes
+/// the repetition of M = 1. Without a disturbance every repetition is the same experiment and one
+/// is simulated: averaging identical numbers would change nothing but round-off.
 Eigen::MatrixXd averagedOutputs(const Plant& plant, const Discretisation& discretisation,
                                 const Eigen::MatrixXd& inputs, const ExperimentPlan& plan,
                                 std::uint64_t seed);
+
+/// Eq. (27): O_d = y_d(t_j) of the training reference at the plan's sample times (on the grid,
+/// t_j = sampleSteps[j] step).
+Eigen::RowVectorXd desiredOutputs(const Reference& training, const ExperimentPlan& plan);
 
 }  // namespace koopinv

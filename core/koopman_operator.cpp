@@ -34,7 +34,27 @@ Eigen::MatrixXd basisOnGrid(const Reference& reference, const OperatorShape& sha
   return basis;
 }
 
-Eigen::RowVectorXd operatorInput(const Eigen::VectorXd& K, const Eigen::Ref<const Eigen::MatrixXd>& basis) {
+Eigen::MatrixXd basisOnSamples(const Eigen::Ref<const Eigen::MatrixXd>& samples, const OperatorShape& shape,
+                               Eigen::Index dtSteps, Eigen::Index first, Eigen::Index last) {
+  if (shape.N < 1 || shape.r < 0 || dtSteps < 1 || last < first || samples.cols() < 1 || samples.rows() != shape.r + 1)
+    throw std::invalid_argument("basisOnSamples: expected N >= 1, dt >= one step, y_d and its r derivatives at one sample or more");
+  const Eigen::Index n = samples.cols();
+  // y_d^(order) at grid index k, held beyond the samples (its derivatives are then zero).
+  const auto held = [&](Eigen::Index k, int order) {
+    if (k < 0) return order == 0 ? samples(0, 0) : 0.0;
+    if (k >= n) return order == 0 ? samples(0, n - 1) : 0.0;
+    return samples(order, k);
+  };
+  Eigen::MatrixXd basis(shape.size(), last - first + 1);
+  for (Eigen::Index k = first; k <= last; ++k) {
+    double* column = basis.col(k - first).data();
+    for (int i = 0; i < 2 * shape.N; ++i) column[i] = held(k - shape.shiftOf(i) * dtSteps, 0);
+    for (int order = 1; order <= shape.r; ++order) column[2 * shape.N + order - 1] = held(k, order);
+  }
+  return basis;
+}
+
+Eigen::RowVectorXd operatorInput(const Eigen::Ref<const Eigen::VectorXd>& K, const Eigen::Ref<const Eigen::MatrixXd>& basis) {
   if (K.size() != basis.rows()) throw std::invalid_argument("operatorInput: K and Phi differ in size");
   return K.transpose() * basis;  // Eq. (9)
 }

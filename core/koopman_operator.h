@@ -44,7 +44,16 @@ Eigen::MatrixXd basisOnGrid(const Reference& reference, const OperatorShape& sha
 Eigen::MatrixXd basisOnGrid(const Reference& reference, const OperatorShape& shape, double step,
                             Eigen::Index dtSteps, Eigen::Index first, Eigen::Index last);
 
+/// The basis functions of a sampled trajectory, at grid indices k = first..last (column k - first):
+/// `samples` holds y_d (row 0) and its derivatives 1..r (rows 1..r) at the n grid points
+/// k = 0..n-1 of a uniform grid on which dt is `dtSteps` steps; k may lie outside 0..n-1, where
+/// y_d is held at its first (k < 0) and last (k >= n) sample and its derivatives are 0 (an input
+/// that is constant outside its range). Entry i < 2N at k is y_d at k - d_i dtSteps, held the same
+/// way.
+Eigen::MatrixXd basisOnSamples(const Eigen::Ref<const Eigen::MatrixXd>& samples, const OperatorShape& shape,
+                               Eigen::Index dtSteps, Eigen::Index first, Eigen::Index last);
+
 /// Eq. (9) on the grid: u_k = <K, Phi(t_k)>, one value per column of `basis` (a row).
-Eigen::RowVectorXd operatorInput(const Eigen::VectorXd& K, const Eigen::Ref<const Eigen::MatrixXd>& basis);
+Eigen::RowVectorXd operatorInput(const Eigen::Ref<const Eigen::VectorXd>& K, const Eigen::Ref<const Eigen::MatrixXd>& basis);
 
 }  // namespace koopinv

@@ -43,15 +43,14 @@ struct FilterBasis {
   Eigen::Index samples = 0;        ///< J
 };
 
-FilterBasis filterBasis(const Eigen::MatrixXd& O, const Eigen::RowVectorXd& Od,
+FilterBasis filterBasis(const Eigen::Ref<const Eigen::MatrixXd>& O, const Eigen::Ref<const Eigen::RowVectorXd>& Od,
                         double relativeThreshold) {
   FilterBasis b;
   b.samples = O.cols();
   Eigen::BDCSVD<Eigen::MatrixXd> svd(O, Eigen::ComputeThinU | Eigen::ComputeThinV);
   b.singularValues = svd.singularValues();
   const double s1 = b.singularValues.size() > 0 ? b.singularValues(0) : 0.0;
-  const double cutoff = relativeThreshold * s1;  // the rank rule of fitOperator
-  while (b.rank < b.singularValues.size() && b.singularValues(b.rank) > cutoff) ++b.rank;
+  b.rank = keptRank(b.singularValues, relativeThreshold);  // the rank rule of fitOperator
   b.U = svd.matrixU().leftCols(b.rank);
   b.s = b.singularValues.head(b.rank);
   b.rho2 = (b.s / s1).array().square().matrix();  // rank > 0 implies s1 > 0
@@ -103,7 +102,7 @@ struct Holdout {
   Eigen::RowVectorXd heldOut;  ///< O_d on the held-out columns, 1 x J_h
 };
 
-Holdout holdoutSplit(const Eigen::MatrixXd& O, const Eigen::RowVectorXd& Od,
+Holdout holdoutSplit(const Eigen::Ref<const Eigen::MatrixXd>& O, const Eigen::Ref<const Eigen::RowVectorXd>& Od,
                      double relativeThreshold, int every) {
   const Eigen::Index J = O.cols();
   const Eigen::Index held = J / every;  // j = every - 1, 2 every - 1, ... (0-based)
@@ -185,7 +184,7 @@ double chooseLambda(const std::vector<double>& gridCriterion, const Criterion& c
                                                                       : gridLambda(best);
 }
 
-void validate(const Eigen::MatrixXd& O, const Eigen::RowVectorXd& Od, double relativeThreshold,
+void validate(const Eigen::Ref<const Eigen::MatrixXd>& O, const Eigen::Ref<const Eigen::RowVectorXd>& Od, double relativeThreshold,
               const RegularisationSpec& spec) {
   if (!spec.ridge)
     throw std::invalid_argument(
@@ -240,7 +239,7 @@ const char* lambdaChoiceName(LambdaChoice choice) {
   return "unknown";
 }
 
-OperatorFit ridgeFit(const Eigen::MatrixXd& O, const Eigen::RowVectorXd& Od,
+OperatorFit ridgeFit(const Eigen::Ref<const Eigen::MatrixXd>& O, const Eigen::Ref<const Eigen::RowVectorXd>& Od,
                      double relativeThreshold, const RegularisationSpec& spec) {
   validate(O, Od, relativeThreshold, spec);
   const FilterBasis all = filterBasis(O, Od, relativeThreshold);

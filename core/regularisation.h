@@ -33,7 +33,7 @@
 
 #include <Eigen/Dense>
 
-#include "core/identification.h"
+#include "core/operator_fit.h"
 
 namespace koopinv {
 
@@ -57,7 +57,7 @@ inline constexpr double kLargestLambda = 1.0;
 /// every choice (fixed included), `path` filled over the grid: the criterion is GCV for fixed
 /// and gcv, the held-out RMS residual for holdout. Throws std::invalid_argument for a
 /// non-positive fixed lambda, holdout_every < 2, or fewer than two samples left for fitting.
-OperatorFit ridgeFit(const Eigen::MatrixXd& O, const Eigen::RowVectorXd& Od,
+OperatorFit ridgeFit(const Eigen::Ref<const Eigen::MatrixXd>& O, const Eigen::Ref<const Eigen::RowVectorXd>& Od,
                      double relativeThreshold, const RegularisationSpec& spec);
 
 }  // namespace koopinv

@@ -201,4 +201,19 @@ BatchResult simulateBatch(const Plant& plant, const Discretisation& disc,
   return result;
 }
 
+BatchResult simulateInput(const Plant& plant, const Discretisation& disc, const Eigen::Ref<const Eigen::RowVectorXd>& u,
+                          const Disturbance& disturbance, std::uint64_t stream, double divergenceBound) {
+  if (u.size() < 1) throw std::invalid_argument("simulateInput: expected an input of at least one sample");
+  const Eigen::MatrixXd inputs = u;
+  BatchRequest request;
+  request.inputs = &inputs;
+  request.steps = inputs.cols() - 1;
+  request.recordAt.resize(static_cast<std::size_t>(inputs.cols()));
+  for (Eigen::Index k = 0; k < inputs.cols(); ++k) request.recordAt[static_cast<std::size_t>(k)] = k;
+  request.disturbance = disturbance;
+  request.streams = {stream};
+  request.divergenceBound = divergenceBound;
+  return simulateBatch(plant, disc, request);
+}
+
 }  // namespace koopinv

@@ -94,6 +94,14 @@ struct BatchResult {
 BatchResult simulateBatch(const Plant& plant, const Discretisation& discretisation,
                           const BatchRequest& request);
 
+/// One input u applied from x0 on the grid 0..u.size() - 1, the output recorded at every grid
+/// point: the single experiment of tracking, and of the rig playing a feedforward input. `stream`
+/// is its stream key (used only when the disturbance is active); it stops at divergenceBound
+/// as simulateBatch does (infinity: never).
+BatchResult simulateInput(const Plant& plant, const Discretisation& discretisation,
+                          const Eigen::Ref<const Eigen::RowVectorXd>& u, const Disturbance& disturbance,
+                          std::uint64_t stream, double divergenceBound);
+
 /// Number of steps of `span` seconds when it lies on the grid of `step`, within 1e-9 relative
 /// of a whole number; -1 otherwise.
 Eigen::Index wholeSteps(double span, double step);

@@ -151,6 +151,13 @@ CaseSpec entrySpec(const CaseSpec& spec, std::size_t q) {
   return entry;
 }
 
+OperatorFit identifyOperator(const CaseSpec& spec, const ExperimentPlan& plan, const Eigen::Ref<const Eigen::MatrixXd>& O) {
+  const Eigen::RowVectorXd Od = desiredOutputs(trainingReference(spec), plan);  // Eq. (27)
+  const IdentificationSpec& id = spec.identification;
+  return id.regularisation.ridge ? ridgeFit(O, Od, id.rankThreshold, id.regularisation)  // Eq. (28) with a ridge term
+                                 : fitOperator(O, Od, id.rankThreshold);                 // Eq. (29)
+}
+
 std::vector<CaseResult> runCase(const CaseSpec& spec, std::uint64_t seed) {
   const std::vector<std::string> problems = gridProblems(spec);
   if (!problems.empty()) throw std::invalid_argument(problems.front());
@@ -170,13 +177,7 @@ std::vector<CaseResult> runCase(const CaseSpec& spec, std::uint64_t seed) {
     const Discretisation identifyWith = spec.simulation.identifyWith == spec.simulation.trackWith
                                             ? trackWith
                                             : discretise(spec.plant, step, spec.simulation.identifyWith);
-    const Eigen::MatrixXd O = averagedOutputs(spec.plant, identifyWith, inputs, plan, seed);
-    Eigen::RowVectorXd Od(static_cast<Eigen::Index>(plan.sampleSteps.size()));
-    for (Eigen::Index j = 0; j < Od.size(); ++j)  // Eq. (27), at the grid times of the samples
-      Od(j) = referenceValue(training, static_cast<double>(plan.sampleSteps[static_cast<std::size_t>(j)]) * step, 0);
-    const IdentificationSpec& id = spec.identification;
-    fit = id.regularisation.ridge ? ridgeFit(O, Od, id.rankThreshold, id.regularisation)
-                                  : fitOperator(O, Od, id.rankThreshold);
+    fit = identifyOperator(spec, plan, averagedOutputs(spec.plant, identifyWith, inputs, plan, seed));
     experiments = plan.repetitions * plan.experiments();
   }
 

@@ -169,6 +169,12 @@ std::vector<std::string> gridProblems(const CaseSpec& spec);
 /// disturbance and method. Requires gridProblems(spec) to be empty.
 ExperimentPlan experimentPlan(const CaseSpec& spec);
 
+/// K of a case from the averaged outputs O of its experiments (averagedOutputs, simulated or
+/// measured): O_d from the training reference at the plan's sample times (Eq. (27)), then the
+/// ridge fit when identification.regularisation asks for it, else Eq. (29), with the case's rank
+/// threshold. `plan` is experimentPlan(spec).
+OperatorFit identifyOperator(const CaseSpec& spec, const ExperimentPlan& plan, const Eigen::Ref<const Eigen::MatrixXd>& O);
+
 /// Identification then tracking of every test reference: one entry per test reference, in
 /// order. Throws std::invalid_argument when gridProblems is not empty.
 std::vector<CaseResult> runCase(const CaseSpec& spec, std::uint64_t seed);

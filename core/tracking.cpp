@@ -10,8 +10,8 @@
 namespace koopinv {
 
 Tracking trackReference(const Plant& plant, const Discretisation& disc,
-                        const Reference& reference, const Eigen::MatrixXd& basis,
-                        const Eigen::VectorXd& K, const TrackingPlan& plan, std::uint64_t stream) {
+                        const Reference& reference, const Eigen::Ref<const Eigen::MatrixXd>& basis,
+                        const Eigen::Ref<const Eigen::VectorXd>& K, const TrackingPlan& plan, std::uint64_t stream) {
   const Eigen::Index steps = plan.horizonSteps;
   if (basis.cols() <= steps) throw std::invalid_argument("trackReference: the basis is shorter than the horizon");
   const Eigen::RowVectorXd u = operatorInput(K, basis.leftCols(steps + 1));  // 1 x (K+1), Eq. (9)
@@ -19,34 +19,27 @@ Tracking trackReference(const Plant& plant, const Discretisation& disc,
 }
 
 Tracking trackInput(const Plant& plant, const Discretisation& disc, const Reference& reference,
-                    const Eigen::RowVectorXd& input, const TrackingPlan& plan,
+                    const Eigen::Ref<const Eigen::RowVectorXd>& input, const TrackingPlan& plan,
                     std::uint64_t stream) {
   const Eigen::Index steps = plan.horizonSteps;
   if (input.size() <= steps) throw std::invalid_argument("trackInput: the input is shorter than the horizon");
   if (disc.hold != plan.hold || disc.step != plan.step)
     throw std::invalid_argument("trackInput: the discretisation does not match the plan");
-  const Eigen::MatrixXd u = input.head(steps + 1);
+  const Eigen::RowVectorXd u = input.head(steps + 1);
 
   Eigen::RowVectorXd t(steps + 1);
   for (Eigen::Index k = 0; k <= steps; ++k) t(k) = static_cast<double>(k) * plan.step;
   const Eigen::RowVectorXd yd = referenceOnGrid(reference, plan.step, 0, steps, 0);
   const double scale = yd.cwiseAbs().maxCoeff();
 
-  BatchRequest request;
-  request.inputs = &u;
-  request.steps = steps;
-  request.recordAt.resize(static_cast<std::size_t>(steps + 1));
-  for (Eigen::Index k = 0; k <= steps; ++k) request.recordAt[static_cast<std::size_t>(k)] = k;
-  request.disturbance = plan.disturbance;
-  request.streams = {stream};
-  request.divergenceBound = plan.divergenceBound * (scale > 0.0 ? scale : 1.0);
-  const BatchResult sim = simulateBatch(plant, disc, request);
+  const BatchResult sim = simulateInput(plant, disc, u, plan.disturbance, stream,
+                                        plan.divergenceBound * (scale > 0.0 ? scale : 1.0));
 
   Tracking tracking;
   const Eigen::Index length = sim.diverged ? sim.divergedAt : steps + 1;
   tracking.t = t.head(length);
   tracking.yd = yd.head(length);
-  tracking.u = u.row(0).head(length);
+  tracking.u = u.head(length);
   tracking.y = sim.measured.row(0).head(length);
   tracking.yClean = sim.clean.row(0).head(length);
   tracking.diverged = sim.diverged;

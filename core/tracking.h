@@ -88,17 +88,23 @@ inline constexpr std::array<SeriesField, 5> kTrackingSeries{{
     {"y_clean", &Tracking::yClean},
 }};
 
-/// Applies u = <K, Phi> to the plant (disturbance stream `stream`, by default
-/// (seed, tracking, 0, 0)). `basis` is basisOnGrid(reference, shape, ...) over at least
-/// 0..horizonSteps.
+/// Applies u = <K, Phi> (Eq. (9)) to the plant from x0 over the plan's horizon.
+///
+/// @param plant, discretisation  the plant and discretise(plant, plan.step, plan.hold)
+/// @param reference  y_d, against which the errors are measured
+/// @param basis      basisOnGrid(reference, shape, ...) over at least 0..plan.horizonSteps
+/// @param K          the operator, one entry per row of `basis`
+/// @param plan       the grid, window, sample times, disturbance and divergence bound
+/// @param stream     the disturbance stream, (seed, tracking, 0, q) for test reference q
 Tracking trackReference(const Plant& plant, const Discretisation& discretisation,
-                        const Reference& reference, const Eigen::MatrixXd& basis,
-                        const Eigen::VectorXd& K, const TrackingPlan& plan, std::uint64_t stream);
+                        const Reference& reference, const Eigen::Ref<const Eigen::MatrixXd>& basis,
+                        const Eigen::Ref<const Eigen::VectorXd>& K, const TrackingPlan& plan, std::uint64_t stream);
 
 /// Applies the given input u (1 x at least horizonSteps + 1) to the plant: the common part of
-/// every method (the operator's input, or a model-based baseline's).
+/// every method (the operator's input, or a model-based baseline's). The parameters are those
+/// of trackReference.
 Tracking trackInput(const Plant& plant, const Discretisation& discretisation,
-                    const Reference& reference, const Eigen::RowVectorXd& u,
+                    const Reference& reference, const Eigen::Ref<const Eigen::RowVectorXd>& u,
                     const TrackingPlan& plan, std::uint64_t stream);
 
 /// The metrics of the table above from series on the grid.
