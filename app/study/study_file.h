@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file study_file.h
-/// Reading a study file (README, "Study files") into core's Study, with every field checked.
+/// Reading a study file (docs/study-files.md) into core's Study, with every field checked.
 ///
 ///     parseStudy(json):
 ///         document = the top-level object
