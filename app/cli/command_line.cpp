@@ -30,6 +30,17 @@ void parseOrThrow(QCommandLineParser& parser, const QStringList& arguments) {
   if (!parser.parse(arguments)) throw UsageError{parser.errorText()};
 }
 
+QStringList parseSubcommand(QCommandLineParser& parser, const QStringList& arguments) {
+  addDatabaseOption(parser);
+  parser.addOption({{QStringLiteral("h"), QStringLiteral("help")}, QStringLiteral("help")});
+  parseOrThrow(parser, arguments);
+  return parser.positionalArguments().mid(1);
+}
+
+QString commandLine(const QString& command, const QStringList& arguments) {
+  return (QStringList{QStringLiteral("koopinv"), command} + arguments.mid(1)).join(QLatin1Char(' '));
+}
+
 void addDatabaseOption(QCommandLineParser& parser) {
   parser.addOption({QStringLiteral("db"), QStringLiteral("the run database"), QStringLiteral("PATH")});
 }
@@ -42,11 +53,6 @@ QString databasePath(const QCommandLineParser& parser) {
   }
   const QString fromEnvironment = qEnvironmentVariable("KOOPINV_DB");
   return fromEnvironment.isEmpty() ? QStringLiteral("koopinv.sqlite") : fromEnvironment;
-}
-
-QDateTime utcTime(std::chrono::system_clock::time_point time) {
-  const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(time.time_since_epoch());
-  return QDateTime::fromMSecsSinceEpoch(ms.count(), Qt::UTC);
 }
 
 std::uint64_t parseSeed(const QString& text, const QString& option) {

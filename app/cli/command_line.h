@@ -3,11 +3,9 @@
 /// What every command of the command line shares: output, usage errors, option parsing and the
 /// choice of the run database.
 
-#include <chrono>
 #include <cstdint>
 
 #include <QCommandLineParser>
-#include <QDateTime>
 #include <QJsonObject>
 #include <QString>
 #include <QStringList>
@@ -24,13 +22,17 @@ void writeJson(const QJsonObject& object);
 /// (QCommandLineParser::process() would exit 1 on them).
 void parseOrThrow(QCommandLineParser& parser, const QStringList& arguments);
 
+/// Parses the options of a sub-command (runs list, db check, ...) with --db PATH and --help
+/// added; returns the positional arguments after the sub-command's name.
+QStringList parseSubcommand(QCommandLineParser& parser, const QStringList& arguments);
+
+/// "koopinv <command> <arguments...>": the command line that made a run, as it records it.
+QString commandLine(const QString& command, const QStringList& arguments);
+
 /// Adds --db PATH.
 void addDatabaseOption(QCommandLineParser& parser);
 /// --db PATH, else the environment variable KOOPINV_DB, else koopinv.sqlite here.
 QString databasePath(const QCommandLineParser& parser);
-
-/// A clock reading as a UTC date, to the millisecond (the precision the database stores).
-QDateTime utcTime(std::chrono::system_clock::time_point time);
 
 /// A seed argument: a non-negative integer up to 2^63 - 1; `option` names it in the message.
 std::uint64_t parseSeed(const QString& text, const QString& option);

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "app/cli/runs_command.h"
+// koopinv runs: browse the run database (list, show, diff, export, delete); it never creates or
+// changes a database it was not asked to change.
 
 #include <algorithm>
 #include <cmath>
@@ -11,6 +12,7 @@
 #include <QTimeZone>
 
 #include "app/cli/command_line.h"
+#include "app/cli/commands.h"
 #include "common/files.h"
 #include "app/cli/exit_codes.h"
 #include "common/json_text.h"
@@ -37,14 +39,6 @@ QString whenText(const QDateTime& time) {
 
 QString valueText(double value) {
   return std::isfinite(value) ? QString::number(value, 'g', 4) : QStringLiteral("n/a");
-}
-
-/// Parses the command's options; returns the positional arguments after the sub-command.
-QStringList parseCommand(QCommandLineParser& parser, const QStringList& arguments) {
-  addDatabaseOption(parser);
-  parser.addOption({{QStringLiteral("h"), QStringLiteral("help")}, QStringLiteral("help")});
-  parseOrThrow(parser, arguments);
-  return parser.positionalArguments().mid(1);
 }
 
 QDateTime sinceOption(const QString& text) {
@@ -100,7 +94,7 @@ int listCommand(const QStringList& arguments) {
   parser.addOption({QStringLiteral("since"), QStringLiteral("only runs started since"), QStringLiteral("DATE")});
   parser.addOption({QStringLiteral("limit"), QStringLiteral("at most N runs"), QStringLiteral("N")});
   parser.addOption({QStringLiteral("json"), QStringLiteral("machine-readable output")});
-  const QStringList rest = parseCommand(parser, arguments);
+  const QStringList rest = parseSubcommand(parser, arguments);
   if (!rest.isEmpty()) throw UsageError{QStringLiteral("runs list: expected no argument, got '%1'").arg(rest.join(QLatin1Char(' ')))};
   RunFilter filter;
   if (parser.isSet(QStringLiteral("study"))) filter.study = parser.value(QStringLiteral("study"));
@@ -154,7 +148,7 @@ int listCommand(const QStringList& arguments) {
 int showCommand(const QStringList& arguments) {
   QCommandLineParser parser;
   parser.addOption({QStringLiteral("json"), QStringLiteral("machine-readable output")});
-  const QStringList rest = parseCommand(parser, arguments);
+  const QStringList rest = parseSubcommand(parser, arguments);
   if (rest.size() != 1) throw UsageError{QStringLiteral("runs show: expected one run id, got %1 arguments").arg(rest.size())};
   const std::int64_t id = positiveInteger(rest[0], QStringLiteral("runs show"));
   RunDatabase db(databasePath(parser), RunDatabase::Access::existing);
@@ -236,7 +230,7 @@ QJsonArray differences(const QJsonObject& a, const QJsonObject& b) {
 int diffCommand(const QStringList& arguments) {
   QCommandLineParser parser;
   parser.addOption({QStringLiteral("json"), QStringLiteral("machine-readable output")});
-  const QStringList rest = parseCommand(parser, arguments);
+  const QStringList rest = parseSubcommand(parser, arguments);
   if (rest.size() != 2) throw UsageError{QStringLiteral("runs diff: expected two run ids, got %1 arguments").arg(rest.size())};
   const std::int64_t idA = positiveInteger(rest[0], QStringLiteral("runs diff"));
   const std::int64_t idB = positiveInteger(rest[1], QStringLiteral("runs diff"));
@@ -355,7 +349,7 @@ int exportCommand(const QStringList& arguments) {
   parser.addOption({QStringLiteral("case"), QStringLiteral("only this case"), QStringLiteral("LABEL")});
   parser.addOption({QStringLiteral("format"), QStringLiteral("csv or json"), QStringLiteral("FORMAT"), QStringLiteral("csv")});
   parser.addOption({{QStringLiteral("o"), QStringLiteral("output")}, QStringLiteral("write to FILE"), QStringLiteral("FILE")});
-  const QStringList rest = parseCommand(parser, arguments);
+  const QStringList rest = parseSubcommand(parser, arguments);
   if (rest.size() != 1) throw UsageError{QStringLiteral("runs export: expected one run id, got %1 arguments").arg(rest.size())};
   const std::int64_t id = positiveInteger(rest[0], QStringLiteral("runs export"));
   const QString format = parser.value(QStringLiteral("format"));
@@ -427,7 +421,7 @@ int exportCommand(const QStringList& arguments) {
 
 int deleteCommand(const QStringList& arguments) {
   QCommandLineParser parser;
-  const QStringList rest = parseCommand(parser, arguments);
+  const QStringList rest = parseSubcommand(parser, arguments);
   if (rest.isEmpty()) throw UsageError{QStringLiteral("runs delete: expected one or more run ids, got none")};
   std::vector<std::int64_t> ids;
   for (const QString& word : rest) ids.push_back(positiveInteger(word, QStringLiteral("runs delete")));
@@ -451,33 +445,6 @@ int runsCommand(const QStringList& arguments) {
   if (sub == QStringLiteral("export")) return exportCommand(arguments);
   if (sub == QStringLiteral("delete")) return deleteCommand(arguments);
   throw UsageError{QStringLiteral("runs: unknown command '%1' (expected list, show, diff, export or delete)").arg(sub)};
-}
-
-int dbCommand(const QStringList& arguments) {
-  const QString sub = arguments.value(1);
-  if (sub != QStringLiteral("check"))
-    throw UsageError{QStringLiteral("db: expected 'check', got '%1'").arg(sub)};
-  QCommandLineParser parser;
-  parser.addOption({QStringLiteral("json"), QStringLiteral("machine-readable output")});
-  const QStringList rest = parseCommand(parser, arguments);
-  if (!rest.isEmpty()) throw UsageError{QStringLiteral("db check: expected no argument, got '%1'").arg(rest.join(QLatin1Char(' ')))};
-  RunDatabase db(databasePath(parser), RunDatabase::Access::existing);
-  const DatabaseCheck check = db.check();
-  if (parser.isSet(QStringLiteral("json"))) {
-    writeJson(QJsonObject{{QStringLiteral("path"), db.path()},
-                          {QStringLiteral("integrity"), check.integrity},
-                          {QStringLiteral("schema_version"), check.schemaVersion},
-                          {QStringLiteral("runs"), static_cast<qint64>(check.runs)},
-                          {QStringLiteral("cases"), static_cast<qint64>(check.cases)}});
-  } else {
-    writeOut(QStringLiteral("%1: integrity %2, schema version %3, %4 run(s), %5 case(s)\n")
-                 .arg(db.path(), check.integrity)
-                 .arg(check.schemaVersion)
-                 .arg(check.runs)
-                 .arg(check.cases));
-  }
-  if (!check.ok()) throw InputError(db.path(), QStringLiteral("the integrity check failed: %1").arg(check.integrity));
-  return kSuccess;
 }
 
 }  // namespace koopinv::app

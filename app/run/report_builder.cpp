@@ -112,4 +112,12 @@ QString reportDirectory(const QString& out, const reports::Report& report) {
   return QDir(out).filePath(QStringLiteral("%1-%2").arg(report.name).arg(report.runs.front().id));
 }
 
+QString renderStoredReport(RunDatabase& database, const std::vector<std::int64_t>& ids, const QString& out,
+                           reports::FigureFormats formats) {
+  const reports::Report report = reportFromDatabase(database, ids);
+  const QString directory = reportDirectory(out, report);
+  const QStringList files = reports::renderReport(report, directory, formats);
+  return formats == reports::FigureFormats::png ? directory : files.front();
+}
+
 }  // namespace koopinv::app

@@ -20,4 +20,9 @@ reports::Report reportFromDatabase(RunDatabase& database, const std::vector<std:
 /// The report's folder under `out`: <name>-<first run id>.
 QString reportDirectory(const QString& out, const reports::Report& report);
 
+/// Renders the stored runs `ids` into out/<name>-<first id>/ and returns the path of the main
+/// file (report.pdf, or the folder when only PNGs are asked for).
+QString renderStoredReport(RunDatabase& database, const std::vector<std::int64_t>& ids, const QString& out,
+                           reports::FigureFormats formats);
+
 }  // namespace koopinv::app

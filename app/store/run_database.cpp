@@ -11,15 +11,12 @@
 #include <QFileInfo>
 #include <QJsonDocument>
 #include <QStringList>
-#include <QSysInfo>
 #include <QTimeZone>
 
-#include <Eigen/Core>
 #include <sqlite3.h>
 
 #include "app/study/study_file.h"
 #include "common/float64_bytes.h"
-#include "common/version.h"
 
 namespace koopinv::app {
 namespace {
@@ -140,18 +137,6 @@ QJsonObject objectFromText(const QString& text) { return QJsonDocument::fromJson
 [[noreturn]] void refuse(const QString& path, const QString& reason) { throw InputError(path, reason); }
 
 }  // namespace
-
-RunProvenance currentProvenance() {
-  RunProvenance p;
-  p.codeVersion = codeVersion();
-  p.codeDirty = codeDirty();
-  p.eigenVersion = QStringLiteral("%1.%2.%3").arg(EIGEN_WORLD_VERSION).arg(EIGEN_MAJOR_VERSION).arg(EIGEN_MINOR_VERSION);
-  p.qtVersion = QString::fromLatin1(qVersion());
-  p.sqliteVersion = sqliteVersion();
-  p.compiler = QStringLiteral("GCC " __VERSION__);
-  p.host = QSysInfo::machineHostName();
-  return p;
-}
 
 RunDatabase::RunDatabase(const QString& path, Access access) : path_(path) {
   const QFileInfo info(path);

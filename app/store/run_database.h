@@ -29,44 +29,10 @@
 #include <QString>
 
 #include "app/store/sqlite.h"
+#include "app/store/stored_run.h"
 #include "core/study.h"
 
 namespace koopinv::app {
-
-/// Where and with what a run was computed.
-struct RunProvenance {
-  QDateTime started, finished;  ///< UTC
-  double wallSeconds = 0.0;
-  double computeSeconds = 0.0;
-  int threads = 1;
-  QString command;  ///< the command line that made the run
-  QString codeVersion;  ///< git describe of the build
-  bool codeDirty = false;
-  QString eigenVersion, qtVersion, sqliteVersion, compiler, host;
-};
-
-/// The environment of this process (versions, host), without times and command.
-RunProvenance currentProvenance();
-
-struct StoredCase {
-  QJsonObject overrides;  ///< the case as written in the study's "cases"
-  CaseResult result;      ///< series are empty when loaded without them
-};
-
-/// A run as stored. Plain value.
-struct StoredRun {
-  std::int64_t id = 0;
-  QString study;
-  QJsonObject document;  ///< the resolved study
-  QString source;
-  std::uint64_t seed = 1;
-  QString status = QStringLiteral("ok");
-  RunProvenance provenance;
-  /// koopinv identify: the plan's manifest and the measured files with their SHA-256; empty for
-  /// a simulated run.
-  QJsonObject measurement;
-  std::vector<StoredCase> cases;
-};
 
 /// One line of `runs list`.
 struct RunListing {

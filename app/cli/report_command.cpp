@@ -1,0 +1,53 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// koopinv report: one report of stored runs, drawn from the database alone.
+
+#include <QCommandLineParser>
+
+#include "app/cli/command_line.h"
+#include "app/cli/commands.h"
+#include "app/cli/exit_codes.h"
+#include "app/run/report_builder.h"
+#include "app/store/run_database.h"
+
+namespace koopinv::app {
+namespace {
+
+const QString kReportUsage = QStringLiteral(
+    "Usage: koopinv report ID... [--out DIR] [--format pdf|png|all] [--db PATH]\n"
+    "\n"
+    "Renders one report of the stored runs ID... from the database alone into\n"
+    "DIR/<name>-<first id>/ (default DIR: koopinv-out): report.pdf and every figure as PDF\n"
+    "(pdf), every figure as PNG (png), or all of them (all, the default).\n");
+
+}  // namespace
+
+int reportCommand(const QStringList& arguments) {
+  QCommandLineParser parser;
+  parser.addOption({QStringLiteral("out"), QStringLiteral("the report folder"), QStringLiteral("DIR"), QStringLiteral("koopinv-out")});
+  parser.addOption({QStringLiteral("format"), QStringLiteral("pdf, png or all"), QStringLiteral("FORMAT"), QStringLiteral("all")});
+  addDatabaseOption(parser);
+  parser.addOption({{QStringLiteral("h"), QStringLiteral("help")}, QStringLiteral("help")});
+  parseOrThrow(parser, arguments);
+  if (parser.isSet(QStringLiteral("help"))) {
+    writeOut(kReportUsage);
+    return kSuccess;
+  }
+  const QString format = parser.value(QStringLiteral("format"));
+  reports::FigureFormats formats = reports::FigureFormats::all;
+  if (format == QStringLiteral("pdf")) {
+    formats = reports::FigureFormats::pdf;
+  } else if (format == QStringLiteral("png")) {
+    formats = reports::FigureFormats::png;
+  } else if (format != QStringLiteral("all")) {
+    throw UsageError{QStringLiteral("--format: expected pdf, png or all, got '%1'").arg(format)};
+  }
+  const QStringList words = parser.positionalArguments();
+  if (words.isEmpty()) throw UsageError{QStringLiteral("report: expected one or more run ids, got none")};
+  std::vector<std::int64_t> ids;
+  for (const QString& word : words) ids.push_back(positiveInteger(word, QStringLiteral("report")));
+  RunDatabase database(databasePath(parser), RunDatabase::Access::existing);
+  writeOut(renderStoredReport(database, ids, parser.value(QStringLiteral("out")), formats) + QLatin1Char('\n'));
+  return kSuccess;
+}
+
+}  // namespace koopinv::app
