@@ -8,12 +8,12 @@
 /// (equations, poles, zeros with the right-half-plane ones marked, relative degree, gains), the
 /// settings, for the studies beyond the paper's their summary pages (report_pages_beyond.h: the
 /// methods compared on the test references, the two designs compared, Theorem 2 over noise
-/// levels), the identification diagnostics and the metrics per case against the paper's
-/// claims, the figures (vectors, two to a page), and a reproducibility block (the commands that
+/// levels), the identification diagnostics and the metrics per case against the study's claim, the figures (vectors, two to a page), and a reproducibility block (the commands that
 /// replay each run, library versions, host). Pages are numbered; text is selectable.
 ///
-/// Figures, in order (figN-<kind>, numbered in this order): for the paper's studies the paper's
-/// Figures 1-3 first (the disturbed tracking, its error, the Monte Carlo errors); the N x dt
+/// Figures, in order (figN-<kind>, numbered in this order): first the figures a study's "report"
+/// member captions (the paper's Figures 1-3 for the paper's studies: the disturbed tracking,
+/// its error, the Monte Carlo errors); the N x dt
 /// sweeps (sweep, surface); the sweeps over M of every run of a study (noise-sweep); then per
 /// study the tracking and error figures not yet shown: for a run whose entries carry test
 /// references one pair per reference with every case on it (reference-tracking,
@@ -22,7 +22,9 @@
 /// every case, once per case for a run with test references, none for a model-based baseline;
 /// a run with more than 8 identified cases draws 4 representative ones (evenly spaced in the
 /// study's order: the first, the last and two between) and says so in a note.
-/// The first run of each study is the one drawn; the others give spreads.
+/// The first run of each study is the one drawn; the others give spreads. A study whose "report"
+/// member names captions (StudyPresentation) has those figures drawn first, captioned so: the
+/// built-in paper studies draw the paper's Figures 1-3 first this way.
 ///
 /// The tables of every entry (identification, tracking metrics) list each run's entries, except:
 /// a sweep over M (figures.h, repetitionSweepOf) over several runs is summarised per noise level,
@@ -33,55 +35,12 @@
 /// its identification only: the title page says where the files came from, the metrics table
 /// says that nothing was tracked, and the reproducibility block gives the identify command.
 
-#include <cstdint>
-#include <optional>
-#include <utility>
-#include <vector>
-
-#include <QDateTime>
 #include <QString>
 #include <QStringList>
 
-#include "core/study.h"
+#include "reports/report_model.h"
 
 namespace koopinv::reports {
-
-/// Where the files of a run identified from measurements came from (StoredRun::measurement).
-struct Measurement {
-  QString plan;              ///< the plan's folder (manifest.json, experiment-NN.csv)
-  QString measured;          ///< the folder of the measured outputs
-  bool interpolated = false; ///< y read between samples (identify --interpolate)
-  int files = 0;             ///< measured files read
-  int experiments = 0;       ///< of the plan
-  int repetitions = 1;       ///< of each experiment
-};
-
-struct ReportRun {
-  std::int64_t id = 0;
-  QString study, description, source;
-  std::uint64_t seed = 0;
-  QString command;  ///< the command that made the run
-  QString replay;   ///< a command that replays it
-  QDateTime started, finished;
-  double wallSeconds = 0.0, computeSeconds = 0.0;
-  int threads = 1;
-  QString codeVersion;
-  bool codeDirty = false;
-  QString eigenVersion, qtVersion, sqliteVersion, compiler, host;
-  std::vector<std::pair<QString, QString>> settings;  ///< the resolved study, by JSON path
-  std::vector<CaseSpec> specs;      ///< per entry (case, test reference): entrySpec
-  std::vector<CaseResult> results;  ///< per entry, with the series
-  std::optional<Measurement> measurement;  ///< koopinv identify's runs only
-};
-
-struct Report {
-  QString name;          ///< the study's name, or "paper" for the three paper studies
-  QString software;      ///< "koopinv <version> (<git describe>)", recorded in the figures' sidecars
-  QString databasePath;  ///< where the runs are stored
-  std::vector<ReportRun> runs;
-};
-
-enum class FigureFormats { pdf, png, all };
 
 /// Writes into `directory`: report.pdf and each figure as <figure>.pdf (pdf), each figure as
 /// <figure>.png (png), or all of them (all); and beside each figure its sidecar <figure>.json

@@ -36,6 +36,37 @@ reports::Measurement measurementOf(const QJsonObject& stored) {
   return m;
 }
 
+/// The "report" member in its explicit form (app/study/report_section.h) as the report draws it.
+reports::StudyPresentation presentationOf(const QJsonObject& section) {
+  reports::StudyPresentation p;
+  const QJsonObject captions = section[QStringLiteral("captions")].toObject();
+  p.trackingCaption = captions[QStringLiteral("tracking")].toString();
+  p.errorCaption = captions[QStringLiteral("error")].toString();
+  p.monteCarloCaption = captions[QStringLiteral("monte-carlo")].toString();
+  const QJsonObject claim = section[QStringLiteral("claim")].toObject();
+  const QString kind = claim[QStringLiteral("kind")].toString();
+  using Claim = reports::StudyPresentation::Claim;
+  p.claim = kind == QStringLiteral("max-error")                ? Claim::maxError
+            : kind == QStringLiteral("relative-bound")         ? Claim::relativeBound
+            : kind == QStringLiteral("falls-with-repetitions") ? Claim::fallsWithRepetitions
+                                                               : Claim::none;
+  p.bound = claim[QStringLiteral("bound")].toDouble();
+  p.claimText = claim[QStringLiteral("text")].toString();
+  p.claimHeading = claim[QStringLiteral("heading")].toString();
+  p.note = section[QStringLiteral("note")].toString();
+  return p;
+}
+
+/// The "report" member a stored run is drawn with: its study document's. A document stored
+/// before studies had the member has none; when its study is a built-in one, the built-in
+/// study's member is used, so such runs are drawn as they were (the paper's captions and claims).
+QJsonObject reportSectionOf(const StoredRun& stored, const LoadedStudy& loaded) {
+  if (stored.document.contains(QStringLiteral("report"))) return loaded.report;
+  if (const std::optional<QByteArray> text = builtinStudyText(stored.study))
+    return parseStudy(*text, QStringLiteral("built-in")).report;
+  return {};
+}
+
 reports::ReportRun reportRun(const StoredRun& stored) {
   reports::ReportRun run;
   run.id = stored.id;
@@ -69,12 +100,14 @@ reports::ReportRun reportRun(const StoredRun& stored) {
   // The stored study, read back: the cases exactly as they were run.
   const LoadedStudy loaded = parseStudy(QJsonDocument(stored.document).toJson(), QStringLiteral("run %1").arg(stored.id));
   run.description = QString::fromStdString(loaded.study.description);
+  run.presentation = presentationOf(reportSectionOf(stored, loaded));
   // One spec per stored entry: a case with test references has one entry per reference.
   for (const CaseSpec& spec : loaded.study.cases)
     for (std::size_t q = 0; q < testReferences(spec).size(); ++q) run.specs.push_back(entrySpec(spec, q));
   QJsonObject settings = stored.document;
   settings.remove(QStringLiteral("name"));
   settings.remove(QStringLiteral("description"));
+  settings.remove(QStringLiteral("report"));  // how the report presents the study, not a setting
   // A training reference that is the study's reference is said once.
   QJsonObject identification = settings[QStringLiteral("identification")].toObject();
   if (identification[QStringLiteral("reference")] == settings[QStringLiteral("reference")]) {

@@ -5,6 +5,7 @@
 #   study_writer   the explicit form of each section (the resolved study)
 #   case_merge     how a case or a sweep point overrides the study
 #   sweep          sweep axes and points, the choice of stored series
+#   report_section the optional "report" member: captions, a claim, a note
 target_sources(koopinv_app PRIVATE
   study_file.cpp
   case_reader.cpp
@@ -12,5 +13,6 @@ target_sources(koopinv_app PRIVATE
   study_writer.cpp
   case_merge.cpp
   sweep.cpp
+  report_section.cpp
   builtin_studies.cpp
 )

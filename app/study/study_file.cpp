@@ -13,6 +13,7 @@
 #include "app/study/case_merge.h"
 #include "app/study/case_reader.h"
 #include "app/study/json_reader.h"
+#include "app/study/report_section.h"
 #include "app/study/sweep.h"
 #include "common/files.h"
 
@@ -24,7 +25,7 @@ namespace {
 
 const QStringList& studyKeys() {
   static const QStringList keys = QStringList{"name", "description", "seed", "seeds"} + caseKeys() +
-                                  QStringList{"cases", "sweep", "store_series"};
+                                  QStringList{"cases", "sweep", "store_series", "report"};
   return keys;
 }
 
@@ -89,6 +90,8 @@ LoadedStudy parseStudy(const QByteArray& json, const QString& source) {
     }
     study.seed = study.seeds.front();
   }
+  const Node reportNode = root.field("report");
+  if (!reportNode.missing()) loaded.report = readReportSection(reportNode);
 
   const CaseReading base = readCase(top, kDefaultLabel);
 
@@ -164,6 +167,7 @@ LoadedStudy parseStudy(const QByteArray& json, const QString& source) {
     // A sweep study is stored as written (with its seed): its hundreds of cases are derived
     // from it, and parsing it again gives the same cases.
     loaded.resolved = top;
+    if (!reportNode.missing()) loaded.resolved.insert("report", loaded.report);
     if (study.seeds.empty()) loaded.resolved.insert("seed", static_cast<qint64>(study.seed));
     return loaded;
   }
@@ -177,6 +181,7 @@ LoadedStudy parseStudy(const QByteArray& json, const QString& source) {
   }
   loaded.resolved.insert("cases", resolvedCases);
   if (!root.field("store_series").missing()) loaded.resolved.insert("store_series", root.field("store_series").value);
+  if (!reportNode.missing()) loaded.resolved.insert("report", loaded.report);
   return loaded;
 }
 

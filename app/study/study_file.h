@@ -38,6 +38,8 @@ struct LoadedStudy {
   std::vector<std::string> warnings;  ///< e.g. a minimum-phase plant, as `plant: ...`
   /// Per case of `study`: whether its time series are stored ("store_series").
   std::vector<bool> storeSeries;
+  /// The study's "report" member in its explicit form (report_section.h); empty without one.
+  QJsonObject report;
 };
 
 /// Parses and validates a study document. `source` names it in messages and in the result.

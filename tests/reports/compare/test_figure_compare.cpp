@@ -34,7 +34,7 @@
 #include "core/study.h"
 #include "reports/compare/figure_compare.h"
 #include "reports/figure_export.h"
-#include "reports/figures.h"
+#include "reports/figures/figures.h"
 #include "reports/style.h"
 
 // GoogleTest prints Qt's strings readably in failure messages (found by ADL).

@@ -1,11 +1,16 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "reports/report_pages_beyond.h"
+// The pages of the studies beyond the paper's: the methods compared on the test references, the
+// two designs compared, Theorem 2 over noise levels.
+
+#include "reports/pages/pages.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
 #include <set>
+
+#include "reports/pages/html.h"
 
 namespace koopinv::reports::pages {
 namespace {

@@ -1,33 +1,21 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
-/// @file figures.h
-/// One function per figure. Each draws into a QCustomPlot from stored results only (a report
-/// never recomputes a study): the series, K and singular values of core's CaseResult, as the
-/// app loaded them from the run database.
-///
-/// | figure | shows | after |
-/// |---|---|---|
-/// | trackingFigure   | y (thin), C x and y_d against t                          | the paper's Figure 1 |
-/// | errorFigure      | y - y_d (top) and C x - y_d (bottom), window, the 0.05 bound | Figure 2 |
-/// | monteCarloFigure | C x - y_d for each M; beside it the spread over seeds per M | Figure 3 |
-/// | diagnosticsFigure| singular values of O (log) with the threshold; K against d | identification |
-/// | sweepFigure      | the error over (N, dt), and against N dt                 | Theorem 1 |
-/// | referenceTrackingFigure | y_d and C x of every case on one test reference  | generalisation |
-/// | referenceErrorFigure    | abs(C x - y_d) (log) of every case on one test reference, window | generalisation |
-/// | regularisationFigure    | the ridge criterion against lambda; residual against norm of K (L-curve) | regularisation.h |
-/// | repetitionSweepFigure   | error against M (log-log) per noise level: median and quartiles over seeds, 1/sqrt(M) | Theorem 2 |
-///
-/// Entries (case, test reference) that diverged are drawn up to their divergence and marked.
+/// @file figure_views.h
+/// What the figures and pages of a report show of its runs: views of stored entries (case,
+/// test reference), and the choice of which entries a report draws and lists. Everything is
+/// computed from the stored results (report_model.h); nothing recomputes a study.
 
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <vector>
 
+#include <Eigen/Core>
 #include <QString>
+#include <QStringList>
 
 #include "core/study.h"
-
-class QCustomPlot;
+#include "reports/report_model.h"
 
 namespace koopinv::reports {
 
@@ -114,25 +102,68 @@ QString runCaption(const CaseView& view);
 /// numbers of legends and tables.
 QString shortNumber(double value);
 
-void trackingFigure(QCustomPlot& plot, const CaseView& view);
-/// `bound` is the paper's claim, drawn as +-bound (0.05 max |y_d| for Figure 2).
-void errorFigure(QCustomPlot& plot, const CaseView& view, double bound);
-void monteCarloFigure(QCustomPlot& plot, const MonteCarloView& view);
-void diagnosticsFigure(QCustomPlot& plot, const CaseView& view);
-/// The error over (N, dt) as a colour map (log scale), and against the preview N dt with the
-/// e^(-N dt) of Theorem 1 for comparison.
-void sweepFigure(QCustomPlot& plot, const SweepView& view);
-/// y_d and the noise-free output C x of every entry on the reference, the y axis clipped to a
-/// range around y_d; a diverged entry ends at its divergence, marked.
-void referenceTrackingFigure(QCustomPlot& plot, const ReferenceView& view);
-/// abs(C x - y_d) of every entry on a log axis against t, the evaluation window shaded.
-void referenceErrorFigure(QCustomPlot& plot, const ReferenceView& view);
-/// A ridge fit's path (fit.path): left, the criterion against lambda (log-log), right the
-/// L-curve (the residual against the norm of K_lambda), each with the chosen lambda marked.
-/// `choice` is the rule that chose lambda (for fixed, the criterion drawn is GCV).
-void regularisationFigure(QCustomPlot& plot, const CaseView& view, LambdaChoice choice);
-/// The error against M on log-log axes, a colour per level: the median over the runs, their
-/// quartiles as a band, and 1/sqrt(M) through each level's first median.
-void repetitionSweepFigure(QCustomPlot& plot, const RepetitionSweepView& view);
+// ---- The entries of a report's runs
+
+/// Entry i of `run` as the figures see it.
+CaseView caseView(const ReportRun& run, std::size_t i);
+
+/// max |y_d| over an entry's stored series (1 when none is stored): the scale of its error bound.
+double maxAbsDesired(const CaseResult& r);
+
+/// A study whose cases differ in the number of Monte Carlo repetitions M.
+bool isMonteCarlo(const ReportRun& run);
+
+/// Whether an entry's tracking series were stored (store_series keeps them for some cases only).
+bool hasSeries(const CaseResult& r);
+
+/// Runs with this many cases (sweeps) list only the cases whose series were kept.
+inline constexpr std::size_t kMostListedCases = 40;
+
+/// Whether `run` has more than kMostListedCases entries.
+bool listedCases(const ReportRun& run);
+
+/// A run whose entries carry test references (tracking.references): its figures and tables go
+/// per reference and per case rather than per entry.
+bool hasTestReferences(const ReportRun& run);
+
+/// A run with more identified cases than this draws the identification of kRepresentativeCases.
+inline constexpr std::size_t kMostIdentificationFigures = 8;
+
+/// How many cases a run with many identified cases draws.
+inline constexpr std::size_t kRepresentativeCases = 4;
+
+/// The entries of a run with an identification to draw: every listed case with a K, once per
+/// case for a run with test references (K is the same in every entry of a case).
+std::vector<std::size_t> identifiedEntries(const ReportRun& run);
+
+/// The identified entries whose identification is drawn: all of them, or when there are more
+/// than kMostIdentificationFigures, kRepresentativeCases evenly spaced in the study's order (the
+/// first, the last and between: for a sweep over noise levels and M, low noise at small M to
+/// high noise at large M).
+std::vector<std::size_t> drawnIdentifications(const ReportRun& run);
+
+/// The label of entry i as its identification is named: the case's for a run with test references.
+QString identifiedLabel(const ReportRun& run, std::size_t i);
+
+/// Every entry of a run, as the figures see them.
+std::vector<CaseView> runCases(const ReportRun& run);
+
+/// Every entry of every run of `study`, as the figures see them.
+std::vector<CaseView> studyCases(const Report& report, const QString& study);
+
+/// The runs of `study` in the report.
+std::vector<const ReportRun*> studyRuns(const Report& report, const QString& study);
+
+/// The entries of one case of a run: one per test reference, in the run's order.
+struct CaseEntries {
+  QString label;                      ///< the case's label
+  std::vector<std::size_t> entries;   ///< indices into the run's specs and results
+};
+
+/// The cases of a run, each with its entries, in the run's order.
+std::vector<CaseEntries> casesOf(const ReportRun& run);
+
+/// The labels of a run's test references, in order; empty without test references.
+QStringList referencesOf(const ReportRun& run);
 
 }  // namespace koopinv::reports

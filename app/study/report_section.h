@@ -1,0 +1,31 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// @file report_section.h
+/// The optional "report" member of a study file (internal to app/study): what a study's report
+/// says beyond its numbers. The built-in paper studies use it for the paper's figure captions
+/// and claims; a study without it has plain captions and no claims column.
+///
+///     "report": {
+///       "captions": {"tracking": "After the paper's Figure 1",     prefixes of the captions;
+///                    "error": "After the paper's Figure 2",        such figures come first
+///                    "monte-carlo": "After the paper's Figure 3"},
+///       "claim": {"kind": "max-error" | "relative-bound" | "falls-with-repetitions",
+///                 "bound": 1e-8,                 max-error: on max |y - y_d|; relative-bound:
+///                                                times max |y_d|; not for falls-with-repetitions
+///                 "text": "max error at most 1e-8 (exact data)",
+///                 "heading": "the paper's claim"},   the column's heading; default "claim"
+///       "note": "..."                            a paragraph after the metrics table
+///     }
+///
+/// Every member is optional; a string must not be empty.
+
+#include <QJsonObject>
+
+#include "app/study/json_reader.h"
+
+namespace koopinv::app::studyfile {
+
+/// The member at `node`, checked, in its explicit form (the claim's heading filled in).
+QJsonObject readReportSection(const Node& node);
+
+}  // namespace koopinv::app::studyfile

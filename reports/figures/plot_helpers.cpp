@@ -1,0 +1,251 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "reports/figures/plot_helpers.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "reports/style.h"
+
+namespace koopinv::reports::plot {
+
+QVector<double> toVector(const Eigen::RowVectorXd& values) {
+  return QVector<double>(values.data(), values.data() + values.size());
+}
+
+QVector<double> clamped(const Eigen::RowVectorXd& values, double limit) {
+  QVector<double> v = toVector(values);
+  for (double& x : v) x = std::clamp(x, -limit, limit);
+  return v;
+}
+
+std::vector<QCPAxisRect*> layout(QCustomPlot& plot, const QString& title, int panels, bool stacked) {
+  const Style& s = style();
+  plot.plotLayout()->clear();
+  plot.setAutoAddPlottableToLegend(false);  // each panel has its own legend, filled explicitly
+  plot.setBackground(Qt::white);
+  auto* heading = new QCPTextElement(&plot, title, styleFont(s.titleSize, true));
+  heading->setTextColor(s.axis);
+  plot.plotLayout()->addElement(0, 0, heading);
+  auto* grid = new QCPLayoutGrid;
+  plot.plotLayout()->addElement(1, 0, grid);
+  std::vector<QCPAxisRect*> rects;
+  for (int i = 0; i < panels; ++i) {
+    auto* rect = new QCPAxisRect(&plot);
+    if (stacked) {
+      grid->addElement(i, 0, rect);
+    } else {
+      grid->addElement(0, i, rect);
+    }
+    for (QCPAxis* axis : rect->axes()) {
+      axis->setLabelFont(styleFont(s.labelSize));
+      axis->setTickLabelFont(styleFont(s.tickSize));
+      axis->setBasePen(QPen(s.axis, 1));
+      axis->setTickPen(QPen(s.axis, 1));
+      axis->setSubTickPen(QPen(s.axis, 1));
+      axis->setLabelColor(s.axis);
+      axis->setTickLabelColor(s.axis);
+      axis->grid()->setPen(QPen(s.grid, 1, Qt::SolidLine));
+      axis->grid()->setZeroLinePen(QPen(s.grid.darker(115), 1));
+    }
+    rect->axis(QCPAxis::atTop)->setVisible(false);
+    rect->axis(QCPAxis::atRight)->setVisible(false);
+    rects.push_back(rect);
+  }
+  return rects;
+}
+
+QCPLegend* styledLegend(QCPLegend* legend) {
+  const Style& s = style();
+  legend->setLayer(QStringLiteral("legend"));
+  legend->setFont(styleFont(s.legendSize));
+  legend->setBrush(QColor(255, 255, 255, 235));
+  legend->setBorderPen(QPen(s.grid.darker(120), 1));
+  legend->setIconSize(24, 10);
+  return legend;
+}
+
+QCPLegend* legendIn(QCustomPlot& plot, QCPAxisRect* rect, Qt::Alignment where) {
+  auto* legend = new QCPLegend;
+  rect->insetLayout()->addElement(legend, where);
+  (void)plot;
+  return styledLegend(legend);
+}
+
+QCPLegend* legendBelow(QCustomPlot& plot) {
+  auto* row = new QCPLayoutGrid;
+  plot.plotLayout()->addElement(2, 0, row);
+  plot.plotLayout()->setRowStretchFactor(2, 0.001);  // the legend's height, no more
+  row->setMargins(QMargins(0, 2, 0, 8));
+  auto* legend = new QCPLegend;
+  row->addElement(0, 0, new QCPLayoutElement(&plot));
+  row->addElement(0, 1, legend);
+  row->addElement(0, 2, new QCPLayoutElement(&plot));
+  row->setColumnStretchFactors({1.0, 0.001, 1.0});
+  return styledLegend(legend);
+}
+
+void arrangeLegend(QCPLegend* legend) {
+  const QFontMetricsF metrics(legend->font());
+  double widest = 0.0;
+  for (int i = 0; i < legend->itemCount(); ++i)
+    if (auto* item = qobject_cast<QCPPlottableLegendItem*>(legend->item(i)))
+      widest = std::max(widest, metrics.horizontalAdvance(item->plottable()->name()));
+  const double entry = widest + legend->iconSize().width() + legend->iconTextPadding() + 16.0;
+  const int columns = std::clamp(static_cast<int>((style().logicalSize.width() - 20.0) / entry), 1, 3);
+  legend->setWrap(columns);
+  legend->setFillOrder(QCPLayoutGrid::foColumnsFirst, true);
+}
+
+void logScale(QCPAxis* axis) {
+  axis->setScaleType(QCPAxis::stLogarithmic);
+  axis->setTicker(QSharedPointer<QCPAxisTickerLog>(new QCPAxisTickerLog));
+  axis->setNumberFormat(QStringLiteral("eb"));
+  axis->setNumberPrecision(0);
+}
+
+QCPGraph* line(QCustomPlot& plot, QCPAxisRect* rect, const QVector<double>& x, const QVector<double>& y,
+               const QPen& pen, const QString& name, QCPLegend* legend) {
+  QCPGraph* graph = plot.addGraph(rect->axis(QCPAxis::atBottom), rect->axis(QCPAxis::atLeft));
+  graph->setData(x, y, true);
+  graph->setPen(pen);
+  graph->setName(name);
+  // Adaptive sampling keeps each pixel column's extremes: the picture of every point, faster.
+  graph->setAdaptiveSampling(true);
+  if (legend) graph->addToLegend(legend);
+  return graph;
+}
+
+void noteIn(QCustomPlot& plot, QCPAxisRect* rect, double x, double y, Qt::Alignment anchor, const QString& text) {
+  auto* note = new QCPItemText(&plot);
+  note->setClipAxisRect(rect);
+  note->position->setAxisRect(rect);
+  note->position->setType(QCPItemPosition::ptAxisRectRatio);
+  note->position->setCoords(x, y);
+  note->setPositionAlignment(anchor);
+  note->setTextAlignment(Qt::AlignLeft);
+  note->setFont(styleFont(style().legendSize));
+  note->setColor(style().axis);
+  note->setText(text);
+}
+
+void shadeWindow(QCustomPlot& plot, QCPAxisRect* rect, double begin, double end) {
+  auto* band = new QCPItemRect(&plot);
+  band->setClipAxisRect(rect);
+  band->setLayer(QStringLiteral("background"));
+  for (QCPItemPosition* p : {band->topLeft, band->bottomRight}) {
+    p->setAxes(rect->axis(QCPAxis::atBottom), rect->axis(QCPAxis::atLeft));
+    p->setAxisRect(rect);
+    p->setTypeX(QCPItemPosition::ptPlotCoords);
+    p->setTypeY(QCPItemPosition::ptAxisRectRatio);
+  }
+  band->topLeft->setCoords(begin, 0.0);
+  band->bottomRight->setCoords(end, 1.0);
+  band->setPen(Qt::NoPen);
+  band->setBrush(style().window);
+}
+
+double windowMax(const Eigen::RowVectorXd& t, const Eigen::RowVectorXd& values, double begin, double end) {
+  double m = 0.0;
+  for (Eigen::Index k = 0; k < t.size() && k < values.size(); ++k)
+    if (t(k) >= begin - 1e-9 && t(k) <= end + 1e-9 && std::isfinite(values(k))) m = std::max(m, std::abs(values(k)));
+  return m;
+}
+
+double windowMagnitude(const Eigen::RowVectorXd& t, const Eigen::RowVectorXd& values, double begin, double end) {
+  const double m = windowMax(t, values, begin, end);
+  return m > 0.0 ? m : 1.0;
+}
+
+void timeAxis(QCPAxisRect* rect, const Tracking& tracking) {
+  rect->axis(QCPAxis::atBottom)->setLabel(QStringLiteral("t (s)"));
+  if (tracking.t.size() > 1) rect->axis(QCPAxis::atBottom)->setRange(tracking.t(0), tracking.t(tracking.t.size() - 1));
+}
+
+QString windowText(const CaseView& view) {
+  return QStringLiteral("evaluation window [%1, %2] s").arg(view.windowBegin).arg(view.windowEnd);
+}
+
+QPen casePen(int i) {
+  const Style& s = style();
+  constexpr int colours = static_cast<int>(std::extent_v<decltype(Style::cases)>);
+  QPen pen(s.cases[i % colours], s.line);
+  if ((i / colours) % 2 == 1) pen.setStyle(Qt::DashLine);
+  return pen;
+}
+
+QString divergenceText(const Tracking& tracking) {
+  return QStringLiteral("diverged at t = %1").arg(tracking.divergedAt, 0, 'f', 1);
+}
+
+void verticalMark(QCustomPlot& plot, QCPAxisRect* rect, double x, const QPen& pen) {
+  auto* mark = new QCPItemLine(&plot);
+  mark->setClipAxisRect(rect);
+  for (QCPItemPosition* p : {mark->start, mark->end}) {
+    p->setAxes(rect->axis(QCPAxis::atBottom), rect->axis(QCPAxis::atLeft));
+    p->setAxisRect(rect);
+    p->setTypeX(QCPItemPosition::ptPlotCoords);
+    p->setTypeY(QCPItemPosition::ptAxisRectRatio);
+  }
+  mark->start->setCoords(x, 0.0);
+  mark->end->setCoords(x, 1.0);
+  mark->setPen(pen);
+}
+
+void divergenceMark(QCustomPlot& plot, QCPAxisRect* rect, const Tracking& tracking, const QPen& pen, int k, double begin, double end) {
+  verticalMark(plot, rect, tracking.divergedAt, QPen(pen.color(), style().referenceLine, Qt::DotLine));
+  auto* note = new QCPItemText(&plot);
+  note->setClipAxisRect(rect);
+  note->position->setAxes(rect->axis(QCPAxis::atBottom), rect->axis(QCPAxis::atLeft));
+  note->position->setAxisRect(rect);
+  note->position->setTypeX(QCPItemPosition::ptPlotCoords);
+  note->position->setTypeY(QCPItemPosition::ptAxisRectRatio);
+  note->position->setCoords(tracking.divergedAt, 0.02 + 0.07 * k);
+  // Left of the line, unless the line is near the left edge.
+  const bool left = tracking.divergedAt > begin + 0.3 * (end - begin);
+  note->setPositionAlignment(Qt::AlignTop | (left ? Qt::AlignRight : Qt::AlignLeft));
+  note->setPadding(left ? QMargins(0, 0, 4, 0) : QMargins(4, 0, 0, 0));
+  note->setFont(styleFont(style().legendSize));
+  note->setColor(pen.color());
+  note->setText(divergenceText(tracking));
+}
+
+const CaseView& longestEntry(const ReferenceView& view) {
+  return *std::max_element(view.entries.begin(), view.entries.end(), [](const CaseView& a, const CaseView& b) {
+    return a.result->tracking.t.size() < b.result->tracking.t.size();
+  });
+}
+
+QString entryName(const CaseView& entry) {
+  const Tracking& tr = entry.result->tracking;
+  return tr.diverged ? QStringLiteral("%1 (%2)").arg(entry.label, divergenceText(tr)) : entry.label;
+}
+
+double logInterpolated(const QVector<double>& x, const QVector<double>& y, double x0) {
+  for (qsizetype k = 0; k + 1 < x.size(); ++k) {
+    if (x0 < x[k] || x0 > x[k + 1]) continue;
+    const double f = (std::log(x0) - std::log(x[k])) / (std::log(x[k + 1]) - std::log(x[k]));
+    return std::exp(std::log(y[k]) + f * (std::log(y[k + 1]) - std::log(y[k])));
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+void logRange(QCPAxis* axis, double below, double above) {
+  logScale(axis);
+  axis->rescale();
+  const QCPRange r = axis->range();
+  axis->setRange(r.lower / below, r.upper * above);
+}
+
+void labelAt(QCustomPlot& plot, QCPAxisRect* rect, double x, double y, Qt::Alignment anchor, const QString& text) {
+  auto* note = new QCPItemText(&plot);
+  note->setClipAxisRect(rect);
+  note->position->setAxes(rect->axis(QCPAxis::atBottom), rect->axis(QCPAxis::atLeft));
+  note->position->setCoords(x, y);
+  note->setPositionAlignment(anchor);
+  note->setFont(styleFont(style().tickSize));
+  note->setColor(style().axis);
+  note->setText(text);
+}
+
+}  // namespace koopinv::reports::plot
