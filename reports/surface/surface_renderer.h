@@ -31,8 +31,8 @@
 /// libOSMesa; whichever comes first on the link line wins, and GL calls that reach libOpenGL
 /// do nothing without a GLX/EGL context (a blank image, no error). The renderer therefore
 /// calls every GL function through pointers from OSMesaGetProcAddress (it has no direct gl*
-/// call, which tests/reports checks on its object file), checks glGetString(GL_VERSION) after
-/// OSMesaMakeCurrent, and checks that the mesh region of the image really holds coloured
+/// call, which tests/reports/surface checks on its object files), checks glGetString(GL_VERSION)
+/// after OSMesaMakeCurrent, and checks that the mesh region of the image really holds coloured
 /// pixels.
 ///
 /// Thread safety: OSMesa contexts are not safe to use concurrently in every Mesa build, so the
