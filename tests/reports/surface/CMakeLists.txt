@@ -5,6 +5,16 @@ add_executable(koopinv_reports_tests
 target_link_libraries(koopinv_reports_tests PRIVATE koopinv_reports GTest::gtest)
 gtest_discover_tests(koopinv_reports_tests DISCOVERY_TIMEOUT 60)
 
+# Its GL-free steps, one test file per source file: ticks, mesh, camera and layout.
+add_executable(koopinv_surface_geometry_tests
+  test_surface_ticks.cpp
+  test_surface_mesh.cpp
+  test_surface_layout.cpp
+  surface_geometry_main.cpp
+)
+target_link_libraries(koopinv_surface_geometry_tests PRIVATE koopinv_reports GTest::gtest)
+gtest_discover_tests(koopinv_surface_geometry_tests DISCOVERY_TIMEOUT 60)
+
 # Only reports/surface/surface_osmesa.cpp may call GL, and only through OSMesaGetProcAddress
 # (Qt's libOpenGL exports the same gl* symbols; see reports/surface/surface_renderer.h): no
 # object file of reports/surface may reference a gl* symbol directly, none but surface_osmesa's

@@ -27,6 +27,7 @@
 
 #include "reports/style.h"
 #include "reports/surface/surface_renderer.h"
+#include "tests/reports/surface/surface_examples.h"
 
 namespace koopinv::reports {
 namespace {
@@ -62,21 +63,7 @@ SurfaceData bump(double cx = 0.5, double cy = 0.5, int n = 30) {
   });
 }
 
-/// The report's figure: err(N, dt) = max(1e-6, exp(-N dt) (1 + dt)).
-SurfaceData trackingErrorExample() {
-  SurfaceData d;
-  for (int N = 2; N <= 60; N += 2) d.x.push_back(N);
-  for (int k = 1; k <= 20; ++k) d.y.push_back(0.05 * k);
-  d.z.resize(static_cast<Eigen::Index>(d.y.size()), static_cast<Eigen::Index>(d.x.size()));
-  for (std::size_t i = 0; i < d.y.size(); ++i)
-    for (std::size_t j = 0; j < d.x.size(); ++j)
-      d.z(i, j) = std::max(1e-6, std::exp(-d.x[j] * d.y[i]) * (1.0 + d.y[i]));
-  d.xLabel = "N";
-  d.yLabel = "dt (s)";
-  d.zLabel = "max |y - y_d|";
-  d.title = "Tracking error over N and dt";
-  return d;
-}
+using koopinv::testing::trackingErrorExample;
 
 QByteArray pixelHash(const QImage& image) {
   QCryptographicHash hash(QCryptographicHash::Sha256);
