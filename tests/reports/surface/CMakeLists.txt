@@ -1,6 +1,8 @@
-# The OSMesa surface renderer (reports/surface/), on its real pixels.
+# The OSMesa surface renderer (reports/surface/), on its real pixels, and the report's figure
+# against its layout.
 add_executable(koopinv_reports_tests
   test_surface_renderer.cpp
+  test_surface_figure.cpp
 )
 target_link_libraries(koopinv_reports_tests PRIVATE koopinv_reports GTest::gtest)
 gtest_discover_tests(koopinv_reports_tests DISCOVERY_TIMEOUT 60)
