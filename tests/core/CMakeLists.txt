@@ -4,7 +4,10 @@ add_executable(koopinv_core_tests
   test_reference.cpp
   test_random_stream.cpp
   test_simulation.cpp
+  test_koopman_operator.cpp
+  test_operator_fit.cpp
   test_identification.cpp
+  test_study.cpp
   test_tracking.cpp
   test_paper_numbers.cpp
   test_model_inverse.cpp

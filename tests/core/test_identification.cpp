@@ -1,18 +1,18 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The operator's basis (koopman_operator.h), Eq. (29) (fitOperator), the experiments and their
-// Monte Carlo averaging (identification.h), and noise-free identification of the paper's study
-// against the analytic minimum-norm K.
+// The experiments and their Monte Carlo averaging (identification.h): nesting of the averages,
+// the central-difference stencils and the shifted design's one long experiment, and noise-free
+// identification of the paper's study against the analytic minimum-norm K.
 #include <algorithm>
 #include <cmath>
 #include <complex>
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "core/identification.h"
-#include "core/random_stream.h"
 #include "core/study.h"
 #include "paper_plant.h"
 
@@ -20,111 +20,6 @@ namespace koopinv {
 namespace {
 
 using Complex = std::complex<double>;
-
-/// A deterministic rows x cols matrix of U[-1, 1) entries (tests need fixed numbers, not a
-/// global RNG).
-Eigen::MatrixXd fixedMatrix(Eigen::Index rows, Eigen::Index cols, std::uint64_t seed) {
-  const std::uint64_t key = streamKey(seed, Phase::identification, 0, 0);
-  Eigen::MatrixXd M(rows, cols);
-  for (Eigen::Index i = 0; i < M.size(); ++i)
-    M.data()[i] = uniformVariate(key, Channel::process, static_cast<std::uint64_t>(i));
-  return M;
-}
-
-TEST(Operator, BasisRowsAreShiftsThenDerivatives) {
-  const OperatorShape shape{3, 0.05, 2};
-  const double step = 0.01;
-  const Eigen::Index s = 5, K = 120;
-  for (const Reference& ref :
-       {Reference::sine(1.0, 0.1, 0.0), Reference::multisine({{1.0, 0.7, 0.2}, {0.5, 3.0, -1.0}})}) {
-    const Eigen::MatrixXd basis = basisOnGrid(ref, shape, step, s, K);
-    ASSERT_EQ(basis.rows(), 2 * 3 + 2);
-    ASSERT_EQ(basis.cols(), K + 1);
-    for (Eigen::Index k = 0; k <= K; ++k) {
-      // Row i < 2N: y_d(t_k - d dt) with d = i - N + 1 = -2, ..., 3 (row 0: the largest advance).
-      for (int i = 0; i < 2 * shape.N; ++i) {
-        const int d = shape.shiftOf(i);
-        EXPECT_EQ(d, i - 2);
-        // Bit for bit: both evaluate y_d at the grid time (k - d s) step.
-        ASSERT_EQ(basis(i, k), referenceValue(ref, static_cast<double>(k - d * s) * step, 0))
-            << "row " << i << ", k " << k;
-      }
-      // Rows 2N, 2N + 1: the first and second derivative at t_k.
-      ASSERT_EQ(basis(6, k), referenceValue(ref, static_cast<double>(k) * step, 1)) << "k " << k;
-      ASSERT_EQ(basis(7, k), referenceValue(ref, static_cast<double>(k) * step, 2)) << "k " << k;
-    }
-  }
-  EXPECT_THROW(basisOnGrid(Reference::sine(1, 1, 0), shape, step, 0, K), std::invalid_argument);
-  EXPECT_THROW(basisOnGrid(Reference::sine(1, 1, 0), OperatorShape{0, 0.05, 2}, step, s, K),
-               std::invalid_argument);
-}
-
-TEST(Operator, InputIsInnerProductWithBasis) {
-  const Eigen::MatrixXd basis = fixedMatrix(5, 30, 11);
-  const Eigen::VectorXd K = fixedMatrix(5, 1, 12);
-  const Eigen::RowVectorXd u = operatorInput(K, basis);
-  ASSERT_EQ(u.size(), 30);
-  for (Eigen::Index k = 0; k < 30; ++k) {
-    double sum = 0.0;
-    for (Eigen::Index i = 0; i < 5; ++i) sum += K(i) * basis(i, k);
-    EXPECT_NEAR(u(k), sum, 1e-15);  // summation order may differ: a few ulps of terms <= 1
-  }
-  EXPECT_THROW(operatorInput(Eigen::VectorXd::Ones(4), basis), std::invalid_argument);
-}
-
-TEST(Identification, FitRecoversGeneratingOperatorOnFullRankProblem) {
-  const Eigen::MatrixXd O = fixedMatrix(6, 40, 21);
-  Eigen::VectorXd K(6);
-  K << 0.5, -1.25, 2.0, 0.0, 3.5, -0.75;
-  const Eigen::RowVectorXd Od = K.transpose() * O;
-  const OperatorFit fit = fitOperator(O, Od, 1e-8);
-  EXPECT_EQ(fit.rank, 6);
-  EXPECT_EQ(fit.threshold, 1e-8);
-  ASSERT_EQ(fit.singularValues.size(), 6);
-  for (Eigen::Index i = 1; i < 6; ++i) EXPECT_GE(fit.singularValues(i - 1), fit.singularValues(i));
-  const double condition = fit.singularValues(0) / fit.singularValues(5);
-  // Backward-stable SVD solve: error ~ condition * eps relative (condition ~ 3 here).
-  EXPECT_LT((fit.K - K).norm(), 1e-13 * condition * K.norm());
-  EXPECT_LT(fit.residual, 1e-13 * Od.norm());  // exactly solvable: round-off only
-}
-
-TEST(Identification, RankThresholdDropsSmallSingularValues) {
-  // O = U diag(3, 1, 0.5, 1e-10) V^T with orthonormal U (4 x 4) and V (30 x 5): the fifth
-  // column of V is orthogonal to the row space of O.
-  const Eigen::MatrixXd U = fixedMatrix(4, 4, 31).householderQr().householderQ();
-  const Eigen::MatrixXd V =
-      Eigen::MatrixXd(fixedMatrix(30, 5, 32).householderQr().householderQ()).leftCols(5);
-  const Eigen::Vector4d s(3.0, 1.0, 0.5, 1e-10);
-  const Eigen::MatrixXd O = U * s.asDiagonal() * V.leftCols(4).transpose();
-  // O_d = 2 v1 - v2 + 0.5 v4 + 0.3 v5.
-  const Eigen::RowVectorXd Od =
-      (2.0 * V.col(0) - V.col(1) + 0.5 * V.col(3) + 0.3 * V.col(4)).transpose();
-
-  const OperatorFit kept3 = fitOperator(O, Od, 1e-8);  // 1e-10 < 1e-8 * 3: dropped
-  EXPECT_EQ(kept3.rank, 3);
-  // K = sum_(i <= 3) u_i (v_i . O_d) / s_i.
-  const Eigen::Vector4d expected3 = U.col(0) * (2.0 / 3.0) + U.col(1) * (-1.0 / 1.0);
-  // The SVD of a matrix with singular values 3..1e-10 recovers U, V to ~eps s1 / gap: 1e-12.
-  EXPECT_LT((kept3.K - expected3).norm(), 1e-12);
-  // Residual: the parts of O_d along v4 and v5, sqrt(0.25 + 0.09).
-  EXPECT_NEAR(kept3.residual, std::sqrt(0.25 + 0.09), 1e-12);
-  EXPECT_NEAR(kept3.singularValues(3), 1e-10, 1e-15);  // reported, though not used
-
-  const OperatorFit kept4 = fitOperator(O, Od, 1e-12);  // 1e-10 > 1e-12 * 3: kept
-  EXPECT_EQ(kept4.rank, 4);
-  // Keeping the tiny singular value adds 0.5 / 1e-10 u4: K changes wildly (ERRATA) while the
-  // residual drops only by the v4 part.
-  EXPECT_GT(kept4.K.norm(), 1e9);
-  EXPECT_NEAR(kept4.residual, 0.3, 1e-5);  // 1e-5: the SVD's error in u4 is amplified by 1/s4
-}
-
-TEST(Identification, FitRejectsBadArguments) {
-  const Eigen::MatrixXd O = fixedMatrix(3, 10, 41);
-  EXPECT_THROW(fitOperator(O, Eigen::RowVectorXd::Ones(9), 1e-8), std::invalid_argument);
-  EXPECT_THROW(fitOperator(O, Eigen::RowVectorXd::Ones(10), 0.0), std::invalid_argument);
-  EXPECT_THROW(fitOperator(O, Eigen::RowVectorXd::Ones(10), 1.0), std::invalid_argument);
-  EXPECT_THROW(fitOperator(O, Eigen::RowVectorXd::Ones(10), -1e-8), std::invalid_argument);
-}
 
 /// The analytic minimum-norm K of the paper's noise-free study. In steady state basis function
 /// i is Im(c_i e^(j w t)) (shift d: c = e^(-j w d dt); derivative of order q: c = (j w)^q) and
@@ -223,34 +118,6 @@ TEST(Identification, NoiseFreeRepetitionsAreNotAveraged) {
   plan.repetitions = 1;
   const Discretisation other = discretise(spec.plant, plan.step, Hold::zoh);
   EXPECT_THROW(averagedOutputs(spec.plant, other, basis, plan, 1), std::invalid_argument);
-}
-
-TEST(Identification, RunCaseReplaysBitForBitAndDependsOnSeed) {
-  CaseSpec spec = testing::paperCase();
-  spec.identification.disturbance = Disturbance{0.05, 0.05, 0.01};
-  spec.tracking.disturbance = Disturbance{0.05, 0.05, 0.01};
-  spec.identification.repetitions = 2;
-  const CaseResult a = runCase(spec, 3).front();
-  const CaseResult b = runCase(spec, 3).front();
-  const CaseResult c = runCase(spec, 4).front();
-  EXPECT_EQ(a.experiments, 84);
-  EXPECT_TRUE(testing::sameBits(a.fit.K, b.fit.K));
-  EXPECT_TRUE(testing::sameBits(a.fit.singularValues, b.fit.singularValues));
-  EXPECT_TRUE(testing::sameBits(a.tracking.y, b.tracking.y));
-  EXPECT_TRUE(testing::sameBits(a.tracking.u, b.tracking.u));
-  ASSERT_TRUE(a.tracking.metrics && b.tracking.metrics);
-  EXPECT_EQ(a.tracking.metrics->maxAbsError, b.tracking.metrics->maxAbsError);
-  // Another seed: other disturbances, so another K and another measured output.
-  EXPECT_GT((a.fit.K - c.fit.K).norm(), 1e-6);
-  EXPECT_GT((a.tracking.y - c.tracking.y).cwiseAbs().maxCoeff(), 1e-4);
-}
-
-TEST(Identification, RunCaseRejectsOffGridCases) {
-  CaseSpec spec = testing::paperCase();
-  spec.op.dt = 0.505;
-  EXPECT_FALSE(gridProblems(spec).empty());
-  EXPECT_THROW(runCase(spec, 1), std::invalid_argument);
-  EXPECT_TRUE(gridProblems(testing::paperCase()).empty());
 }
 
 }  // namespace

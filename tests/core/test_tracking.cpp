@@ -122,17 +122,6 @@ TEST(Tracking, HugeOperatorDivergesWithTimeAndNoMetrics) {
   EXPECT_EQ(tr.yd.size(), expected);
 }
 
-TEST(Tracking, DivergedCaseIsAnOutcomeOfRunCase) {
-  CaseSpec spec = testing::paperCase();
-  spec.tracking.divergenceBound = 0.1;  // |u| ~ 0.5 > 0.1 max|y_d|: stops at once
-  const CaseResult result = runCase(spec, 1).front();
-  EXPECT_EQ(result.status, CaseStatus::diverged);
-  EXPECT_TRUE(result.tracking.diverged);
-  EXPECT_FALSE(result.tracking.metrics.has_value());
-  EXPECT_GE(result.tracking.divergedAt, 0.0);
-  EXPECT_LT(result.tracking.divergedAt, 100.0);
-}
-
 TEST(Tracking, AnalyticOperatorTracksTheReference) {
   // K for sum_i K_i c_i = 1 / G(j w) using only the shifts d = 0 and d = 1 (c = 1 and e^(-j w dt)):
   // K_0 + K_1 cos(w dt) = Re(1/G), -K_1 sin(w dt) = Im(1/G). Independent of identification.
