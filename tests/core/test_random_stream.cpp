@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdint>
 #include <set>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -10,6 +11,38 @@
 
 namespace koopinv {
 namespace {
+
+/// x such that x ^ (x >> shift) = y (0 < shift < 64): the bits are recovered from the top down.
+std::uint64_t unxorshift(std::uint64_t y, int shift) {
+  std::uint64_t x = y;
+  for (int known = shift; known < 64; known += shift) x = y ^ (x >> shift);
+  return x;
+}
+
+/// The inverse of an odd number modulo 2^64, by Newton's iteration x <- x (2 - a x): each step
+/// doubles the number of correct low bits, from 3 (a a = 1 mod 8).
+std::uint64_t oddInverse(std::uint64_t a) {
+  std::uint64_t x = a;
+  for (int i = 0; i < 6; ++i) x *= 2 - a * x;
+  return x;
+}
+
+/// The inverse of SplitMix64's output function detail::mix, step by step backwards: the input
+/// that gives the output `bits`.
+std::uint64_t unmix(std::uint64_t bits) {
+  std::uint64_t z = unxorshift(bits, 31);
+  z *= oddInverse(0x94D049BB133111EBULL);
+  z = unxorshift(z, 27);
+  z *= oddInverse(0xBF58476D1CE4E5B9ULL);
+  return unxorshift(z, 30);
+}
+
+/// The documented mapping of 64 random bits to [-1, 1), computed in integers:
+/// 2 m 2^-53 - 1 = (2 m - 2^53) 2^-53 with m = bits >> 11, exact in double.
+double documentedVariate(std::uint64_t bits) {
+  const std::int64_t m = static_cast<std::int64_t>(bits >> 11);
+  return std::ldexp(static_cast<double>(2 * m - (std::int64_t{1} << 53)), -53);
+}
 
 TEST(RandomStream, VariatesLieInHalfOpenUnitInterval) {
   const std::uint64_t key = streamKey(3, Phase::identification, 0, 7);
@@ -20,10 +53,51 @@ TEST(RandomStream, VariatesLieInHalfOpenUnitInterval) {
       ASSERT_LT(xi, 1.0);
     }
   }
-  // The extremes of the documented mapping: top 53 bits all zero gives exactly -1, all one
-  // gives the largest double below 1.
-  EXPECT_EQ(2.0 * static_cast<double>(0ULL >> 11) * 0x1.0p-53 - 1.0, -1.0);
-  EXPECT_LT(2.0 * static_cast<double>(~0ULL >> 11) * 0x1.0p-53 - 1.0, 1.0);
+  // The extremes, on uniformVariate itself: the key for which draw j of channel c hits a chosen
+  // SplitMix64 output (n = 2 j + c + 1, input key + n kGamma, mix inverted). Top 53 bits all
+  // zero give exactly -1; all one give 1 - 2^-52, the largest value of the mapping, below 1.
+  const auto keyFor = [](std::uint64_t bits, Channel c, std::uint64_t j) {
+    const std::uint64_t n = 2 * j + static_cast<std::uint64_t>(c) + 1;
+    return unmix(bits) - n * detail::kGamma;
+  };
+  for (const std::uint64_t j : {0ULL, 1ULL, 12345ULL, 1ULL << 40}) {
+    for (Channel c : {Channel::process, Channel::measurement}) {
+      for (const std::uint64_t bits : {0ULL, 0x7ffULL, ~0ULL, ~0x7ffULL, 1ULL << 11}) {
+        ASSERT_EQ(detail::mix(unmix(bits)), bits);  // the inversion itself
+        EXPECT_EQ(uniformVariate(keyFor(bits, c, j), c, j), documentedVariate(bits)) << std::hex << bits << std::dec << ", draw " << j;
+      }
+      EXPECT_EQ(uniformVariate(keyFor(0, c, j), c, j), -1.0);
+      EXPECT_EQ(uniformVariate(keyFor(0x7ff, c, j), c, j), -1.0);  // the low 11 bits are dropped
+      EXPECT_EQ(uniformVariate(keyFor(1ULL << 11, c, j), c, j), -1.0 + 0x1.0p-52);  // one step up
+      EXPECT_EQ(uniformVariate(keyFor(~0ULL, c, j), c, j), 1.0 - 0x1.0p-52);
+      EXPECT_EQ(uniformVariate(keyFor(~0x7ffULL, c, j), c, j), 1.0 - 0x1.0p-52);
+    }
+  }
+
+  // The documented mapping against an independent computation, for many (key, channel, draw):
+  // xi = 2 (bits >> 11) 2^-53 - 1 with bits = mix(key + n kGamma), here in integers,
+  // (2 m - 2^53) 2^-53, which is exact (|2 m - 2^53| <= 2^53). And the draws of one key, of
+  // both channels, are distinct numbers (53-bit variates: any collision among these few
+  // thousand means two (channel, draw) pairs share an output).
+  std::vector<std::uint64_t> keys{0ULL, ~0ULL, detail::kGamma};
+  for (std::uint64_t seed : {1ULL, 2ULL, 99ULL})
+    for (std::uint64_t experiment : {0ULL, 1ULL, 41ULL}) keys.push_back(streamKey(seed, Phase::identification, 2, experiment));
+  for (const std::uint64_t k : keys) {
+    std::set<double> seen;
+    std::size_t draws = 0;
+    for (std::uint64_t j = 0; j < 1000; ++j) {
+      for (Channel c : {Channel::process, Channel::measurement}) {
+        const std::uint64_t n = 2 * j + static_cast<std::uint64_t>(c) + 1;
+        const double xi = uniformVariate(k, c, j);
+        ASSERT_EQ(xi, documentedVariate(detail::mix(k + n * detail::kGamma))) << "key " << k << ", draw " << j;
+        seen.insert(xi);
+        ++draws;
+      }
+    }
+    EXPECT_EQ(seen.size(), draws) << "key " << k;
+    EXPECT_NE(uniformVariate(k, Channel::process, 7), uniformVariate(k, Channel::measurement, 7));
+    EXPECT_NE(uniformVariate(k, Channel::measurement, 7), uniformVariate(k, Channel::process, 8));
+  }
 }
 
 TEST(RandomStream, MeanAndVarianceOfUniform) {
