@@ -6,7 +6,9 @@
 // theory says (causal inverse). The bounds are the product's acceptance numbers; the values
 // measured when they were set are in the comments.
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <map>
 #include <string>
 #include <vector>
@@ -14,6 +16,7 @@
 #include <gtest/gtest.h>
 
 #include "app/study/study_file.h"
+#include "core/reference.h"
 #include "core/study.h"
 
 namespace koopinv::app {
@@ -55,19 +58,37 @@ LoadedStudy* Generalization::n20 = nullptr;
 LoadedStudy* Generalization::n40 = nullptr;
 
 TEST_F(Generalization, EveryCaseHasOneEntryPerTestReferenceLabelledCaseSlashReference) {
-  const CaseSpec& spec = caseOf(*n20, "multisine per-basis");
-  const std::vector<CaseResult> entries = runCase(spec, 1);
-  ASSERT_EQ(entries.size(), 3u);
-  EXPECT_EQ(entries[0].label, "multisine per-basis / smooth step");
-  EXPECT_EQ(entries[1].label, "multisine per-basis / fast step");
-  EXPECT_EQ(entries[2].label, "multisine per-basis / multisine");
-  for (const CaseResult& e : entries) {
-    EXPECT_EQ(e.caseLabel, "multisine per-basis");
-    EXPECT_EQ(e.fit.K, entries[0].fit.K);  // one K per case, repeated in every entry
-    EXPECT_EQ(e.experiments, 42);
+  // Every case of the study, baselines too: runCase gives one entry per test reference of the
+  // case, in the case's order, entry q labelled "<case> / <reference q>" and tracking reference
+  // q; K and the experiment count are the case's, the same in every entry.
+  ASSERT_GE(n20->study.cases.size(), 2u);
+  for (const CaseSpec& spec : n20->study.cases) {
+    SCOPED_TRACE(spec.label);
+    const std::vector<TestReference> tests = testReferences(spec);
+    ASSERT_GE(tests.size(), 2u) << "the study tests every case on several references";
+    const std::vector<CaseResult> entries = runCase(spec, 1);
+    ASSERT_EQ(entries.size(), tests.size());
+    for (std::size_t q = 0; q < tests.size(); ++q) {
+      const CaseResult& e = entries[q];
+      SCOPED_TRACE(tests[q].label);
+      ASSERT_FALSE(tests[q].label.empty());
+      EXPECT_EQ(e.label, spec.label + " / " + tests[q].label);
+      EXPECT_EQ(e.caseLabel, spec.label);
+      EXPECT_EQ(e.reference, tests[q].label);
+      EXPECT_EQ(e.method, spec.method);
+      EXPECT_EQ(e.fit.K, entries[0].fit.K);  // one K per case, repeated in every entry
+      EXPECT_EQ(e.experiments, entries[0].experiments);
+      // Entry q tracks test reference q: its y_d is that reference on the grid, bit for bit (the
+      // same function at the same grid times), up to where a diverged entry stops.
+      const Eigen::RowVectorXd& yd = e.tracking.yd;
+      ASSERT_GT(yd.size(), 0);
+      ASSERT_EQ(e.tracking.t.size(), yd.size());
+      Eigen::Index other = -1;  // the first grid point where y_d is not test reference q
+      for (Eigen::Index k = 0; k < yd.size() && other < 0; k += 25)
+        if (!(yd(k) == referenceValue(tests[q].reference, e.tracking.t(k), 0))) other = k;
+      EXPECT_EQ(other, -1) << "y_d differs from the test reference at t = " << e.tracking.t(std::max<Eigen::Index>(other, 0));
+    }
   }
-  // Each entry tracks its own reference: the desired outputs differ.
-  EXPECT_NE(entries[0].tracking.yd, entries[1].tracking.yd);
 }
 
 TEST_F(Generalization, MultisineTrainedOperatorTracksAnUnseenSmoothStep) {
