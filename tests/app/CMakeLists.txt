@@ -3,6 +3,8 @@
 add_executable(koopinv_app_tests
   study/test_study_file.cpp
   store/test_run_database.cpp
+  store/test_run_database_refusals.cpp
+  store/test_run_database_runs.cpp
   rig/test_csv_table.cpp
   test_beyond_paper.cpp
 )
