@@ -2,7 +2,9 @@
 koopinv_cli_test(koopinv_cli_tests SOURCES test_cli.cpp test_rig_cli.cpp LIBRARIES Qt6::Core)
 
 # The run database; opens the files with SQLite itself to look inside.
-koopinv_cli_test(koopinv_runs_cli_tests SOURCES test_runs_cli.cpp LIBRARIES Qt6::Core SQLite::SQLite3)
+koopinv_cli_test(koopinv_runs_cli_tests
+                 SOURCES test_runs_cli.cpp test_runs_browse_cli.cpp test_runs_diff_export_cli.cpp test_runs_errors_cli.cpp
+                 LIBRARIES Qt6::Core SQLite::SQLite3)
 
 # Reports: report.pdf and the figures checked with poppler (pdfinfo, pdffonts, pdftoppm,
 # pdftotext) and by their pixels; the database changed with SQLite itself to show that a report
