@@ -9,7 +9,8 @@ koopinv_cli_test(koopinv_runs_cli_tests
 # Reports: report.pdf and the figures checked with poppler (pdfinfo, pdffonts, pdftoppm,
 # pdftotext) and by their pixels; the database changed with SQLite itself to show that a report
 # draws what is stored.
-koopinv_cli_test(koopinv_report_cli_tests SOURCES test_report_cli.cpp test_report_beyond_cli.cpp
+koopinv_cli_test(koopinv_report_cli_tests
+                 SOURCES test_report_cli.cpp test_report_store_cli.cpp test_report_command_cli.cpp test_report_beyond_cli.cpp
                  LIBRARIES Qt6::Core Qt6::Gui SQLite::SQLite3 TIMEOUT 120)
 
 # koopinv compare on real reports, the database changed with SQLite itself to make a report

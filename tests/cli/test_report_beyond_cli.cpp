@@ -29,6 +29,7 @@
 #include "tests/support/images.h"
 #include "tests/support/koopinv_process.h"
 #include "tests/support/poppler.h"
+#include "tests/support/qt_print.h"
 #include "tests/support/raw_sqlite_file.h"
 #include "tests/support/report_files.h"
 #include "tests/support/run_ids.h"
