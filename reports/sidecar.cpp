@@ -3,11 +3,15 @@
 
 #include <cmath>
 #include <limits>
+#include <map>
 
+#include <QFileInfo>
 #include <QJsonArray>
+#include <QJsonDocument>
 
 #include <qcustomplot.h>
 
+#include "common/errors.h"
 #include "common/files.h"
 #include "common/float64_bytes.h"
 #include "reports/style.h"
@@ -55,6 +59,72 @@ QJsonObject sidecarJson(const Sidecar& sidecar) {
                      {QStringLiteral("qt_version"), QString::fromLatin1(qVersion())},
                      {QStringLiteral("qcustomplot_version"), QStringLiteral(QCUSTOMPLOT_VERSION_STR)},
                      {QStringLiteral("rasteriser"), sidecar.raster ? QStringLiteral("OSMesa (llvmpipe)") : QStringLiteral("Qt raster (QCustomPlot)")}};
+}
+
+std::vector<SidecarSeries> sidecarSeries(const QJsonObject& sidecar, const QString& where) {
+  const auto fail = [&](const QString& reason) { throw InputError(where, reason); };
+  const QJsonValue list = sidecar.value(QStringLiteral("series"));
+  if (!list.isArray()) fail(QStringLiteral("not a koopinv figure sidecar (expected a \"series\" array)"));
+  std::vector<SidecarSeries> series;
+  std::map<QString, int> seen;
+  const QJsonArray array = list.toArray();
+  for (qsizetype i = 0; i < array.size(); ++i) {
+    const QString field = QStringLiteral("series[%1]").arg(i);
+    const QJsonObject s = array[i].toObject();
+    if (!array[i].isObject()) fail(field + QStringLiteral(": expected an object"));
+    if (!s.value(QStringLiteral("name")).isString()) fail(field + QStringLiteral(".name: expected a string"));
+    const QJsonValue count = s.value(QStringLiteral("count"));
+    const double n = count.toDouble(-1.0);
+    if (!count.isDouble() || n < 0 || n != std::floor(n) || n > 1e12)
+      fail(field + QStringLiteral(".count: expected a non-negative integer"));
+    const QJsonValue encoded = s.value(QStringLiteral("float64_le_base64"));
+    if (!encoded.isString()) fail(field + QStringLiteral(".float64_le_base64: expected a base64 string"));
+    const QByteArray::FromBase64Result decoded =
+        QByteArray::fromBase64Encoding(encoded.toString().toLatin1(), QByteArray::AbortOnBase64DecodingErrors);
+    if (!decoded) fail(field + QStringLiteral(".float64_le_base64: not valid base64"));
+    const qint64 expected = 8 * static_cast<qint64>(n);
+    if (decoded.decoded.size() != expected)
+      fail(field + QStringLiteral(".float64_le_base64: holds %1 bytes, expected 8 x count = %2").arg(decoded.decoded.size()).arg(expected));
+    const QJsonValue hash = s.value(QStringLiteral("sha256"));
+    if (hash.isString() && hash.toString() != sha256Hex(*decoded))
+      fail(field + QStringLiteral(".sha256: does not match the values of float64_le_base64 (was the sidecar edited?)"));
+    SidecarSeries out;
+    out.name = s.value(QStringLiteral("name")).toString();
+    // Two series of one name are told apart by their order.
+    if (const int k = ++seen[out.name]; k > 1) out.name += QStringLiteral(" (%1)").arg(k);
+    out.bytes = *decoded;
+    out.values = fromFloat64Bytes(out.bytes.constData(), static_cast<std::size_t>(out.bytes.size()));
+    series.push_back(std::move(out));
+  }
+  return series;
+}
+
+QJsonObject readSidecar(const QString& path) {
+  const QByteArray bytes = readNamedFile(path);
+  QJsonParseError error;
+  const QJsonDocument document = QJsonDocument::fromJson(bytes, &error);
+  if (error.error != QJsonParseError::NoError)
+    throw InputError(path, QStringLiteral("not a JSON document (%1 at byte %2)").arg(error.errorString()).arg(error.offset));
+  if (!document.isObject()) throw InputError(path, QStringLiteral("not a koopinv figure sidecar (expected a JSON object)"));
+  sidecarSeries(document.object(), path);
+  return document.object();
+}
+
+QString sidecarPath(const QString& figurePath) {
+  const QString suffix = QFileInfo(figurePath).suffix();
+  return suffix.isEmpty() ? figurePath + QStringLiteral(".json")
+                          : figurePath.left(figurePath.size() - suffix.size()) + QStringLiteral("json");
+}
+
+QByteArray readNamedFile(const QString& path) {
+  const QFileInfo info(path);
+  if (!info.exists()) throw InputError(path, QStringLiteral("no such file or directory"));
+  if (info.isDir()) throw InputError(path, QStringLiteral("is a directory, expected a file"));
+  try {
+    return readFileBytes(path);
+  } catch (const FileError& error) {
+    throw InputError(path, QStringLiteral("cannot be read (%1)").arg(error.reason()));
+  }
 }
 
 }  // namespace koopinv::reports

@@ -7,9 +7,10 @@
 ///
 /// REF and NEW are two PNG files, two PDF files or two directories. Directories are matched by
 /// relative path, recursively (hidden files and the output folder skipped): .png and .pdf
-/// figures are compared (reports/figure_compare.h defines how), a .json beside a figure of the
-/// same stem is its sidecar, other files are listed as ignored; a figure or sidecar on one side
-/// only is missing (in NEW) or extra (in NEW) and counts as a difference.
+/// figures are compared, a .json beside a figure of the same stem is its sidecar, other files
+/// are listed as ignored; a figure or sidecar on one side only is missing (in NEW) or extra (in
+/// NEW) and counts as a difference. The command parses its options; reports/compare/ does the
+/// rest (reports/compare/figure_compare.h lists its parts).
 ///
 /// Outputs: one verdict per figure on stdout (or --json); into DIR (default koopinv-compare/)
 /// a diff image <relative path>-diff.png for every page whose pixels differ at all

@@ -31,10 +31,12 @@
 #include <qcustomplot.h>
 
 #include "app/study/study_file.h"
+#include "common/errors.h"
 #include "core/study.h"
 #include "reports/compare/figure_compare.h"
 #include "reports/figure_export.h"
 #include "reports/figures/figures.h"
+#include "reports/sidecar.h"
 #include "reports/style.h"
 
 // GoogleTest prints Qt's strings readably in failure messages (found by ADL).
@@ -228,7 +230,7 @@ TEST(ReadSidecar, NamesTheFileAndTheFieldThatIsWrong) {
     writeFile(path, bytes);
     try {
       readSidecar(path);
-    } catch (const FigureFileError& error) {
+    } catch (const InputError& error) {
       return QString::fromUtf8(error.what());
     }
     return QString();

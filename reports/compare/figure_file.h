@@ -1,0 +1,69 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// @file figure_file.h
+/// A figure file to compare, PNG or PDF, checked on opening, and its pages as images.
+///
+/// PDF. Pages are rasterised in process by Poppler (Splash backend) at kPdfDpi on white paper,
+/// with graphics and text antialiasing on, text hinting off, no thin-line enhancement.
+
+#include <memory>
+#include <stdexcept>
+
+#include <QByteArray>
+#include <QImage>
+#include <QString>
+
+namespace Poppler {
+class Document;
+}
+
+namespace koopinv::reports {
+
+/// Rasterisation resolution of PDF pages (a koopinv figure page, 600 x 375 pt, gives 833 x 521
+/// pixels).
+inline constexpr double kPdfDpi = 100.0;
+
+/// A file that cannot be compared: missing, unreadable, not a PNG or PDF, truncated. what() is
+/// "<path>: <what is wrong>". Bad input (exit code 2).
+class FigureFileError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+enum class FigureKind { png, pdf };
+
+/// "PNG" or "PDF".
+QString figureKindName(FigureKind kind);
+
+/// A PNG or PDF figure file, checked on opening: a PNG's chunks must reach IEND, a PDF must
+/// end with %%EOF and Poppler must load it. Pages are decoded or rasterised one at a time, so
+/// a long PDF is never held as images all at once. Throws FigureFileError.
+class FigureFile {
+ public:
+  explicit FigureFile(const QString& path);
+  ~FigureFile();
+  FigureFile(FigureFile&&) noexcept;
+  FigureFile& operator=(FigureFile&&) noexcept;
+
+  const QString& path() const { return path_; }
+  FigureKind kind() const { return kind_; }
+  const QByteArray& bytes() const { return bytes_; }
+  int pageCount() const;
+  /// Page `index` (0-based) as an image: the PNG itself, or the PDF page rasterised at kPdfDpi.
+  QImage page(int index) const;
+
+ private:
+  QString path_;
+  FigureKind kind_ = FigureKind::png;
+  QByteArray bytes_;
+  std::unique_ptr<Poppler::Document> pdf_;
+};
+
+/// The kind of the figure at `path` by its content (and its name, when it ends in .png or
+/// .pdf, which must agree). Throws FigureFileError.
+FigureKind figureKindOf(const QString& path);
+
+/// Encodes an image as PNG (throws std::runtime_error when it cannot).
+QByteArray pngBytes(const QImage& image);
+
+}  // namespace koopinv::reports

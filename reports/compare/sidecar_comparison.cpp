@@ -1,0 +1,151 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "reports/compare/sidecar_comparison.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <set>
+
+#include <QStringList>
+
+#include "common/json_text.h"
+#include "reports/sidecar.h"
+
+namespace koopinv::reports {
+namespace {
+
+/// |a - b| with NaN against NaN equal and NaN against a number infinitely far.
+double distance(double a, double b) {
+  if (a == b) return 0.0;
+  const bool na = std::isnan(a), nb = std::isnan(b);
+  if (na && nb) return 0.0;
+  if (na || nb) return std::numeric_limits<double>::infinity();
+  return std::abs(a - b);
+}
+
+/// The time series plotted with `name` ("<label>: t" beside "<label>: y"), if any.
+const SidecarSeries* timeOf(const std::vector<SidecarSeries>& series, const QString& name) {
+  const qsizetype colon = name.lastIndexOf(QStringLiteral(": "));
+  const QString t = colon < 0 ? QStringLiteral("t") : name.left(colon) + QStringLiteral(": t");
+  if (t == name) return nullptr;
+  for (const SidecarSeries& s : series)
+    if (s.name == t) return &s;
+  return nullptr;
+}
+
+/// A field's value as a note shows it (SidecarNote).
+QString noteText(const QJsonValue& value) {
+  if (value.isUndefined()) return QStringLiteral("(absent)");
+  QString text = compactJson(value);
+  constexpr qsizetype kLongest = 100;
+  if (text.size() > kLongest) text = text.left(kLongest - 3) + QStringLiteral("...");
+  return text;
+}
+
+/// The fields other than the series that differ, those that explain a change of pixels first:
+/// who drew the figure, with what, from which runs.
+std::vector<SidecarNote> notesOf(const QJsonObject& reference, const QJsonObject& candidate) {
+  QStringList fields = reference.keys();
+  for (const QString& key : candidate.keys())
+    if (!reference.contains(key)) fields << key;
+  fields.sort();
+  const QStringList first{QStringLiteral("runs"), QStringLiteral("renderer"), QStringLiteral("font"),
+                          QStringLiteral("qt_version"), QStringLiteral("qcustomplot_version"),
+                          QStringLiteral("rasteriser"), QStringLiteral("png_size")};
+  std::stable_sort(fields.begin(), fields.end(), [&](const QString& x, const QString& y) {
+    const auto rank = [&](const QString& f) { const qsizetype i = first.indexOf(f); return i < 0 ? first.size() : i; };
+    return rank(x) < rank(y);
+  });
+  std::vector<SidecarNote> notes;
+  for (const QString& field : fields) {
+    if (field == QStringLiteral("series")) continue;
+    const QJsonValue x = reference.value(field), y = candidate.value(field);
+    if (x == y) continue;
+    notes.push_back({field, noteText(x), noteText(y)});
+  }
+  return notes;
+}
+
+}  // namespace
+
+QString dataVerdictName(DataVerdict verdict) {
+  switch (verdict) {
+    case DataVerdict::identical: return QStringLiteral("identical");
+    case DataVerdict::withinTolerance: return QStringLiteral("within tolerance");
+    case DataVerdict::differs: return QStringLiteral("differs");
+  }
+  return QString();
+}
+
+DataComparison compareSidecars(const QJsonObject& reference, const QJsonObject& candidate, double dataTolerance) {
+  DataComparison result;
+  result.dataTolerance = dataTolerance;
+  const std::vector<SidecarSeries> a = sidecarSeries(reference, QStringLiteral("reference sidecar"));
+  const std::vector<SidecarSeries> b = sidecarSeries(candidate, QStringLiteral("new sidecar"));
+  std::map<QString, const SidecarSeries*> byName;
+  for (const SidecarSeries& s : b) byName[s.name] = &s;
+  bool identical = true, comparable = true;
+  std::set<QString> inReference;
+  for (const SidecarSeries& s : a) {
+    inReference.insert(s.name);
+    const auto found = byName.find(s.name);
+    SeriesDifference d;
+    d.name = s.name;
+    d.referenceCount = static_cast<qint64>(s.values.size());
+    if (found == byName.end()) {
+      d.change = SeriesDifference::Change::removed;
+      result.differences.push_back(d);
+      identical = comparable = false;
+      continue;
+    }
+    const SidecarSeries& t = *found->second;
+    ++result.seriesCompared;
+    d.newCount = static_cast<qint64>(t.values.size());
+    if (s.values.size() != t.values.size()) {
+      d.change = SeriesDifference::Change::count;
+      result.differences.push_back(d);
+      identical = comparable = false;
+      continue;
+    }
+    if (s.bytes == t.bytes) continue;
+    identical = false;
+    for (Eigen::Index i = 0; i < s.values.size(); ++i) {
+      const double gap = distance(s.values(i), t.values(i));
+      if (gap == 0.0) continue;
+      ++d.differingValues;
+      if (d.index < 0 || gap > d.maxAbsDifference) {
+        d.maxAbsDifference = gap;
+        d.index = static_cast<qint64>(i);
+        d.referenceValue = s.values(i);
+        d.newValue = t.values(i);
+      }
+    }
+    result.maxAbsDifference = std::max(result.maxAbsDifference, d.maxAbsDifference);
+    if (d.maxAbsDifference > dataTolerance) {
+      if (const SidecarSeries* time = timeOf(b, s.name); time && time->values.size() == t.values.size())
+        d.t = time->values(static_cast<Eigen::Index>(d.index));
+      result.differences.push_back(d);
+    }
+  }
+  for (const SidecarSeries& s : b) {
+    if (inReference.count(s.name)) continue;
+    SeriesDifference d;
+    d.name = s.name;
+    d.change = SeriesDifference::Change::added;
+    d.newCount = static_cast<qint64>(s.values.size());
+    result.differences.push_back(d);
+    identical = comparable = false;
+  }
+  if (identical) {
+    result.verdict = DataVerdict::identical;
+  } else if (comparable && result.differences.empty()) {
+    result.verdict = DataVerdict::withinTolerance;
+  } else {
+    result.verdict = DataVerdict::differs;
+  }
+  result.notes = notesOf(reference, candidate);
+  return result;
+}
+
+}  // namespace koopinv::reports

@@ -1,0 +1,65 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// @file sidecar_comparison.h
+/// Two figures compared by the data they plot: their sidecars (reports/sidecar.h). The data
+/// check tells "the numbers changed" apart from "only the rasterisation changed" (a new font,
+/// FreeType, Qt or QCustomPlot, another machine).
+///
+/// The sidecars' series are matched by name. "identical": the same names, and every series'
+/// count and sha256 equal. "within tolerance": the same names and counts, and
+/// max |a_i - b_i| <= the data tolerance for every series (default 0: exact; a NaN against a
+/// number is an infinite difference, NaN against NaN none). Otherwise "differs", with, for each
+/// differing series, its largest |a_i - b_i|, the index i where it is (and the time, when the
+/// figure plots a series "<label>: t" of the same length), both values and how many values
+/// differ; series added and removed; a changed count. The other fields of the sidecar (runs,
+/// renderer, font, qt_version, qcustomplot_version, rasteriser, png_size, caption, ...) are
+/// compared too and reported as notes: they explain a pixel change without a data change, and
+/// are not differences by themselves.
+
+#include <optional>
+#include <vector>
+
+#include <QJsonObject>
+#include <QString>
+
+namespace koopinv::reports {
+
+/// One series of a sidecar that differs from the reference's.
+struct SeriesDifference {
+  enum class Change { values, count, added, removed };
+  QString name;
+  Change change = Change::values;
+  qint64 referenceCount = 0, newCount = 0;
+  double maxAbsDifference = 0.0;  ///< values: the largest |a_i - b_i| (infinite for NaN against a number)
+  qint64 index = -1;              ///< values: where it is
+  double referenceValue = 0.0, newValue = 0.0;  ///< values: a_i and b_i there
+  std::optional<double> t;        ///< values: the time at that index, when the figure plots one
+  qint64 differingValues = 0;     ///< values: how many a_i != b_i
+};
+
+/// A field of the sidecar other than its series that differs: a note, not a difference.
+struct SidecarNote {
+  /// Values as compact JSON text, at most 100 characters (longer ones end in "..."); a field
+  /// one side lacks is "(absent)".
+  QString field, reference, candidate;
+};
+
+enum class DataVerdict { identical, withinTolerance, differs };
+
+/// "identical", "within tolerance", "differs".
+QString dataVerdictName(DataVerdict verdict);
+
+struct DataComparison {
+  DataVerdict verdict = DataVerdict::identical;
+  double dataTolerance = 0.0;
+  qsizetype seriesCompared = 0;    ///< series present on both sides
+  double maxAbsDifference = 0.0;   ///< over the series present on both sides with equal counts
+  std::vector<SeriesDifference> differences;  ///< beyond the tolerance, changed counts, added, removed
+  std::vector<SidecarNote> notes;  ///< the fields that explain a change of pixels first
+};
+
+/// Compares two sidecars read by readSidecar. `dataTolerance` >= 0 is absolute. Throws
+/// InputError (sidecarSeries) when either is not a sidecar.
+DataComparison compareSidecars(const QJsonObject& reference, const QJsonObject& candidate, double dataTolerance);
+
+}  // namespace koopinv::reports
