@@ -25,7 +25,7 @@ namespace koopinv::reports {
 ///
 /// Calibrated on koopinv's own figures, drawn as savePng draws them (1600 x 1000; Qt 6.4.2,
 /// QCustomPlot 2.1.0, DejaVu Sans 2.37) from a real run of paper-disturbed; the test
-/// Calibration.* in tests/reports/compare/test_figure_compare.cpp measures and prints these
+/// Calibration.* in tests/reports/compare/test_calibration.cpp measures and prints these
 /// numbers:
 ///
 /// | the same data drawn differently                                  | RMS   |

@@ -358,7 +358,7 @@ TEST(Compare, AChangeOfTheRenderingAloneHasIdenticalDataAndAPixelDifference) {
   EXPECT_EQ(text.exitCode, 1) << text.out.toStdString();
   EXPECT_TRUE(text.out.contains("data identical (4 series, every hash equal)")) << text.out.toStdString();
   EXPECT_TRUE(text.out.contains("the plotted numbers are the same: the pixels changed in the rendering alone")) << text.out.toStdString();
-  // Measured for the calibration (reports/figure_compare.h): text antialiasing off is far above it.
+  // Measured for the calibration (reports/compare/figure_comparison.h): text antialiasing off is far above it.
   const QJsonObject result = compareJson({in(r.reference(), "fig1-tracking.png"), in(r.textAliased(), "fig1-tracking.png"),
                                           QStringLiteral("--out"), r.path(QStringLiteral("c-aliased"))}, 1);
   const QJsonObject f = figure(result, QStringLiteral("fig1-tracking.png"));

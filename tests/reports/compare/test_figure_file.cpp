@@ -1,0 +1,101 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// reports/compare/figure_file: the checks of files on opening (truncated PNG and PDF, files
+// that are no figures, missing files), and PDF pages rasterised in process.
+
+#include <functional>
+
+#include <gtest/gtest.h>
+
+#include <QDateTime>
+#include <QFile>
+#include <QTemporaryDir>
+
+#include <qcustomplot.h>
+
+#include "reports/compare/figure_comparison.h"
+#include "reports/compare/figure_file.h"
+#include "reports/figure_export.h"
+#include "reports/style.h"
+#include "tests/reports/compare/compare_test_support.h"
+
+namespace koopinv::reports {
+namespace {
+
+using testing::writeFile;
+using testing::filled;
+
+QString errorOf(const std::function<void()>& f) { return testing::messageOf<FigureFileError>(f); }
+
+TEST(FigureFile, ATruncatedPngIsNamedAsTruncated) {
+  const QTemporaryDir dir;
+  const QByteArray png = pngBytes(filled(200, 100, Qt::darkCyan));
+  const QString whole = dir.filePath(QStringLiteral("whole.png")), cut = dir.filePath(QStringLiteral("cut.png"));
+  writeFile(whole, png);
+  writeFile(cut, png.left(png.size() - 20));
+  EXPECT_EQ(FigureFile(whole).page(0).size(), QSize(200, 100));
+  const QString message = errorOf([&] { FigureFile file(cut); });
+  EXPECT_TRUE(message.startsWith(cut + QStringLiteral(": truncated PNG: the file ends at byte %1").arg(png.size() - 20)))
+      << message.toStdString();
+  EXPECT_TRUE(message.contains(QStringLiteral("before the IEND chunk"))) << message.toStdString();
+}
+
+TEST(FigureFile, FilesThatAreNoFiguresAreRefusedWithTheirName) {
+  const QTemporaryDir dir;
+  const QString text = dir.filePath(QStringLiteral("notes.txt")), fake = dir.filePath(QStringLiteral("fake.png"));
+  const QString pdf = dir.filePath(QStringLiteral("cut.pdf")), empty = dir.filePath(QStringLiteral("empty.png"));
+  writeFile(text, "hello\n");
+  writeFile(fake, "GIF89a....");
+  writeFile(pdf, "%PDF-1.4\n1 0 obj\n<<");
+  writeFile(empty, "");
+  EXPECT_EQ(errorOf([&] { FigureFile f(text); }), text + QStringLiteral(": not a PNG or PDF file (expected a figure: a PNG image or a PDF)"));
+  EXPECT_EQ(errorOf([&] { FigureFile f(fake); }), fake + QStringLiteral(": not a PNG image (it does not start with the PNG signature)"));
+  EXPECT_EQ(errorOf([&] { FigureFile f(empty); }), empty + QStringLiteral(": not a PNG image (the file is empty)"));
+  EXPECT_EQ(errorOf([&] { FigureFile f(pdf); }),
+            pdf + QStringLiteral(": truncated PDF: the file (19 bytes) does not end with the %%EOF marker"));
+  EXPECT_EQ(errorOf([&] { FigureFile f(dir.filePath(QStringLiteral("none.png"))); }),
+            dir.filePath(QStringLiteral("none.png")) + QStringLiteral(": no such file or directory"));
+}
+
+/// A one-page PDF of a figure, as koopinv writes them.
+QByteArray figurePdf(const QString& path, const std::function<void(QCustomPlot&)>& draw) {
+  QCustomPlot plot;
+  plot.resize(style().logicalSize);
+  draw(plot);
+  savePdf(plot, path, style().logicalSize, QStringLiteral("test"), QDateTime(QDate(2026, 1, 2), QTime(3, 4, 5), Qt::UTC));
+  QFile file(path);
+  EXPECT_TRUE(file.open(QIODevice::ReadOnly));
+  return file.readAll();
+}
+
+TEST(FigureFile, PdfPagesAreRasterisedAt100DpiAndDeterministically) {
+  const QTemporaryDir dir;
+  const auto draw = [](QCustomPlot& plot) {
+    plot.addGraph();
+    plot.graph(0)->setData({0, 1, 2, 3}, {0, 1, 0, 1});
+    plot.xAxis->setRange(0, 3);
+    plot.yAxis->setRange(-0.5, 1.5);
+  };
+  const QString a = dir.filePath(QStringLiteral("a.pdf")), b = dir.filePath(QStringLiteral("b.pdf"));
+  figurePdf(a, draw);
+  figurePdf(b, [&](QCustomPlot& plot) {
+    draw(plot);
+    plot.graph(0)->setData({0, 1, 2, 3}, {0, 1, 0.5, 1});
+  });
+  const FigureFile file(a);
+  EXPECT_EQ(file.kind(), FigureKind::pdf);
+  ASSERT_EQ(file.pageCount(), 1);
+  // 800 x 500 logical pixels at 96 dpi is 600 x 375 pt; at 100 dpi 833 x 521 pixels.
+  EXPECT_EQ(file.page(0).size(), QSize(833, 521));
+  EXPECT_EQ(comparePixels(file.page(0), FigureFile(a).page(0)).differingPixels, 0);
+  const FigureComparison same = compareFigureFiles(a, a, {});
+  EXPECT_TRUE(same.pixelsIdentical);
+  EXPECT_FALSE(same.differs);
+  const FigureComparison changed = compareFigureFiles(a, b, {});
+  EXPECT_TRUE(changed.differs);
+  ASSERT_EQ(changed.pages.size(), 1u);
+  EXPECT_GT(changed.pages[0].pixels.rms, kDefaultTolerance);
+  EXPECT_FALSE(changed.pages[0].diffPng.isEmpty());
+}
+
+}  // namespace
+}  // namespace koopinv::reports
