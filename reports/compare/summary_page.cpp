@@ -193,9 +193,7 @@ QString colour(QRgb rgb) { return QColor(rgb).name(); }
 QByteArray summaryHtml(const ComparisonSummary& summary) {
   std::map<SummaryEntry::Status, int> counts;
   for (const SummaryEntry& e : summary.entries) ++counts[e.status];
-  const int differing = counts[SummaryEntry::Status::differs] + counts[SummaryEntry::Status::missingInNew] +
-                        counts[SummaryEntry::Status::extraInNew];
-  const bool differs = differing > 0 || !summary.missingFiles.isEmpty() || !summary.extraFiles.isEmpty();
+  const bool differs = anyDifference(summary);
   QStringList parts;
   parts << QStringLiteral("%1 of %2 figures differ").arg(counts[SummaryEntry::Status::differs]).arg(summary.entries.size());
   if (counts[SummaryEntry::Status::missingInNew]) parts << QStringLiteral("%1 missing in NEW").arg(counts[SummaryEntry::Status::missingInNew]);
