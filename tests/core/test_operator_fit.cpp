@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "core/identification.h"
+#include "core/operator_fit.h"
 #include "fixed_matrix.h"
 
 namespace koopinv {
