@@ -44,6 +44,17 @@ QByteArray readWholeFile(const QString& path) {
   }
 }
 
+QByteArray readNamedFile(const QString& path) {
+  const QFileInfo info(path);
+  if (!info.exists()) throw InputError(path, QStringLiteral("no such file or directory"));
+  if (info.isDir()) throw InputError(path, QStringLiteral("is a directory, expected a file"));
+  try {
+    return readFileBytes(path);
+  } catch (const FileError& error) {
+    throw InputError(path, QStringLiteral("cannot be read (%1)").arg(error.reason()));
+  }
+}
+
 void writeWholeFile(const QString& path, const QByteArray& bytes, const QString& field) {
   try {
     writeFileAtomically(path, bytes);

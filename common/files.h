@@ -39,6 +39,11 @@ void writeFileAtomically(const QString& path, const QByteArray& bytes);
 /// ("cannot read the file: <reason>").
 QByteArray readWholeFile(const QString& path);
 
+/// The bytes of a figure or sidecar the user named (koopinv compare): an InputError on the path
+/// says "no such file or directory", "is a directory, expected a file" or "cannot be read
+/// (<reason>)".
+QByteArray readNamedFile(const QString& path);
+
 /// Writes `bytes` to a path the user named, whole or not at all; a failure is an InputError on
 /// `field` (the option that named the path, or empty): "cannot write '<path>': <reason>".
 void writeWholeFile(const QString& path, const QByteArray& bytes, const QString& field);

@@ -1,40 +1,28 @@
-# reports: figures and report documents, drawn from stored runs.
-#   report          renderReport: every file of a report folder
-#   report_model    the runs of a report as they were stored
-#   figure_views    what the figures and pages show of the runs
-#   figure_list     the figures of a report, their captions and plotted data
-#   figures/        one function per figure, and the pieces they are built from
-#   pages/          the text pages of report.pdf, as HTML
-#   report_pdf      report.pdf's layout
-#   sidecar         the data file beside each figure
-#   figure_export   PNG and PDF files of a figure, deterministic bytes
-#   style           the one style sheet: palette, fonts, sizes
-#   surface/        the OSMesa surface renderer
-#   compare/        figure regression (koopinv compare)
+# reports: figures and report documents, drawn from stored runs. Data flows one way, from the
+# rooms at the bottom to report.h at the top:
+#   base/       what every part builds on: the report model (report_model.h) and what figures
+#               and pages show of it (figure_views.h), the style sheet, the figure files and
+#               their sidecars
+#   figures/    one function per figure, and the plot pieces they share
+#   surface/    the OSMesa surface renderer
+#   pages/      the text pages of report.pdf, as HTML
+#   compare/    figure regression (koopinv compare)
+#   figure_list the figures of a report, their captions and plotted data
+#   report_pdf  report.pdf's layout
+#   report      renderReport: every file of a report folder
 #
 # OSMesa link order: Qt6::Gui brings GLVND's libOpenGL, which exports the same gl* symbols as
 # libOSMesa. The renderer therefore calls GL only through OSMesaGetProcAddress, and OSMesa is
 # listed first all the same.
 
 add_library(koopinv_reports STATIC
-  style.cpp
   report.cpp
-  figure_views.cpp
   figure_list.cpp
   report_pdf.cpp
-  sidecar.cpp
-  figure_export.cpp
-  figures/plot_helpers.cpp
-  figures/time_figures.cpp
-  figures/identification_figures.cpp
-  figures/sweep_figures.cpp
-  pages/html.cpp
-  pages/run_pages.cpp
-  pages/results_page.cpp
-  pages/beyond_pages.cpp
 )
-add_subdirectory(surface)
-add_subdirectory(compare)
+foreach(room base figures surface pages compare)
+  add_subdirectory(${room})
+endforeach()
 # Poppler's Qt 6 bindings rasterise PDF figures in process for koopinv compare.
 pkg_check_modules(PopplerQt6 REQUIRED IMPORTED_TARGET GLOBAL poppler-qt6)
 target_include_directories(koopinv_reports PUBLIC ${CMAKE_SOURCE_DIR})

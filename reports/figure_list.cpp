@@ -6,7 +6,7 @@
 #include <optional>
 #include <set>
 
-#include "reports/figure_views.h"
+#include "reports/base/figure_views.h"
 #include "reports/figures/figures.h"
 #include "reports/surface/surface_renderer.h"
 

@@ -11,8 +11,8 @@
 #include <QSize>
 #include <QString>
 
-#include "reports/report_model.h"
-#include "reports/sidecar.h"
+#include "reports/base/report_model.h"
+#include "reports/base/sidecar.h"
 
 class QCustomPlot;
 

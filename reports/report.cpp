@@ -10,11 +10,11 @@
 #include <qcustomplot.h>
 
 #include "common/files.h"
-#include "reports/figure_export.h"
+#include "reports/base/figure_export.h"
 #include "reports/figure_list.h"
 #include "reports/report_pdf.h"
-#include "reports/sidecar.h"
-#include "reports/style.h"
+#include "reports/base/sidecar.h"
+#include "reports/base/style.h"
 
 namespace koopinv::reports {
 namespace {

@@ -38,7 +38,7 @@
 #include <QString>
 #include <QStringList>
 
-#include "reports/report_model.h"
+#include "reports/base/report_model.h"
 
 namespace koopinv::reports {
 

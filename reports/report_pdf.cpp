@@ -12,10 +12,10 @@
 
 #include <qcustomplot.h>
 
-#include "reports/figure_export.h"
-#include "reports/figure_views.h"
+#include "reports/base/figure_export.h"
+#include "reports/base/figure_views.h"
 #include "reports/pages/pages.h"
-#include "reports/style.h"
+#include "reports/base/style.h"
 
 namespace koopinv::reports {
 namespace {

@@ -10,7 +10,7 @@
 #include <QByteArray>
 
 #include "reports/figure_list.h"
-#include "reports/report_model.h"
+#include "reports/base/report_model.h"
 
 namespace koopinv::reports {
 

@@ -1,4 +1,4 @@
-# The tests mirror the source tree: core/, app/ (study/, store/, rig/), reports/ (surface/,
+# The tests mirror the source tree: core/, common/, app/ (study/, store/, rig/), reports/ (surface/,
 # compare/), and cli/, the end-to-end tests of the real binary.
 find_package(GTest REQUIRED)
 include(GoogleTest)
@@ -23,6 +23,7 @@ function(koopinv_cli_test name)
 endfunction()
 
 add_subdirectory(core)
+add_subdirectory(common)
 add_subdirectory(app)
 add_subdirectory(reports)
 add_subdirectory(cli)

@@ -17,7 +17,7 @@
 #include "app/cli/command_line.h"
 #include "app/cli/commands.h"
 #include "app/cli/exit_codes.h"
-#include "app/run/report_builder.h"
+#include "app/report/report_builder.h"
 #include "app/run/run_executor.h"
 #include "app/run/run_output.h"
 #include "app/store/run_database.h"

@@ -4,10 +4,11 @@
 #include <cmath>
 #include <stdexcept>
 
-#include <QFile>
 #include <QLocale>
 
-#include "app/study/study_file.h"
+#include "common/errors.h"
+#include "common/files.h"
+#include "common/shortest_text.h"
 
 namespace koopinv::app {
 namespace {
@@ -106,9 +107,7 @@ CsvTable parseCsv(const QByteArray& text, const QString& path, const QStringList
 }
 
 CsvTable readCsv(const QString& path, const QStringList& required, const QStringList& optional) {
-  QFile file(path);
-  if (!file.open(QIODevice::ReadOnly)) throw InputError(path, "cannot read the file: " + file.errorString());
-  return parseCsv(file.readAll(), path, required, optional);
+  return parseCsv(readWholeFile(path), path, required, optional);
 }
 
 QByteArray csvText(const QStringList& header, const std::vector<std::vector<double>>& columns) {
@@ -123,7 +122,7 @@ QByteArray csvText(const QStringList& header, const std::vector<std::vector<doub
       if (c > 0) text += ',';
       const double x = columns[c][r];
       // Qt writes -0.0 as "0"; the sign is kept, as every other bit is.
-      text += x == 0.0 && std::signbit(x) ? QByteArray("-0") : QByteArray::number(x, 'g', QLocale::FloatingPointShortest);
+      text += x == 0.0 && std::signbit(x) ? QByteArray("-0") : shortestText(x).toLatin1();
     }
     text += '\n';
   }

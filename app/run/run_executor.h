@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "app/study/study_file.h"
+#include "app/study/loaded_study.h"
 #include "core/study.h"
 
 namespace koopinv::app {

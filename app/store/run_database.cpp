@@ -15,7 +15,7 @@
 
 #include <sqlite3.h>
 
-#include "app/study/study_file.h"
+#include "common/errors.h"
 #include "common/float64_bytes.h"
 
 namespace koopinv::app {

@@ -26,21 +26,12 @@
 #include <QJsonObject>
 #include <QString>
 
+#include "app/study/loaded_study.h"
 #include "common/errors.h"
 #include "core/study.h"
 
 namespace koopinv::app {
 
-struct LoadedStudy {
-  Study study;          ///< cases resolved
-  QJsonObject resolved; ///< the study with every default filled in; parses to the same Study
-  QString source;       ///< "built-in" or the file path
-  std::vector<std::string> warnings;  ///< e.g. a minimum-phase plant, as `plant: ...`
-  /// Per case of `study`: whether its time series are stored ("store_series").
-  std::vector<bool> storeSeries;
-  /// The study's "report" member in its explicit form (report_section.h); empty without one.
-  QJsonObject report;
-};
 
 /// Parses and validates a study document. `source` names it in messages and in the result.
 /// Throws InputError.

@@ -11,7 +11,7 @@
 #include <QLocale>
 
 #include "common/errors.h"
-#include "reports/sidecar.h"
+#include "reports/base/sidecar.h"
 
 namespace koopinv::reports {
 namespace {

@@ -8,7 +8,7 @@
 #include <QSize>
 
 #include "common/shortest_text.h"
-#include "reports/sidecar.h"
+#include "reports/base/sidecar.h"
 
 namespace koopinv::reports {
 namespace {

@@ -11,7 +11,7 @@
 #include <poppler-qt6.h>
 
 #include "common/errors.h"
-#include "reports/sidecar.h"
+#include "common/files.h"
 
 namespace koopinv::reports {
 namespace {

@@ -10,7 +10,7 @@
 #include <QStringList>
 
 #include "common/json_text.h"
-#include "reports/sidecar.h"
+#include "reports/base/sidecar.h"
 
 namespace koopinv::reports {
 namespace {

@@ -9,7 +9,7 @@
 #include "common/errors.h"
 #include "common/files.h"
 #include "reports/compare/comparison_text.h"
-#include "reports/sidecar.h"
+#include "reports/base/sidecar.h"
 
 namespace koopinv::reports {
 

@@ -20,7 +20,7 @@
 /// Entries (case, test reference) that diverged are drawn up to their divergence and marked.
 
 #include "core/regularisation.h"
-#include "reports/figure_views.h"
+#include "reports/base/figure_views.h"
 
 class QCustomPlot;
 

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include "reports/style.h"
+#include "reports/base/style.h"
 
 namespace koopinv::reports::plot {
 

@@ -14,7 +14,7 @@
 
 #include <qcustomplot.h>
 
-#include "reports/figure_views.h"
+#include "reports/base/figure_views.h"
 
 namespace koopinv::reports::plot {
 

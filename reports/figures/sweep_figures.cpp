@@ -13,7 +13,7 @@
 #include <qcustomplot.h>
 
 #include "reports/figures/plot_helpers.h"
-#include "reports/style.h"
+#include "reports/base/style.h"
 
 namespace koopinv::reports {
 

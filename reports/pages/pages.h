@@ -21,8 +21,8 @@
 
 #include <QString>
 
-#include "reports/figure_views.h"
-#include "reports/report_model.h"
+#include "reports/base/figure_views.h"
+#include "reports/base/report_model.h"
 
 namespace koopinv::reports::pages {
 

@@ -7,7 +7,7 @@
 
 #include <QFontMetricsF>
 
-#include "reports/style.h"
+#include "reports/base/style.h"
 
 namespace koopinv::reports::surface {
 namespace {

@@ -28,7 +28,7 @@
 
 #include "reports/surface/surface_camera.h"
 #include "reports/surface/surface_mesh.h"
-#include "reports/surface/surface_renderer.h"
+#include "reports/surface/surface_data.h"
 #include "reports/surface/surface_ticks.h"
 
 namespace koopinv::reports::surface {

@@ -19,7 +19,7 @@
 #include <Eigen/Core>
 
 #include "reports/surface/surface_camera.h"
-#include "reports/surface/surface_renderer.h"
+#include "reports/surface/surface_data.h"
 
 namespace koopinv::reports::surface {
 

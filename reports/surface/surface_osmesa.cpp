@@ -17,8 +17,8 @@
 #include <QPointF>
 #include <QString>
 
-#include "reports/style.h"
-#include "reports/surface/surface_renderer.h"
+#include "reports/base/style.h"
+#include "reports/surface/surface_data.h"
 
 namespace koopinv::reports::surface {
 namespace {

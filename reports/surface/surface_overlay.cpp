@@ -10,7 +10,7 @@
 #include <QRect>
 #include <QRectF>
 
-#include "reports/style.h"
+#include "reports/base/style.h"
 
 namespace koopinv::reports::surface {
 namespace {

@@ -7,7 +7,7 @@
 
 #include <QGuiApplication>
 
-#include "reports/style.h"
+#include "reports/base/style.h"
 #include "reports/surface/surface_layout.h"
 #include "reports/surface/surface_mesh.h"
 #include "reports/surface/surface_osmesa.h"

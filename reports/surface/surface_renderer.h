@@ -40,33 +40,12 @@
 /// Deterministic: the same data and size give the same pixels (llvmpipe is deterministic and
 /// nothing depends on time).
 
-#include <stdexcept>
-#include <vector>
-
-#include <Eigen/Core>
 #include <QImage>
 #include <QSize>
-#include <QString>
+
+#include "reports/surface/surface_data.h"
 
 namespace koopinv::reports {
-
-/// A surface z(x, y) on a rectangular grid; see the data convention above.
-struct SurfaceData {
-  std::vector<double> x, y;        ///< grid coordinates, strictly increasing (e.g. N and dt)
-  Eigen::MatrixXd z;               ///< y.size() x x.size(); non-finite = missing point (a hole)
-  QString xLabel, yLabel, zLabel;  ///< axis titles, e.g. "N", "dt (s)", "max |y - y_d|"
-  bool logZ = true;                ///< colour and height by log10(z)
-  QString title;                   ///< drawn above the figure; empty for none
-};
-
-/// OSMesa or GL failed, or the image came out blank.
-class RenderError : public std::runtime_error {
- public:
-  using runtime_error::runtime_error;
-};
-
-/// Largest accepted width or height of the image, in pixels.
-inline constexpr int kMaxSurfaceImageSide = 8192;
 
 /// A lit, colour-mapped (viridis) mesh with a box of axes, tick labels, axis titles and a
 /// colour bar, seen from a fixed oblique camera, as an opaque QImage (Format_ARGB32) of `size`.

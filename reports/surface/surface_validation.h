@@ -7,7 +7,7 @@
 
 #include <QSize>
 
-#include "reports/surface/surface_renderer.h"
+#include "reports/surface/surface_data.h"
 
 namespace koopinv::reports::surface {
 

@@ -35,9 +35,9 @@
 #include <QTemporaryDir>
 
 #include "common/files.h"
-#include "reports/figure_export.h"
+#include "reports/base/figure_export.h"
 #include "reports/report.h"
-#include "reports/style.h"
+#include "reports/base/style.h"
 
 // GoogleTest prints Qt's strings and dates readably in failure messages (found by ADL).
 void PrintTo(const QString& text, std::ostream* os) { *os << '"' << text.toStdString() << '"'; }

@@ -23,9 +23,9 @@
 #include "app/study/study_file.h"
 #include "core/study.h"
 #include "reports/compare/figure_comparison.h"
-#include "reports/figure_export.h"
+#include "reports/base/figure_export.h"
 #include "reports/figures/figures.h"
-#include "reports/style.h"
+#include "reports/base/style.h"
 
 namespace koopinv::reports {
 namespace {

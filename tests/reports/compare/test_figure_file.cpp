@@ -14,8 +14,8 @@
 
 #include "reports/compare/figure_comparison.h"
 #include "reports/compare/figure_file.h"
-#include "reports/figure_export.h"
-#include "reports/style.h"
+#include "reports/base/figure_export.h"
+#include "reports/base/style.h"
 #include "tests/reports/compare/compare_test_support.h"
 
 namespace koopinv::reports {

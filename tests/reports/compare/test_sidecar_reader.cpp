@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // reports/sidecar, read back: the checks that name the file and the field, the values decoded
-// bit for bit, the names of repeated series, the sidecar path of a figure, and the messages of
-// a file that cannot be read.
+// bit for bit, the names of repeated series, the sidecar path of a figure, and the message of a
+// missing sidecar.
 
 #include <cstdint>
 #include <limits>
@@ -15,7 +15,7 @@
 #include <QTemporaryDir>
 
 #include "common/errors.h"
-#include "reports/sidecar.h"
+#include "reports/base/sidecar.h"
 #include "tests/reports/compare/compare_test_support.h"
 
 namespace koopinv::reports {
@@ -133,15 +133,10 @@ TEST(SidecarPath, TheExtensionIsReplacedByJson) {
   EXPECT_EQ(sidecarPath(QStringLiteral("dir/figure")), QStringLiteral("dir/figure.json"));
 }
 
-TEST(ReadNamedFile, AMissingFileOrADirectoryIsNamed) {
+TEST(ReadSidecar, AMissingFileIsNamed) {
   const QTemporaryDir dir;
   const QString none = dir.filePath(QStringLiteral("none.json"));
-  EXPECT_EQ(testing::messageOf<InputError>([&] { readNamedFile(none); }), none + QStringLiteral(": no such file or directory"));
   EXPECT_EQ(testing::messageOf<InputError>([&] { readSidecar(none); }), none + QStringLiteral(": no such file or directory"));
-  EXPECT_EQ(testing::messageOf<InputError>([&] { readNamedFile(dir.path()); }), dir.path() + QStringLiteral(": is a directory, expected a file"));
-  const QString file = dir.filePath(QStringLiteral("a.bin"));
-  writeFile(file, QByteArray("\0\1\2", 3));
-  EXPECT_EQ(readNamedFile(file), QByteArray("\0\1\2", 3));
 }
 
 }  // namespace

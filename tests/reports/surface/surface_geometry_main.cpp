@@ -6,7 +6,7 @@
 
 #include <QGuiApplication>
 
-#include "reports/style.h"
+#include "reports/base/style.h"
 
 int main(int argc, char** argv) {
   if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");

@@ -17,7 +17,7 @@
 #include <QImage>
 #include <QRect>
 
-#include "reports/style.h"
+#include "reports/base/style.h"
 
 namespace koopinv::testing {
 

@@ -23,8 +23,8 @@
 #include <QRectF>
 #include <QTemporaryDir>
 
-#include "reports/figure_export.h"
-#include "reports/style.h"
+#include "reports/base/figure_export.h"
+#include "reports/base/style.h"
 #include "reports/surface/surface_camera.h"
 #include "reports/surface/surface_layout.h"
 #include "reports/surface/surface_mesh.h"

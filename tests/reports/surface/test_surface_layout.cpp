@@ -18,7 +18,7 @@
 #include <QRectF>
 #include <QStringList>
 
-#include "reports/style.h"
+#include "reports/base/style.h"
 #include "reports/surface/surface_camera.h"
 #include "reports/surface/surface_layout.h"
 #include "reports/surface/surface_mesh.h"

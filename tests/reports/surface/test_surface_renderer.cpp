@@ -21,7 +21,7 @@
 #include <QCryptographicHash>
 #include <QProcess>
 
-#include "reports/style.h"
+#include "reports/base/style.h"
 #include "reports/surface/surface_renderer.h"
 #include "tests/reports/surface/surface_examples.h"
 #include "tests/reports/surface/surface_pixels.h"

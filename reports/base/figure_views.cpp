@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "reports/figure_views.h"
+#include "reports/base/figure_views.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "reports/style.h"
+#include "reports/base/style.h"
 
 #include <algorithm>
 #include <array>

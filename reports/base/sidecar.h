@@ -75,9 +75,5 @@ QJsonObject readSidecar(const QString& path);
 /// The sidecar of a figure path: the same path with the extension replaced by .json.
 QString sidecarPath(const QString& figurePath);
 
-/// The bytes of a file named for reading (a sidecar, a figure to compare). Throws InputError on
-/// the path: "no such file or directory", "is a directory, expected a file" or "cannot be read
-/// (<Qt's reason>)".
-QByteArray readNamedFile(const QString& path);
 
 }  // namespace koopinv::reports

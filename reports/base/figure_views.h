@@ -15,7 +15,7 @@
 #include <QStringList>
 
 #include "core/study.h"
-#include "reports/report_model.h"
+#include "reports/base/report_model.h"
 
 namespace koopinv::reports {
 

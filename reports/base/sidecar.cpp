@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "reports/sidecar.h"
+#include "reports/base/sidecar.h"
 
 #include <cmath>
 #include <limits>
@@ -14,7 +14,7 @@
 #include "common/errors.h"
 #include "common/files.h"
 #include "common/float64_bytes.h"
-#include "reports/style.h"
+#include "reports/base/style.h"
 
 namespace koopinv::reports {
 
@@ -116,15 +116,5 @@ QString sidecarPath(const QString& figurePath) {
                           : figurePath.left(figurePath.size() - suffix.size()) + QStringLiteral("json");
 }
 
-QByteArray readNamedFile(const QString& path) {
-  const QFileInfo info(path);
-  if (!info.exists()) throw InputError(path, QStringLiteral("no such file or directory"));
-  if (info.isDir()) throw InputError(path, QStringLiteral("is a directory, expected a file"));
-  try {
-    return readFileBytes(path);
-  } catch (const FileError& error) {
-    throw InputError(path, QStringLiteral("cannot be read (%1)").arg(error.reason()));
-  }
-}
 
 }  // namespace koopinv::reports

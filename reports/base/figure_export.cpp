@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "reports/figure_export.h"
+#include "reports/base/figure_export.h"
 
 #include <functional>
 #include <stdexcept>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "app/run/report_builder.h"
+#include "app/report/report_builder.h"
 
 #include <set>
 
