@@ -13,6 +13,11 @@ koopinv_cli_test(koopinv_report_cli_tests
                  SOURCES test_report_cli.cpp test_report_store_cli.cpp test_report_command_cli.cpp test_report_beyond_cli.cpp
                  LIBRARIES Qt6::Core Qt6::Gui SQLite::SQLite3 TIMEOUT 120)
 
+# What a report says beyond its numbers: the study's "report" member, and a database stored
+# before the member existed, drawn as it was (against the golden figures).
+koopinv_cli_test(koopinv_report_presentation_cli_tests SOURCES test_report_presentation_cli.cpp
+                 LIBRARIES Qt6::Core Qt6::Gui TIMEOUT 120)
+
 # koopinv compare on real reports, the database changed with SQLite itself to make a report
 # whose data differs.
 koopinv_cli_test(koopinv_compare_cli_tests SOURCES test_compare_cli.cpp
