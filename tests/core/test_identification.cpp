@@ -203,5 +203,42 @@ TEST(ShiftedDesign, FiniteDifferencesNeedOneExperimentAndApproximateTheDerivativ
     EXPECT_LT((a.row(row) - b.row(row)).cwiseAbs().maxCoeff(), 5e-3 * a.row(row).cwiseAbs().maxCoeff()) << row;
 }
 
+TEST(Identification, MeasuredReadingsAreAveragedAsSimulatedOnesAre) {
+  // The average of repetitions given as readings (as koopinv identify reads them from files)
+  // is the simulated average, bit for bit: one assembly and one Monte Carlo mean serve both.
+  for (const Design design : {Design::per_basis, Design::shifted}) {
+    CaseSpec spec = testing::paperCase();
+    spec.identification.disturbance = Disturbance{0.2, 0.2, 0.01};
+    spec.identification.repetitions = 3;
+    spec.identification.design = design;
+    spec.identification.settle = 20.0;
+    const ExperimentPlan plan = experimentPlan(spec);
+    const Eigen::MatrixXd inputs = experimentInputs(spec.reference, plan);
+    const Discretisation disc = discretise(spec.plant, plan.step, plan.hold);
+    const std::uint64_t seed = 11;
+    std::vector<int> asked;
+    const Eigen::MatrixXd fromReadings = averagedOutputs(plan, 3, [&](int m) {
+      asked.push_back(m);
+      return simulateReadings(spec.plant, disc, inputs, plan, seed, m, readingSteps(plan));
+    });
+    EXPECT_EQ(asked, (std::vector<int>{0, 1, 2})) << "each repetition once, in order";
+    EXPECT_TRUE(testing::sameBits(fromReadings, averagedOutputs(spec.plant, disc, inputs, plan, seed)));
+    // One repetition is that repetition's O; readings of the wrong shape are refused.
+    EXPECT_TRUE(testing::sameBits(averagedOutputs(plan, 1, [&](int m) { return simulateReadings(spec.plant, disc, inputs, plan, seed, m, readingSteps(plan)); }),
+                                  measureOutputs(spec.plant, disc, inputs, plan, seed, 0)));
+    EXPECT_THROW(averagedOutputs(plan, 1, [](int) { return Eigen::MatrixXd(Eigen::MatrixXd::Zero(1, 1)); }), std::invalid_argument);
+    EXPECT_THROW(averagedOutputs(plan, 0, [](int) { return Eigen::MatrixXd(); }), std::invalid_argument);
+  }
+}
+
+TEST(Identification, DesiredOutputsAreTheTrainingReferenceAtTheSampleTimes) {
+  const CaseSpec spec = testing::paperCase();
+  const ExperimentPlan plan = experimentPlan(spec);
+  const Eigen::RowVectorXd Od = desiredOutputs(spec.reference, plan);
+  ASSERT_EQ(Od.size(), 100);
+  for (Eigen::Index j = 0; j < Od.size(); ++j)  // Eq. (27) at t_j = 50.5 + 0.5 j, on the grid (k step)
+    EXPECT_EQ(Od(j), std::sin(0.1 * (static_cast<double>(5050 + 50 * j) * 0.01))) << "j = " << j;
+}
+
 }  // namespace
 }  // namespace koopinv

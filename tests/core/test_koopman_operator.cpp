@@ -150,5 +150,32 @@ TEST(Operator, InputIsLinearInK) {
   }
 }
 
+TEST(Operator, BasisOnSamplesIsTheBasisOfTheSampledReferenceHeldBeyondItsEnds) {
+  const OperatorShape shape{3, 0.05, 2};
+  const double step = 0.01;
+  const Eigen::Index s = 5, n = 200;
+  const Reference ref = twoTones();
+  const Eigen::MatrixXd samples = referenceOnGrid(ref, step, 0, n - 1, shape.r);  // y_d, y_d', y_d''
+  const Eigen::MatrixXd sampled = basisOnSamples(samples, shape, s, -30, n + 40);
+  ASSERT_EQ(sampled.rows(), shape.size());
+  ASSERT_EQ(sampled.cols(), n + 40 + 30 + 1);
+  // Where every shifted sample lies inside the samples, it is the basis of the reference itself,
+  // bit for bit: the same values of y_d at the same grid times.
+  const Eigen::Index first = shape.N * s, last = n - 1 - (shape.N - 1) * s;  // d = N .. -N + 1
+  const Eigen::MatrixXd exact = basisOnGrid(ref, shape, step, s, first, last);
+  EXPECT_TRUE(sameBits(sampled.middleCols(first + 30, last - first + 1), exact));
+  // Beyond the ends, y_d is held at its first and last samples and its derivatives are zero.
+  for (Eigen::Index k = -30; k <= n + 40; ++k) {
+    for (int i = 0; i < 2 * shape.N; ++i) {
+      const Eigen::Index at = k - shape.shiftOf(i) * s;
+      const double expected = at < 0 ? samples(0, 0) : at >= n ? samples(0, n - 1) : samples(0, at);
+      ASSERT_EQ(sampled(i, k + 30), expected) << "row " << i << ", k = " << k;
+    }
+    for (int order = 1; order <= shape.r; ++order)
+      ASSERT_EQ(sampled(2 * shape.N + order - 1, k + 30), k < 0 || k >= n ? 0.0 : samples(order, k)) << "k = " << k;
+  }
+  EXPECT_THROW(basisOnSamples(samples.topRows(2), shape, s, 0, 10), std::invalid_argument);  // r = 2 needs 3 rows
+}
+
 }  // namespace
 }  // namespace koopinv

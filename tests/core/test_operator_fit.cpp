@@ -69,5 +69,22 @@ TEST(Identification, FitRejectsBadArguments) {
   EXPECT_THROW(fitOperator(O, Eigen::RowVectorXd::Ones(10), -1e-8), std::invalid_argument);
 }
 
+TEST(Identification, TheRankRuleKeepsTheSingularValuesAboveTheRelativeThreshold) {
+  // tau = 1e-8 with s_1 = 4: the cutoff is 4e-8 (exact in binary to the last bit is not needed:
+  // the values below are chosen well apart from it, and one equal to it).
+  const Eigen::VectorXd s{{4.0, 2.0, 5e-8, 3e-8, 0.0}};
+  EXPECT_EQ(keptRank(s, 1e-8), 3);
+  EXPECT_EQ(keptRank(s, 0.5), 1);     // 2 is not above 0.5 * 4: the rule is strict
+  EXPECT_EQ(keptRank(s, 0.4999), 2);
+  EXPECT_EQ(keptRank(Eigen::VectorXd{{4.0, 1.0}}, 0.25), 1);  // s_2 equal to tau s_1 is dropped
+  EXPECT_EQ(keptRank(Eigen::VectorXd::Zero(3), 1e-8), 0);  // a zero O keeps nothing
+  EXPECT_EQ(keptRank(Eigen::VectorXd(), 1e-8), 0);
+  // fitOperator reports the rank the rule gives.
+  const Eigen::MatrixXd O = fixedMatrix(4, 7, 3);
+  const Eigen::RowVectorXd Od = Eigen::RowVectorXd::LinSpaced(7, -1.0, 1.0);
+  const OperatorFit fit = fitOperator(O, Od, 1e-8);
+  EXPECT_EQ(fit.rank, keptRank(fit.singularValues, 1e-8));
+}
+
 }  // namespace
 }  // namespace koopinv

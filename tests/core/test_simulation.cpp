@@ -401,5 +401,27 @@ TEST(Simulation, InconsistentRequestsThrow) {
   EXPECT_THROW(discretise(p, 0.0, Hold::foh), std::invalid_argument);
 }
 
+TEST(Simulation, OneInputIsTheBatchOfOneExperiment) {
+  // simulateInput (tracking, the rig playing a feedforward input) is the batch of that one
+  // experiment recorded at every grid point, bit for bit, noise and divergence included.
+  const Plant p = testing::paperPlant();
+  const double h = 0.01;
+  const Eigen::RowVectorXd u = sampled([](double t) { return std::sin(0.3 * t) + 0.2; }, h, 500);
+  const Discretisation d = discretise(p, h, Hold::foh);
+  const std::uint64_t stream = streamKey(2, Phase::tracking, 0, 1);
+  for (const Disturbance& dist : {Disturbance{}, Disturbance{0.1, 0.05, 0.02}}) {
+    const BatchResult one = simulateInput(p, d, u, dist, stream, kInf);
+    const BatchResult batch = simulate(p, d, u, dist, {stream});
+    ASSERT_EQ(one.measured.cols(), u.size());
+    EXPECT_TRUE(testing::sameBits(one.measured, batch.measured));
+    EXPECT_TRUE(testing::sameBits(one.clean, batch.clean));
+    EXPECT_FALSE(one.diverged);
+  }
+  const BatchResult bounded = simulateInput(p, d, 1e3 * u, Disturbance{}, stream, 10.0);
+  EXPECT_TRUE(bounded.diverged);
+  EXPECT_EQ(bounded.divergedAt, simulate(p, d, 1e3 * u, {}, {stream}, 10.0).divergedAt);
+  EXPECT_THROW(simulateInput(p, d, Eigen::RowVectorXd(), Disturbance{}, stream, kInf), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace koopinv

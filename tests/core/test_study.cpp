@@ -245,5 +245,28 @@ TEST(Study, GridProblemsNameTheFieldOfEachOffGridQuantity) {
                      "inside the start transient (identification.settle = 45); expected t_1 >= 55, got 50.5"});
 }
 
+TEST(Study, IdentifyOperatorIsTheFitRunCaseMakes) {
+  // identifyOperator on the case's averaged outputs gives the K of runCase, bit for bit, for
+  // the plain fit and for the ridge fit: koopinv run and koopinv identify share it.
+  for (const bool ridge : {false, true}) {
+    CaseSpec spec = testing::paperCase();
+    spec.identification.disturbance = Disturbance{0.05, 0.05, 0.01};
+    spec.identification.repetitions = 2;
+    spec.identification.regularisation.ridge = ridge;
+    spec.identification.regularisation.choice = LambdaChoice::gcv;
+    const ExperimentPlan plan = experimentPlan(spec);
+    const Eigen::MatrixXd inputs = experimentInputs(trainingReference(spec), plan);
+    const Discretisation disc = discretise(spec.plant, plan.step, plan.hold);
+    const OperatorFit fit = identifyOperator(spec, plan, averagedOutputs(spec.plant, disc, inputs, plan, 5));
+    const std::vector<CaseResult> entries = runCase(spec, 5);
+    ASSERT_EQ(entries.size(), 1u);
+    EXPECT_TRUE(sameBits(fit.K, entries[0].fit.K)) << (ridge ? "ridge" : "plain");
+    EXPECT_EQ(fit.rank, entries[0].fit.rank);
+    EXPECT_EQ(fit.lambda, entries[0].fit.lambda);
+    EXPECT_EQ(ridge, fit.lambda > 0.0);
+    EXPECT_EQ(ridge, !fit.path.lambda.empty());
+  }
+}
+
 }  // namespace
 }  // namespace koopinv

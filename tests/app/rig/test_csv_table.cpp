@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Numeric CSV files (app/csv_table.h): lossless writing, what is tolerated (a byte-order mark,
+// Numeric CSV files (app/rig/csv_table.h): lossless writing, what is tolerated (a byte-order mark,
 // Windows line ends, blank lines, spaces, optional columns) and what is refused, with the line.
 #include <cmath>
 #include <limits>
@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "app/rig/csv_table.h"
-#include "app/study/study_file.h"
+#include "common/errors.h"
 
 namespace koopinv::app {
 namespace {
