@@ -121,7 +121,8 @@ Eigen::MatrixXd simulateReadings(const Plant& plant, const Discretisation& discr
 
 /// The measured output matrix O^m of one repetition m (0-based): p x J, the experiments of
 /// simulateReadings read at readingSteps(plan) and assembled (assembleOutputs). Simulates the
-/// plant; the method itself only sees the returned numbers.
+/// plant; the method itself only sees the returned numbers. The parameters are those of
+/// simulateReadings.
 Eigen::MatrixXd measureOutputs(const Plant& plant, const Discretisation& discretisation,
                                const Eigen::MatrixXd& inputs, const ExperimentPlan& plan,
                                std::uint64_t seed, int repetition);
@@ -138,7 +139,8 @@ Eigen::MatrixXd averagedOutputs(const ExperimentPlan& plan, int count, const Rep
 /// O of the plan's experiments simulated on the plant, averaged over its M repetitions
 /// (Theorem 2). Repetition m always uses the same streams, so the average over M = 5 includes
 /// the repetition of M = 1. Without a disturbance every repetition is the same experiment and one
-/// is simulated: averaging identical numbers would change nothing but round-off.
+/// is simulated: averaging identical numbers would change nothing but round-off. The parameters
+/// are those of simulateReadings.
 Eigen::MatrixXd averagedOutputs(const Plant& plant, const Discretisation& discretisation,
                                 const Eigen::MatrixXd& inputs, const ExperimentPlan& plan,
                                 std::uint64_t seed);

@@ -110,13 +110,13 @@ BatchResult simulateBatch(const Plant& plant, const Discretisation& disc,
   const Eigen::MatrixXd& U = *request.inputs;
   const Eigen::Index n = plant.order();
   const Eigen::Index m = U.rows();
-  const Eigen::Index K = request.steps;
+  const Eigen::Index last = request.steps;
   const Eigen::Index R = static_cast<Eigen::Index>(request.recordAt.size());
-  if (K < 0 || U.cols() <= K || disc.Phi.rows() != n || plant.x0.size() != n)
+  if (last < 0 || U.cols() <= last || disc.Phi.rows() != n || plant.x0.size() != n)
     throw std::invalid_argument("simulateBatch: inconsistent sizes");
   for (Eigen::Index i = 0; i < R; ++i) {
     const Eigen::Index k = request.recordAt[static_cast<std::size_t>(i)];
-    if (k < 0 || k > K || (i > 0 && k <= request.recordAt[static_cast<std::size_t>(i - 1)]))
+    if (k < 0 || k > last || (i > 0 && k <= request.recordAt[static_cast<std::size_t>(i - 1)]))
       throw std::invalid_argument("simulateBatch: recorded grid indices must increase within the grid");
   }
   const Disturbance& dist = request.disturbance;
@@ -156,7 +156,7 @@ BatchResult simulateBatch(const Plant& plant, const Discretisation& disc,
   Eigen::VectorXd w = Eigen::VectorXd::Zero(m);
   Eigen::Index next = 0;  // next recorded index
 
-  for (Eigen::Index k = 0; k <= K; ++k) {
+  for (Eigen::Index k = 0; k <= last; ++k) {
     const bool record = next < R && request.recordAt[static_cast<std::size_t>(next)] == k;
     if (record || checkDivergence) {
       y = feedthrough * U.col(k);
@@ -185,7 +185,7 @@ BatchResult simulateBatch(const Plant& plant, const Discretisation& disc,
       }
       if (record) ++next;
     }
-    if (k == K) break;
+    if (k == last) break;
 
     if (withW) {
       if (k % holdSteps == 0) {

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file simulation.h
-/// Simulation of the plant (2) on a uniform grid t_k = k h, k = 0..K (h the `step`).
+/// Simulation of the plant (2) on a uniform grid t_k = k h, k = 0..L (h the `step`, L the last
+/// grid index).
 ///
 /// Data convention (used throughout core): a time series is one row per signal and one column
 /// per grid point; a batch of m experiments is simulated at once as the m columns of the state.
@@ -24,7 +25,8 @@
 ///
 /// The process disturbance w is piecewise constant over each step under every method.
 ///
-/// Disturbances (Section V.B; ERRATA: h is scaled by the noise-free output):
+/// Disturbances (Section V.B, whose definition of h is circular as printed, h scaled by y itself;
+/// here h is scaled by the noise-free output C x):
 ///
 ///     w_k = a_w |u_k| xi_w,      h_k = a_h |C x_k| xi_h,       xi ~ U[-1, 1]
 ///
@@ -67,13 +69,13 @@ struct Disturbance {
   bool active() const { return w != 0.0 || h != 0.0; }
 };
 
-/// What to simulate: m experiments from x0 on the grid 0..K.
+/// What to simulate: m experiments from x0 on the grid 0..L.
 struct BatchRequest {
-  /// m x (at least K + 1) input samples u_k (one row per experiment).
+  /// m x (at least L + 1) input samples u_k (one row per experiment).
   const Eigen::MatrixXd* inputs = nullptr;
-  /// K: the last grid index simulated.
+  /// L: the last grid index simulated.
   Eigen::Index steps = 0;
-  /// Grid indices at which the output is recorded (increasing, each <= K).
+  /// Grid indices at which the output is recorded (increasing, each <= L).
   std::vector<Eigen::Index> recordAt;
   Disturbance disturbance;
   /// One stream key per experiment (used only when the disturbance is active).
@@ -95,9 +97,13 @@ BatchResult simulateBatch(const Plant& plant, const Discretisation& discretisati
                           const BatchRequest& request);
 
 /// One input u applied from x0 on the grid 0..u.size() - 1, the output recorded at every grid
-/// point: the single experiment of tracking, and of the rig playing a feedforward input. `stream`
-/// is its stream key (used only when the disturbance is active); it stops at divergenceBound
-/// as simulateBatch does (infinity: never).
+/// point: the single experiment of tracking, and of the rig playing a feedforward input.
+///
+/// @param plant, discretisation  the plant and discretise(plant, step, hold)
+/// @param u               the input samples u_k, one per grid point
+/// @param disturbance     w and h (simulation.h, Disturbances)
+/// @param stream          the experiment's stream key (used only when the disturbance is active)
+/// @param divergenceBound stop when |u| or |y| exceeds it, as simulateBatch does (infinity: never)
 BatchResult simulateInput(const Plant& plant, const Discretisation& discretisation,
                           const Eigen::Ref<const Eigen::RowVectorXd>& u, const Disturbance& disturbance,
                           std::uint64_t stream, double divergenceBound);

@@ -3,7 +3,7 @@
 /// @file study.h
 /// A study as plain data, and the computation of one case: identification (Eqs. (25)-(29),
 /// Theorem 2) followed by tracking (Eq. (9)). The field names are those of the study file
-/// (README, "Study files"); app/ reads and validates the file, core computes.
+/// (docs/study-files.md); app/ reads and validates the file, core computes.
 ///
 ///     study = name, seed, cases
 ///     case  = method, plant, relative_degree, reference, operator {N, dt}, simulation {step,
@@ -16,7 +16,8 @@
 ///         if method is koopman:
 ///             O   = averagedOutputs(...)        // M repetitions of the design's experiments,
 ///                                               //   driven by the training reference
-///             fit = fitOperator(O, O_d, ...)    // Eq. (29), or ridgeFit (regularisation.h)
+///             fit = identifyOperator(case, O)   // O_d (Eq. (27)), then Eq. (29) (operator_fit.h)
+///                                               //   or the ridge fit (regularisation.h)
 ///         for each test reference q:
 ///             u   = <K, Phi_q> (Eq. (9)), or the stable / causal inverse (model_inverse.h)
 ///             trk = trackInput(u, ...)          // stream (seed, tracking, 0, q), metrics on

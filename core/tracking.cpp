@@ -14,7 +14,7 @@ Tracking trackReference(const Plant& plant, const Discretisation& disc,
                         const Eigen::Ref<const Eigen::VectorXd>& K, const TrackingPlan& plan, std::uint64_t stream) {
   const Eigen::Index steps = plan.horizonSteps;
   if (basis.cols() <= steps) throw std::invalid_argument("trackReference: the basis is shorter than the horizon");
-  const Eigen::RowVectorXd u = operatorInput(K, basis.leftCols(steps + 1));  // 1 x (K+1), Eq. (9)
+  const Eigen::RowVectorXd u = operatorInput(K, basis.leftCols(steps + 1));  // 1 x (horizonSteps + 1), Eq. (9)
   return trackInput(plant, disc, reference, u, plan, stream);
 }
 

@@ -57,7 +57,7 @@ inline constexpr std::array<MetricField, 5> kTrackingMetrics{{
 
 struct TrackingPlan {
   double step = 0.0;
-  Eigen::Index horizonSteps = 0;            ///< K: grid 0..K
+  Eigen::Index horizonSteps = 0;            ///< the last grid index: grid 0..horizonSteps
   Eigen::Index dtSteps = 0;                 ///< dt / step
   Eigen::Index windowBegin = 0, windowEnd = 0;  ///< grid indices, inclusive
   std::vector<Eigen::Index> sampleSteps;    ///< identification sample times (grid indices)

@@ -23,7 +23,7 @@ QString shellWord(const QString& path) {
   return QLatin1Char('\'') + QString(path).replace(QLatin1Char('\''), QStringLiteral("'\\''")) + QLatin1Char('\'');
 }
 
-/// The measurement of a run of koopinv identify (app/rig_commands.cpp), as the report shows it.
+/// The measurement of a run of koopinv identify (app/cli/identify_command.cpp), as the report shows it.
 reports::Measurement measurementOf(const QJsonObject& stored) {
   reports::Measurement m;
   m.plan = stored[QStringLiteral("plan")].toString();

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// The machine (JSON) and human (text) forms of runs. Field names are the product's
-/// vocabulary: the same words as the study file, the README and, later, the database.
+/// vocabulary: the same words as the study file, the docs and the database.
 ///
 ///     {"runs": [{"study", "seed", "status", "cases": [{"label", "method", "status", "K",
 ///       "rank", "threshold", "singular_values", "residual", "experiments", "diverged_at",

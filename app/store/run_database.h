@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
-/// The run database: every run koopinv completes, in one SQLite file (README, "The run
-/// database"). Schema version 2:
+/// The run database: every run koopinv completes, in one SQLite file (docs/database.md).
+/// Schema version 2:
 ///
 ///     runs     (id, study, study_document, source, seed, status, started_at, finished_at,
 ///               wall_seconds, compute_seconds, threads, command, code_version, code_dirty,

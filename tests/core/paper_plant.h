@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file paper_plant.h
-/// The paper's plant and study settings (Section V.A; ERRATA: G = (0 0 0 1)^T), shared by the
+/// The paper's plant and study settings (Section V.A, with G = (0 0 0 1)^T), shared by the
 /// core tests so they are written once:
 ///
 ///     G(s) = (s - 1)(s + 2) / ((s + 0.5)(s + 1)(s^2 + 2 s + 2)),   r = 2
