@@ -23,6 +23,16 @@ inline QString compactJson(const QJsonValue& value) {
   return QString::fromUtf8(QJsonDocument(QJsonArray{value}).toJson(QJsonDocument::Compact)).mid(1).chopped(1);
 }
 
+/// `value` as a message or a comparison shows it: compact JSON text, "(absent)" for an undefined
+/// value (a field one side lacks), and, with `longest` > 0, cut to `longest` characters ending
+/// in "..." when longer.
+inline QString shownJson(const QJsonValue& value, qsizetype longest = 0) {
+  if (value.isUndefined()) return QStringLiteral("(absent)");
+  QString text = compactJson(value);
+  if (longest > 0 && text.size() > longest) text = text.left(longest - 3) + QStringLiteral("...");
+  return text;
+}
+
 namespace detail {
 inline void collectLeaves(const QJsonValue& value, const QString& path, bool intoArrays,
                           std::vector<std::pair<QString, QJsonValue>>& leaves) {

@@ -34,8 +34,8 @@ QStringList renderReport(const Report& report, const QString& directory, FigureF
   if (!QDir().mkpath(directory)) throw std::runtime_error("cannot create the folder " + directory.toStdString());
   const QDir dir(directory);
   // The files carry the time of the newest run, so they depend on the stored runs alone.
-  QDateTime created = report.runs.front().finished;
-  for (const ReportRun& run : report.runs) created = std::max(created, run.finished);
+  QDateTime created = report.runs.front().provenance.finished;
+  for (const ReportRun& run : report.runs) created = std::max(created, run.provenance.finished);
 
   const std::vector<FigureJob> jobs = figureJobs(report);
   QStringList written;

@@ -30,6 +30,14 @@ void parseOrThrow(QCommandLineParser& parser, const QStringList& arguments) {
   if (!parser.parse(arguments)) throw UsageError{parser.errorText()};
 }
 
+bool parseOrHelp(QCommandLineParser& parser, const QStringList& arguments, const QString& usage) {
+  parser.addOption({{QStringLiteral("h"), QStringLiteral("help")}, QStringLiteral("help")});
+  parseOrThrow(parser, arguments);
+  if (!parser.isSet(QStringLiteral("help"))) return false;
+  writeOut(usage);
+  return true;
+}
+
 QStringList parseSubcommand(QCommandLineParser& parser, const QStringList& arguments) {
   addDatabaseOption(parser);
   parser.addOption({{QStringLiteral("h"), QStringLiteral("help")}, QStringLiteral("help")});

@@ -22,6 +22,10 @@ void writeJson(const QJsonObject& object);
 /// (QCommandLineParser::process() would exit 1 on them).
 void parseOrThrow(QCommandLineParser& parser, const QStringList& arguments);
 
+/// Adds -h/--help, parses the command's options (parseOrThrow) and, when help was asked for,
+/// writes `usage` to stdout: returns whether it did, and the command then ends with success.
+bool parseOrHelp(QCommandLineParser& parser, const QStringList& arguments, const QString& usage);
+
 /// Parses the options of a sub-command (runs list, db check, ...) with --db PATH and --help
 /// added; returns the positional arguments after the sub-command's name.
 QStringList parseSubcommand(QCommandLineParser& parser, const QStringList& arguments);

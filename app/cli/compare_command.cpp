@@ -57,12 +57,7 @@ int compareCommand(const QStringList& arguments) {
   parser.addOption({QStringLiteral("out"), QStringLiteral("the summary folder"), QStringLiteral("DIR")});
   parser.addOption({QStringLiteral("json"), QStringLiteral("machine-readable output")});
   parser.addOption({QStringLiteral("update"), QStringLiteral("replace the references that differ")});
-  parser.addOption({{QStringLiteral("h"), QStringLiteral("help")}, QStringLiteral("help")});
-  parseOrThrow(parser, arguments);
-  if (parser.isSet(QStringLiteral("help"))) {
-    writeOut(kCompareUsage.arg(shortestText(reports::kDefaultTolerance)));
-    return kSuccess;
-  }
+  if (parseOrHelp(parser, arguments, kCompareUsage.arg(shortestText(reports::kDefaultTolerance)))) return kSuccess;
   reports::CompareOptions options;
   options.tolerance = nonNegativeOption(parser, QStringLiteral("tolerance"), reports::kDefaultTolerance,
                                         QStringLiteral("an RMS on 0-255 pixel values"));

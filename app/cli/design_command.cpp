@@ -29,12 +29,7 @@ int designCommand(const QStringList& arguments) {
   QCommandLineParser parser;
   parser.addOption({QStringLiteral("out"), QStringLiteral("the plan folder"), QStringLiteral("DIR")});
   parser.addOption({QStringLiteral("case"), QStringLiteral("the case"), QStringLiteral("LABEL")});
-  parser.addOption({{QStringLiteral("h"), QStringLiteral("help")}, QStringLiteral("help")});
-  parseOrThrow(parser, arguments);
-  if (parser.isSet(QStringLiteral("help"))) {
-    writeOut(kDesignUsage);
-    return kSuccess;
-  }
+  if (parseOrHelp(parser, arguments, kDesignUsage)) return kSuccess;
   const QStringList words = parser.positionalArguments();
   if (words.size() != 1) throw UsageError{QStringLiteral("design: expected one study, got %1 arguments").arg(words.size())};
   if (!parser.isSet(QStringLiteral("out"))) throw UsageError{QStringLiteral("design: expected --out DIR, the folder of the plan")};

@@ -44,12 +44,7 @@ int feedforwardCommand(const QStringList& arguments) {
   parser.addOption({QStringLiteral("case"), QStringLiteral("the case"), QStringLiteral("LABEL")});
   parser.addOption({QStringLiteral("span"), QStringLiteral("the time span of a JSON reference"), QStringLiteral("A,B")});
   addDatabaseOption(parser);
-  parser.addOption({{QStringLiteral("h"), QStringLiteral("help")}, QStringLiteral("help")});
-  parseOrThrow(parser, arguments);
-  if (parser.isSet(QStringLiteral("help"))) {
-    writeOut(kFeedforwardUsage);
-    return kSuccess;
-  }
+  if (parseOrHelp(parser, arguments, kFeedforwardUsage)) return kSuccess;
   const QStringList words = parser.positionalArguments();
   if (words.size() != 1) throw UsageError{QStringLiteral("feedforward: expected one run id, got %1 arguments").arg(words.size())};
   if (!parser.isSet(QStringLiteral("reference"))) throw UsageError{QStringLiteral("feedforward: expected --reference REF (a .json reference or a .csv of t,y_d)")};

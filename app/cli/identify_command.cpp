@@ -55,12 +55,7 @@ int identifyCommand(const QStringList& arguments) {
   parser.addOption({QStringLiteral("interpolate"), QStringLiteral("interpolate between samples")});
   parser.addOption({QStringLiteral("json"), QStringLiteral("machine-readable output")});
   addDatabaseOption(parser);
-  parser.addOption({{QStringLiteral("h"), QStringLiteral("help")}, QStringLiteral("help")});
-  parseOrThrow(parser, arguments);
-  if (parser.isSet(QStringLiteral("help"))) {
-    writeOut(kIdentifyUsage);
-    return kSuccess;
-  }
+  if (parseOrHelp(parser, arguments, kIdentifyUsage)) return kSuccess;
   const QStringList words = parser.positionalArguments();
   if (words.size() != 1) throw UsageError{QStringLiteral("identify: expected one plan folder, got %1 arguments").arg(words.size())};
   const auto started = std::chrono::system_clock::now();

@@ -26,12 +26,7 @@ int reportCommand(const QStringList& arguments) {
   parser.addOption({QStringLiteral("out"), QStringLiteral("the report folder"), QStringLiteral("DIR"), QStringLiteral("koopinv-out")});
   parser.addOption({QStringLiteral("format"), QStringLiteral("pdf, png or all"), QStringLiteral("FORMAT"), QStringLiteral("all")});
   addDatabaseOption(parser);
-  parser.addOption({{QStringLiteral("h"), QStringLiteral("help")}, QStringLiteral("help")});
-  parseOrThrow(parser, arguments);
-  if (parser.isSet(QStringLiteral("help"))) {
-    writeOut(kReportUsage);
-    return kSuccess;
-  }
+  if (parseOrHelp(parser, arguments, kReportUsage)) return kSuccess;
   const QString format = parser.value(QStringLiteral("format"));
   reports::FigureFormats formats = reports::FigureFormats::all;
   if (format == QStringLiteral("pdf")) {

@@ -112,12 +112,7 @@ int runCommand(const QStringList& arguments) {
   parser.addOption({QStringLiteral("no-report"), QStringLiteral("render no report")});
   parser.addOption({QStringLiteral("out"), QStringLiteral("the report folder"), QStringLiteral("DIR")});
   addDatabaseOption(parser);
-  parser.addOption({{QStringLiteral("h"), QStringLiteral("help")}, QStringLiteral("help")});
-  parseOrThrow(parser, arguments);
-  if (parser.isSet(QStringLiteral("help"))) {
-    writeOut(kRunUsage);
-    return kSuccess;
-  }
+  if (parseOrHelp(parser, arguments, kRunUsage)) return kSuccess;
   const bool json = parser.isSet(QStringLiteral("json"));
   const std::optional<std::vector<std::uint64_t>> seeds = seedOption(parser);
   const int threads = threadOption(parser);

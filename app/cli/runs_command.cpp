@@ -204,10 +204,6 @@ int showCommand(const QStringList& arguments) {
   return kSuccess;
 }
 
-QString compact(const QJsonValue& value) {
-  return value.isUndefined() ? QStringLiteral("(absent)") : compactJson(value);
-}
-
 /// The leaves that differ between a and b, as {"path", "a", "b"}.
 QJsonArray differences(const QJsonObject& a, const QJsonObject& b) {
   const std::vector<std::pair<QString, QJsonValue>> left = jsonLeaves(a, true), right = jsonLeaves(b, true);
@@ -221,8 +217,8 @@ QJsonArray differences(const QJsonObject& a, const QJsonObject& b) {
     result.append(QJsonObject{{QStringLiteral("path"), path},
                               {QStringLiteral("a"), values.first.isUndefined() ? QJsonValue() : values.first},
                               {QStringLiteral("b"), values.second.isUndefined() ? QJsonValue() : values.second},
-                              {QStringLiteral("a_text"), compact(values.first)},
-                              {QStringLiteral("b_text"), compact(values.second)}});
+                              {QStringLiteral("a_text"), shownJson(values.first)},
+                              {QStringLiteral("b_text"), shownJson(values.second)}});
   }
   return result;
 }

@@ -69,12 +69,7 @@ int simulateRigCommand(const QStringList& arguments) {
   parser.addOption({QStringLiteral("case"), QStringLiteral("the case"), QStringLiteral("LABEL")});
   parser.addOption({QStringLiteral("apply"), QStringLiteral("an input to apply"), QStringLiteral("FILE")});
   parser.addOption({{QStringLiteral("o"), QStringLiteral("output")}, QStringLiteral("the output file of --apply"), QStringLiteral("FILE")});
-  parser.addOption({{QStringLiteral("h"), QStringLiteral("help")}, QStringLiteral("help")});
-  parseOrThrow(parser, arguments);
-  if (parser.isSet(QStringLiteral("help"))) {
-    writeOut(kSimulateRigUsage);
-    return kSuccess;
-  }
+  if (parseOrHelp(parser, arguments, kSimulateRigUsage)) return kSuccess;
   const QStringList words = parser.positionalArguments();
   const bool apply = parser.isSet(QStringLiteral("apply"));
   if (words.size() != (apply ? 1 : 2))

@@ -15,13 +15,9 @@ namespace koopinv::app {
 int studiesCommand(const QStringList& arguments) {
   QCommandLineParser parser;
   parser.addOption({QStringLiteral("json"), QStringLiteral("machine-readable output")});
-  parser.addOption({{QStringLiteral("h"), QStringLiteral("help")}, QStringLiteral("help")});
-  parseOrThrow(parser, arguments);
-  const QStringList positional = parser.positionalArguments();
-  if (parser.isSet(QStringLiteral("help"))) {
-    writeOut(QStringLiteral("Usage: koopinv studies [--json]\n       koopinv studies show NAME\n"));
+  if (parseOrHelp(parser, arguments, QStringLiteral("Usage: koopinv studies [--json]\n       koopinv studies show NAME\n")))
     return kSuccess;
-  }
+  const QStringList positional = parser.positionalArguments();
   if (positional.isEmpty()) {
     QJsonArray list;
     QString text;

@@ -73,8 +73,7 @@ reports::ReportRun reportRun(const StoredRun& stored) {
   run.study = stored.study;
   run.source = stored.source;
   run.seed = stored.seed;
-  const RunProvenance& p = stored.provenance;
-  run.command = p.command;
+  run.provenance = stored.provenance;
   if (!stored.measurement.isEmpty()) {
     // Identified from measured files: replayed from the same files, not by a simulation.
     run.measurement = measurementOf(stored.measurement);
@@ -85,18 +84,6 @@ reports::ReportRun reportRun(const StoredRun& stored) {
     const QString study = stored.source == QStringLiteral("built-in") ? stored.study : stored.source;
     run.replay = QStringLiteral("koopinv run %1 --seed %2").arg(study).arg(stored.seed);
   }
-  run.started = p.started;
-  run.finished = p.finished;
-  run.wallSeconds = p.wallSeconds;
-  run.computeSeconds = p.computeSeconds;
-  run.threads = p.threads;
-  run.codeVersion = p.codeVersion;
-  run.codeDirty = p.codeDirty;
-  run.eigenVersion = p.eigenVersion;
-  run.qtVersion = p.qtVersion;
-  run.sqliteVersion = p.sqliteVersion;
-  run.compiler = p.compiler;
-  run.host = p.host;
   // The stored study, read back: the cases exactly as they were run.
   const LoadedStudy loaded = parseStudy(QJsonDocument(stored.document).toJson(), QStringLiteral("run %1").arg(stored.id));
   run.description = QString::fromStdString(loaded.study.description);

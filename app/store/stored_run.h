@@ -14,21 +14,11 @@
 #include <QString>
 
 #include "app/run/run_executor.h"
+#include "common/provenance.h"
 #include "core/study.h"
 
 namespace koopinv::app {
 
-/// Where and with what a run was computed.
-struct RunProvenance {
-  QDateTime started, finished;  ///< UTC
-  double wallSeconds = 0.0;
-  double computeSeconds = 0.0;
-  int threads = 1;
-  QString command;  ///< the command line that made the run
-  QString codeVersion;  ///< git describe of the build
-  bool codeDirty = false;
-  QString eigenVersion, qtVersion, sqliteVersion, compiler, host;
-};
 
 /// The environment of this process (versions, host), without times and command.
 RunProvenance currentProvenance();

@@ -32,12 +32,7 @@ bool inRange(double x, Range range) {
 
 }  // namespace
 
-QString compact(const QJsonValue& value) {
-  QString inner = compactJson(value);
-  constexpr qsizetype kLongest = 60;
-  if (inner.size() > kLongest) inner = inner.left(kLongest - 3) + QStringLiteral("...");
-  return inner;
-}
+QString compact(const QJsonValue& value) { return shownJson(value, 60); }
 
 [[noreturn]] void reject(const Node& node, const QString& expected) {
   if (node.missing())

@@ -14,6 +14,7 @@
 #include <QString>
 #include <QStringList>
 
+#include "common/provenance.h"
 #include "core/study.h"
 
 namespace koopinv::reports {
@@ -54,14 +55,8 @@ struct ReportRun {
   std::int64_t id = 0;
   QString study, description, source;
   std::uint64_t seed = 0;
-  QString command;  ///< the command that made the run
-  QString replay;   ///< a command that replays it
-  QDateTime started, finished;
-  double wallSeconds = 0.0, computeSeconds = 0.0;
-  int threads = 1;
-  QString codeVersion;
-  bool codeDirty = false;
-  QString eigenVersion, qtVersion, sqliteVersion, compiler, host;
+  QString replay;          ///< a command that replays it
+  RunProvenance provenance;  ///< when, where and with what it was computed (and the command)
   std::vector<std::pair<QString, QString>> settings;  ///< the resolved study, by JSON path
   std::vector<CaseSpec> specs;      ///< per entry (case, test reference): entrySpec
   std::vector<CaseResult> results;  ///< per entry, with the series

@@ -35,13 +35,7 @@ const SidecarSeries* timeOf(const std::vector<SidecarSeries>& series, const QStr
 }
 
 /// A field's value as a note shows it (SidecarNote).
-QString noteText(const QJsonValue& value) {
-  if (value.isUndefined()) return QStringLiteral("(absent)");
-  QString text = compactJson(value);
-  constexpr qsizetype kLongest = 100;
-  if (text.size() > kLongest) text = text.left(kLongest - 3) + QStringLiteral("...");
-  return text;
-}
+QString noteText(const QJsonValue& value) { return shownJson(value, 100); }
 
 /// The fields other than the series that differ, those that explain a change of pixels first:
 /// who drew the figure, with what, from which runs.

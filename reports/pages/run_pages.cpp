@@ -16,8 +16,8 @@ namespace {
 /// The code version, saying when the build's tree had uncommitted changes (git describe marks
 /// that with -dirty already; a build without git does not).
 QString codeText(const ReportRun& run) {
-  const bool marked = run.codeVersion.endsWith(QStringLiteral("-dirty"));
-  return run.codeVersion + (run.codeDirty && !marked ? QStringLiteral(" (uncommitted changes)") : QString());
+  const bool marked = run.provenance.codeVersion.endsWith(QStringLiteral("-dirty"));
+  return run.provenance.codeVersion + (run.provenance.codeDirty && !marked ? QStringLiteral(" (uncommitted changes)") : QString());
 }
 
 QString matrixText(const Eigen::MatrixXd& M) {
@@ -45,7 +45,7 @@ QString titleSection(const Report& report) {
                 .arg(run.id)
                 .arg(esc(run.study))
                 .arg(run.seed)
-                .arg(run.started.toUTC().toString(QStringLiteral("yyyy-MM-dd HH:mm:ss")),
+                .arg(run.provenance.started.toUTC().toString(QStringLiteral("yyyy-MM-dd HH:mm:ss")),
                      esc(codeText(run)));
   }
   html += QStringLiteral("</table><p>Every number and figure of this report is drawn from the runs stored in <tt>%1</tt>; "
@@ -116,7 +116,7 @@ QString reproducibilitySection(const Report& report) {
                                 "<tr><th>run</th><th>replay</th><th>made by</th></tr>")
                      .arg(QLatin1String(kTableStyle));
   for (const ReportRun& run : report.runs)
-    html += QStringLiteral("<tr><td>%1</td><td><tt>%2</tt></td><td><tt>%3</tt></td></tr>").arg(run.id).arg(esc(run.replay), esc(run.command));
+    html += QStringLiteral("<tr><td>%1</td><td><tt>%2</tt></td><td><tt>%3</tt></td></tr>").arg(run.id).arg(esc(run.replay), esc(run.provenance.command));
   html += QStringLiteral("</table>");
   if (std::any_of(report.runs.begin(), report.runs.end(), [](const ReportRun& r) { return r.measurement.has_value(); }))
     html += QStringLiteral("<p>A run identified from measurements is replayed from the same files: koopinv identify checks the "
@@ -128,10 +128,10 @@ QString reproducibilitySection(const Report& report) {
   for (const ReportRun& run : report.runs) {
     html += QStringLiteral("<tr><td>%1</td><td>%2</td><td>%3</td><td>%4</td><td>%5</td><td>%6</td><td>%7</td><td>%8 / %9</td><td>%10</td></tr>")
                 .arg(run.id)
-                .arg(esc(codeText(run)), esc(run.eigenVersion),
-                     esc(run.qtVersion), esc(run.sqliteVersion), esc(run.compiler), esc(run.host), number(run.wallSeconds, 3),
-                     number(run.computeSeconds, 3))
-                .arg(run.threads);
+                .arg(esc(codeText(run)), esc(run.provenance.eigenVersion),
+                     esc(run.provenance.qtVersion), esc(run.provenance.sqliteVersion), esc(run.provenance.compiler), esc(run.provenance.host), number(run.provenance.wallSeconds, 3),
+                     number(run.provenance.computeSeconds, 3))
+                .arg(run.provenance.threads);
   }
   return html + QStringLiteral("</table>");
 }

@@ -116,19 +116,19 @@ Report smallReport() {
   run.description = QStringLiteral("A hand-built run for the report's unit test");
   run.source = QStringLiteral("built-in");
   run.seed = 3;
-  run.command = QStringLiteral("koopinv run unit-study");
+  run.provenance.command = QStringLiteral("koopinv run unit-study");
   run.replay = QStringLiteral("koopinv run unit-study --seed 3");
-  run.started = QDateTime(QDate(2026, 1, 2), QTime(3, 4, 5), Qt::UTC);
-  run.finished = run.started.addSecs(2);
-  run.wallSeconds = 2.0;
-  run.computeSeconds = 1.5;
-  run.threads = 2;
-  run.codeVersion = QStringLiteral("v0-test");
-  run.eigenVersion = QStringLiteral("3.4.0");
-  run.qtVersion = QString::fromLatin1(qVersion());
-  run.sqliteVersion = QStringLiteral("3.40.1");
-  run.compiler = QStringLiteral("test compiler");
-  run.host = QStringLiteral("test host");
+  run.provenance.started = QDateTime(QDate(2026, 1, 2), QTime(3, 4, 5), Qt::UTC);
+  run.provenance.finished = run.provenance.started.addSecs(2);
+  run.provenance.wallSeconds = 2.0;
+  run.provenance.computeSeconds = 1.5;
+  run.provenance.threads = 2;
+  run.provenance.codeVersion = QStringLiteral("v0-test");
+  run.provenance.eigenVersion = QStringLiteral("3.4.0");
+  run.provenance.qtVersion = QString::fromLatin1(qVersion());
+  run.provenance.sqliteVersion = QStringLiteral("3.40.1");
+  run.provenance.compiler = QStringLiteral("test compiler");
+  run.provenance.host = QStringLiteral("test host");
   run.settings = {{QStringLiteral("seed"), QStringLiteral("3")},
                   {QStringLiteral("operator.N"), QString::number(kN)},
                   {QStringLiteral("operator.dt"), QStringLiteral("0.5")}};
@@ -242,7 +242,7 @@ TEST(RenderReport, WritesTheFilesItReturnsReportPdfFirst) {
   // Title and plant pages, the three figures two to a page, the reproducibility block.
   EXPECT_GE(info.pages, 4);
   EXPECT_EQ(info.creator, QStringLiteral("koopinv"));
-  EXPECT_EQ(info.created.toString(Qt::ISODate), smallReport().runs.front().finished.toString(Qt::ISODate));
+  EXPECT_EQ(info.created.toString(Qt::ISODate), smallReport().runs.front().provenance.finished.toString(Qt::ISODate));
   QTemporaryDir scratch;
   const Outcome raster = runProgram(QStringLiteral("pdftoppm"), {QStringLiteral("-r"), QStringLiteral("30"), QStringLiteral("-png"),
                                                                  written.front(), scratch.filePath(QStringLiteral("page"))});
@@ -256,7 +256,7 @@ TEST(RenderReport, WritesTheFilesItReturnsReportPdfFirst) {
     EXPECT_GT(inkFraction(png), 0.02) << stem.toStdString();  // measured 4 to 11%: not blank
     const PdfInfo figure = pdfInfo(QDir(out).filePath(stem + QStringLiteral(".pdf")));
     EXPECT_EQ(figure.pages, 1) << stem.toStdString();
-    EXPECT_EQ(figure.created.toString(Qt::ISODate), smallReport().runs.front().finished.toString(Qt::ISODate)) << stem.toStdString();
+    EXPECT_EQ(figure.created.toString(Qt::ISODate), smallReport().runs.front().provenance.finished.toString(Qt::ISODate)) << stem.toStdString();
   }
 }
 
