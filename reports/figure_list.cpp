@@ -130,11 +130,14 @@ std::vector<FigureJob> FigureList::jobs() {
     if (studies.insert(run.study).second) shown.push_back(&run);
 
   // First the figures a study's "report" member captions (the paper's Figures 1-3 for the paper's
-  // studies): tracking and error, then Monte Carlo.
+  // studies): tracking and error, then Monte Carlo. A caption applies to the figures the run
+  // draws anyway (below): it orders and prefixes them, it does not choose them.
+  const auto tracked = [](const ReportRun& run) { return !hasTestReferences(run) && !isMonteCarlo(run); };
   for (const ReportRun* run : shown)
-    if (run->presentation.draws()) addTracking(*run, run->presentation.trackingCaption, run->presentation.errorCaption);
+    if (tracked(*run) && run->presentation.draws()) addTracking(*run, run->presentation.trackingCaption, run->presentation.errorCaption);
   for (const ReportRun* run : shown)
-    if (!run->presentation.monteCarloCaption.isEmpty()) addMonteCarlo(*run, run->presentation.monteCarloCaption + QStringLiteral(": "));
+    if (isMonteCarlo(*run) && !hasTestReferences(*run) && !run->presentation.monteCarloCaption.isEmpty())
+      addMonteCarlo(*run, run->presentation.monteCarloCaption + QStringLiteral(": "));
   for (const ReportRun* run : shown) addSweep(*run);
   for (const ReportRun* run : shown) addRepetitionSweep(*run);
   for (const ReportRun* run : shown) {

@@ -1,13 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
-/// The koopinv command line:
-///
-///     koopinv --help | --version
-///     koopinv studies [--json]                  the built-in studies
-///     koopinv studies show NAME                 the study file, a template for users
-///     koopinv run [STUDY...] [--seed N | --seeds A-B] [--threads N] [--check] [--json]
-///
-/// Output goes to stdout, messages to stderr. Exit codes: app/exit_codes.h.
+/// @file cli.h
+/// The koopinv command line: `koopinv --help | --version | COMMAND ...`, each command in a file
+/// of its own (commands.h lists them). Output goes to stdout, messages to stderr; a rejected
+/// input (InputError, UsageError) is named on stderr with exit code 2, anything else is an
+/// internal failure, exit code 3 (exit_codes.h).
 
 #include <QStringList>
 

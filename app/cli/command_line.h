@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
-/// What every command of the command line shares: output, usage errors, option parsing and the
-/// choice of the run database.
+/// @file command_line.h
+/// What every command of the command line shares: output on stdout and stderr, option parsing
+/// (with --help), the choice of the run database, seeds and ids read from options. Rejected
+/// options are UsageErrors (common/errors.h).
 
 #include <cstdint>
 

@@ -18,6 +18,7 @@
 #include "common/json_text.h"
 #include "app/store/run_database.h"
 #include "app/run/run_output.h"
+#include "app/study/report_section.h"
 #include "app/study/study_file.h"
 
 namespace koopinv::app {
@@ -235,7 +236,8 @@ int diffCommand(const QStringList& arguments) {
   const StoredRun b = db.loadRun(idB, false);
 
   // Each study read back and resolved by this koopinv: the fields a newer schema fills in with
-  // their defaults (an older run's design, method, training reference) are no difference.
+  // their defaults (an older run's design, method, training reference) are no difference, and
+  // neither is how a report presents the study (its "report" member).
   const auto resolved = [](const StoredRun& run) {
     try {
       return parseStudy(QJsonDocument(run.document).toJson(), QStringLiteral("run %1").arg(run.id)).resolved;
@@ -243,7 +245,7 @@ int diffCommand(const QStringList& arguments) {
       return run.document;  // as stored, when this koopinv cannot read it
     }
   };
-  QJsonObject parametersA = resolved(a), parametersB = resolved(b);
+  QJsonObject parametersA = withoutPresentation(resolved(a)), parametersB = withoutPresentation(resolved(b));
   parametersA[QStringLiteral("seed")] = static_cast<qint64>(a.seed);
   parametersB[QStringLiteral("seed")] = static_cast<qint64>(b.seed);
   const QJsonArray parameters = differences(parametersA, parametersB);

@@ -15,6 +15,7 @@
 #include "app/rig/csv_table.h"
 #include "app/rig/measurements.h"
 #include "app/rig/plan.h"
+#include "app/study/report_section.h"
 #include "app/study/study_file.h"
 #include "common/files.h"
 #include "core/number_text.h"
@@ -92,7 +93,9 @@ int simulateRigCommand(const QStringList& arguments) {
   QCommandLineParser named;
   named.addOption({QStringLiteral("case"), QString(), QStringLiteral("LABEL")});
   named.parse({QStringLiteral("koopinv"), QStringLiteral("--case"), planned});
-  if (singleCaseDocument(loaded, chooseCase(loaded, named)) != plan.manifest[QStringLiteral("study")].toObject())
+  // How the study's report presents it is no part of the experiments.
+  if (withoutPresentation(singleCaseDocument(loaded, chooseCase(loaded, named))) !=
+      withoutPresentation(plan.manifest[QStringLiteral("study")].toObject()))
     throw InputError(QDir(words[1]).filePath(kManifest),
                      QStringLiteral("the plan was designed for another version of case '%1' (its study differs from %2's): design it again")
                          .arg(planned, words.front()));

@@ -57,11 +57,12 @@ reports::StudyPresentation presentationOf(const QJsonObject& section) {
   return p;
 }
 
-/// The "report" member a stored run is drawn with: its study document's. A document stored
-/// before studies had the member has none; when its study is a built-in one, the built-in
-/// study's member is used, so such runs are drawn as they were (the paper's captions and claims).
+/// The "report" member a stored run is drawn with: its study document's. A run of a built-in
+/// study stored before studies had the member has none: it takes the member of the built-in
+/// study of its name, so it is drawn as it was (the paper's captions and claims). A study file of
+/// the user's without the member has none.
 QJsonObject reportSectionOf(const StoredRun& stored, const LoadedStudy& loaded) {
-  if (stored.document.contains(QStringLiteral("report"))) return loaded.report;
+  if (stored.document.contains(QStringLiteral("report")) || stored.source != QStringLiteral("built-in")) return loaded.report;
   if (const std::optional<QByteArray> text = builtinStudyText(stored.study))
     return parseStudy(*text, QStringLiteral("built-in")).report;
   return {};

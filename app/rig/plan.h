@@ -32,7 +32,7 @@
 
 namespace koopinv::app {
 
-/// The manifest's file name, and the format it declares.
+/// The manifest's file name.
 inline const QString kManifest = QStringLiteral("manifest.json");
 
 /// Times in a CSV match a grid time within this relative tolerance (17 significant digits

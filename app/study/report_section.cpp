@@ -37,3 +37,12 @@ QJsonObject readReportSection(const Node& node) {
 }
 
 }  // namespace koopinv::app::studyfile
+
+namespace koopinv::app {
+
+QJsonObject withoutPresentation(QJsonObject document) {
+  document.remove(QStringLiteral("report"));
+  return document;
+}
+
+}  // namespace koopinv::app

@@ -17,7 +17,8 @@
 ///       "note": "..."                            a paragraph after the metrics table
 ///     }
 ///
-/// Every member is optional; a string must not be empty.
+/// `captions`, `claim` and `note` are each optional; a claim needs its `kind` and `text`, and a
+/// `bound` for max-error and relative-bound. A string must not be empty.
 
 #include <QJsonObject>
 
@@ -29,3 +30,12 @@ namespace koopinv::app::studyfile {
 QJsonObject readReportSection(const Node& node);
 
 }  // namespace koopinv::app::studyfile
+
+namespace koopinv::app {
+
+/// A study document without its "report" member: what is computed, not how its report presents
+/// it. Two documents that differ only there describe the same experiments and numbers (a plan
+/// stays valid, runs diff finds no parameter changed).
+QJsonObject withoutPresentation(QJsonObject document);
+
+}  // namespace koopinv::app

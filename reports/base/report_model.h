@@ -2,7 +2,7 @@
 #pragma once
 /// @file report_model.h
 /// The report model: every run of one report as it was stored, plain values the app loads from
-/// the run database (app/run/report_builder.h). Figures and pages are drawn from these alone;
+/// the run database (app/report/report_builder.h). Figures and pages are drawn from these alone;
 /// nothing here recomputes a study.
 
 #include <cstdint>

@@ -16,7 +16,7 @@
 ///   summary_page.h          the summary page, index.html
 ///   update_plan.h           --update: what is replaced, and the copies
 ///
-/// The sidecar format itself, written and read, is reports/sidecar.h's.
+/// The sidecar format itself, written and read, is reports/base/sidecar.h's.
 
 #include "reports/compare/comparison_folder.h"
 #include "reports/compare/comparison_text.h"

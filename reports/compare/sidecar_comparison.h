@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file sidecar_comparison.h
-/// Two figures compared by the data they plot: their sidecars (reports/sidecar.h). The data
+/// Two figures compared by the data they plot: their sidecars (reports/base/sidecar.h). The data
 /// check tells "the numbers changed" apart from "only the rasterisation changed" (a new font,
 /// FreeType, Qt or QCustomPlot, another machine).
 ///

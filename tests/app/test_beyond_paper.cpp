@@ -89,6 +89,15 @@ TEST_F(Generalization, EveryCaseHasOneEntryPerTestReferenceLabelledCaseSlashRefe
       EXPECT_EQ(other, -1) << "y_d differs from the test reference at t = " << e.tracking.t(std::max<Eigen::Index>(other, 0));
     }
   }
+  // The study as the acceptance describes it: three test references, and the per-basis case's
+  // 2N + r = 42 experiments.
+  const CaseSpec& perBasis = caseOf(*n20, "multisine per-basis");
+  const std::vector<CaseResult> entries = runCase(perBasis, 1);
+  ASSERT_EQ(entries.size(), 3u);
+  EXPECT_EQ(entries[0].label, "multisine per-basis / smooth step");
+  EXPECT_EQ(entries[1].label, "multisine per-basis / fast step");
+  EXPECT_EQ(entries[2].label, "multisine per-basis / multisine");
+  EXPECT_EQ(entries[0].experiments, 42);
 }
 
 TEST_F(Generalization, MultisineTrainedOperatorTracksAnUnseenSmoothStep) {

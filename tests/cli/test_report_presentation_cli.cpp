@@ -8,6 +8,8 @@
 #include <gtest/gtest.h>
 
 #include <QDir>
+#include <QJsonArray>
+#include <QJsonObject>
 #include <QFile>
 #include <QTemporaryDir>
 
@@ -27,6 +29,13 @@ Outcome ok(const QString& dir, const QStringList& arguments) {
   const Outcome outcome = koopinvIn(dir, arguments);
   EXPECT_EQ(outcome.exitCode, 0) << arguments.join(QLatin1Char(' ')).toStdString() << "\n" << outcome.err.toStdString();
   return outcome;
+}
+
+/// The text of a PDF in drawing order, white space folded (a table cell may wrap over lines).
+QByteArray readFile(const QString& path) {
+  QFile file(path);
+  EXPECT_TRUE(file.open(QIODevice::ReadOnly)) << path.toStdString();
+  return file.readAll();
 }
 
 /// The text of a PDF in drawing order, white space folded (a table cell may wrap over lines).
@@ -55,8 +64,21 @@ TEST(ReportPresentation, ADatabaseFromBeforeTheReportMemberIsDrawnAsItWas) {
                                "the paper's claim", "max error at most 1e-8 (exact data)", "error < 0.05 max |y_d| (Section V.B)",
                                "samples yes, noise-free yes, grid", "error falls as M grows (Theorem 2)", "For paper-disturbed, \"samples\""})
     EXPECT_TRUE(report.contains(QString::fromUtf8(expected))) << "report.pdf lacks: " << expected;
-  // The figure files carry the same captions.
-  EXPECT_TRUE(QFile(dir.filePath(QStringLiteral("pdf/paper-1/fig1-tracking.json"))).exists());
+  // The figure files carry the captions of the golden figures (compare notes a changed caption
+  // but does not fail on it, so they are compared here).
+  const QStringList sidecars = QDir(kGolden).entryList({QStringLiteral("*.json")}, QDir::Files, QDir::Name);
+  ASSERT_GE(sidecars.size(), 10);
+  for (const QString& name : sidecars)
+    EXPECT_EQ(jsonObject(readFile(QDir(dir.filePath(QStringLiteral("pdf/paper-1"))).filePath(name)))[QStringLiteral("caption")],
+              jsonObject(readFile(QDir(kGolden).filePath(name)))[QStringLiteral("caption")])
+        << name.toStdString();
+
+  // A new run of a study, against one stored before the member: how the report presents the
+  // study is no parameter of it, so runs diff finds the two runs' parameters the same.
+  ok(dir.path(), {QStringLiteral("run"), QStringLiteral("paper-disturbed"), QStringLiteral("--db"), db, QStringLiteral("--no-report")});
+  const Outcome diff = ok(dir.path(), {QStringLiteral("runs"), QStringLiteral("diff"), QStringLiteral("2"), QStringLiteral("4"),
+                                       QStringLiteral("--json"), QStringLiteral("--db"), db});
+  EXPECT_EQ(jsonObject(diff.out)[QStringLiteral("parameters")].toArray(), QJsonArray()) << diff.out.toStdString();
 }
 
 /// A small study of the paper's plant: noise-free, 10 s of tracking.
@@ -88,7 +110,7 @@ TEST(ReportPresentation, AStudyNamesItsOwnCaptionsAndClaimAndAStudyWithoutHasNon
   EXPECT_TRUE(withMember.contains(QStringLiteral("As in Smith (2020), Fig. 4: y, its noise-free part"))) << withMember.toStdString();
   EXPECT_TRUE(withMember.contains(QStringLiteral("Smith's claim")));
   EXPECT_TRUE(withMember.contains(QStringLiteral("error below 1e-3")));
-  EXPECT_TRUE(withMember.contains(QStringLiteral("holds")));  // noise-free: the error is far below 1e-3
+  EXPECT_TRUE(withMember.contains(QStringLiteral("error below 1e-3 holds")));  // noise-free: far below 1e-3
   EXPECT_TRUE(withMember.contains(QStringLiteral("Smith measured on a rig.")));
   EXPECT_FALSE(withMember.contains(QStringLiteral("the paper's")));
   EXPECT_FALSE(withMember.contains(QStringLiteral("report.claim"))) << "the member is not a setting";

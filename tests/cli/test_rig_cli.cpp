@@ -334,7 +334,7 @@ TEST_P(BadMeasurementTest, GetsItsMessageAndExitCode2AndNothingIsStored) {
   EXPECT_TRUE(readme.contains(documented)) << row.name << ": docs/real-plant.md lacks `" << documented.toStdString() << "`";
 }
 
-INSTANTIATE_TEST_SUITE_P(Readme, BadMeasurementTest, ::testing::ValuesIn(kBadMeasurements),
+INSTANTIATE_TEST_SUITE_P(Documented, BadMeasurementTest, ::testing::ValuesIn(kBadMeasurements),
                          [](const ::testing::TestParamInfo<BadMeasurement>& info) { return std::string(info.param.name); });
 
 TEST_F(Rig, InterpolationIsOnlyWhenAsked) {
@@ -372,6 +372,24 @@ TEST_F(Rig, SimulateRigAppliesOnlyThePlanOfItsStudyAndCase) {
                                  QStringLiteral("--out"), path(QStringLiteral("m"))});
   EXPECT_EQ(mixed.exitCode, 2);
   EXPECT_TRUE(mixed.err.contains("--apply: writes one file, -o FILE")) << mixed.err.toStdString();
+}
+
+TEST_F(Rig, APlanStaysValidWhenOnlyHowTheReportPresentsTheStudyChanges) {
+  QJsonObject presented = smallStudy();
+  presented[QStringLiteral("report")] = QJsonObject{{QStringLiteral("note"), QStringLiteral("first words")}};
+  ok({QStringLiteral("design"), writeStudy(QStringLiteral("small.json"), presented), QStringLiteral("--out"), path(QStringLiteral("plan"))});
+  // Another note, or none (a plan designed before studies had the member): the same experiments.
+  presented[QStringLiteral("report")] = QJsonObject{{QStringLiteral("note"), QStringLiteral("other words")}};
+  ok({QStringLiteral("simulate-rig"), writeStudy(QStringLiteral("renoted.json"), presented), path(QStringLiteral("plan")),
+      QStringLiteral("--out"), path(QStringLiteral("m1"))});
+  ok({QStringLiteral("simulate-rig"), writeStudy(QStringLiteral("plain.json"), smallStudy()), path(QStringLiteral("plan")),
+      QStringLiteral("--out"), path(QStringLiteral("m2"))});
+  for (const QString& name : QDir(path(QStringLiteral("m1"))).entryList(QDir::Files))
+    EXPECT_EQ(fileBytes(path(QStringLiteral("m1/") + name)), fileBytes(path(QStringLiteral("m2/") + name))) << name.toStdString();
+  // A change of the experiments is still refused.
+  presented[QStringLiteral("seed")] = 9;
+  EXPECT_EQ(koopinv({QStringLiteral("simulate-rig"), writeStudy(QStringLiteral("other.json"), presented), path(QStringLiteral("plan")),
+                     QStringLiteral("--out"), path(QStringLiteral("m3"))}).exitCode, 2);
 }
 
 TEST_F(Rig, FeedforwardRunsOnUntilTheDelayedCopiesHaveSettledAndRefusesAnInfiniteSpan) {

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// A tracking figure read by its pixels, as the report tests check that the desired output is
-/// drawn where the stored data says: the colours of reports/style.h, the plot area found from
+/// drawn where the stored data says: the colours of reports/base/style.h, the plot area found from
 /// the axis lines, and the dashed y_d curve followed column by column.
 
 #include <algorithm>
@@ -16,7 +16,7 @@
 
 namespace koopinv::testing::report_cli {
 
-/// The colour of the axis lines, ticks and labels (reports/style.h: axis = 60, 60, 60).
+/// The colour of the axis lines, ticks and labels (reports/base/style.h: axis = 60, 60, 60).
 inline bool isAxisGrey(QRgb p) { return std::abs(qRed(p) - 60) <= 12 && std::abs(qGreen(p) - 60) <= 12 && std::abs(qBlue(p) - 60) <= 12; }
 /// The desired output y_d is drawn black (dashed); everything else dark is the axis grey
 /// (60, 60, 60) or lighter, so "darker than 45 in every channel" is y_d.

@@ -44,7 +44,7 @@ Eigen::VectorXd analyticMinimumNormK(const CaseSpec& spec) {
 TEST(Identification, NoiseFreeIdentificationReproducesAnalyticMinimumNormK) {
   const CaseSpec spec = testing::paperCase();
   const CaseResult result = runCase(spec, 1).front();
-  EXPECT_EQ(result.fit.rank, 2);  // every shifted sine lies in span{sin, cos} (ERRATA)
+  EXPECT_EQ(result.fit.rank, 2);  // every shifted sine lies in span{sin, cos}
   EXPECT_EQ(result.experiments, 42);
   const Eigen::VectorXd expected = analyticMinimumNormK(spec);
   ASSERT_EQ(result.fit.K.size(), expected.size());

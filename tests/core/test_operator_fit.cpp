@@ -55,7 +55,7 @@ TEST(Identification, RankThresholdDropsSmallSingularValues) {
 
   const OperatorFit kept4 = fitOperator(O, Od, 1e-12);  // 1e-10 > 1e-12 * 3: kept
   EXPECT_EQ(kept4.rank, 4);
-  // Keeping the tiny singular value adds 0.5 / 1e-10 u4: K changes wildly (ERRATA) while the
+  // Keeping the tiny singular value adds 0.5 / 1e-10 u4: K changes wildly (why the threshold is explicit, operator_fit.h) while the
   // residual drops only by the v4 part.
   EXPECT_GT(kept4.K.norm(), 1e9);
   EXPECT_NEAR(kept4.residual, 0.3, 1e-5);  // 1e-5: the SVD's error in u4 is amplified by 1/s4

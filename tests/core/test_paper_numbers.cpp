@@ -50,7 +50,7 @@ TEST(PaperNumbers, PartitionIdentifiedFohTrackedIsAbout4e6) {
   spec.simulation.trackWith = Hold::foh;
   const CaseResult r = runCase(spec, 1).front();
   ASSERT_TRUE(r.tracking.metrics.has_value());
-  // ERRATA: the partition method is off by ~4e-6 (measured 4.3e-6, an O(step^2) output error on
+  // The paper's partition method is off by ~4e-6 (measured 4.3e-6, an O(step^2) output error on
   // this relative-degree-2 plant). [1e-6, 1e-5] keeps a factor ~2.5-4 either side.
   EXPECT_GE(r.tracking.metrics->maxAbsError, 1e-6);
   EXPECT_LE(r.tracking.metrics->maxAbsError, 1e-5);
@@ -66,7 +66,7 @@ TEST(PaperNumbers, DisturbedMeansOverSeeds) {
   EXPECT_GE(m.cleanMaxAbsError, 0.0015);
   EXPECT_LE(m.cleanMaxAbsError, 0.006);
   // Measured error on the fine grid: measured 0.05119. The 5% output noise alone reaches
-  // 0.05 |y| ~ 0.05 somewhere in 4951 points, plus the clean error: just above 0.05 (ERRATA).
+  // 0.05 |y| ~ 0.05 somewhere in 4951 points, plus the clean error: just above 0.05, not below it as the paper states.
   EXPECT_GE(m.maxAbsError, 0.050);
   EXPECT_LE(m.maxAbsError, 0.054);
   // At the paper's 100 sample points only: measured 0.04622, the paper's "< 0.05".

@@ -483,7 +483,7 @@ PaperData paperData(double level, std::uint64_t seed) {
 }
 
 TEST(Regularisation, PaperPlantNoisyIdentification) {
-  // Noise-free, O has rank 2 (ERRATA) and GCV leaves the fit alone.
+  // Noise-free, O has rank 2 (one sinusoid, operator_fit.h) and GCV leaves the fit alone.
   const PaperData clean = paperData(0.0, 1);
   const OperatorFit reference = fitOperator(clean.O, clean.Od, 1e-8);
   ASSERT_EQ(reference.rank, 2);

@@ -229,10 +229,10 @@ TEST(Simulation, PartitionDiffersFromFohByOrderStep) {
   EXPECT_NEAR(difference(lag, 0.01) / difference(lag, 0.005), 2.0, 0.2);
   EXPECT_NEAR(difference(paper, 0.01) / difference(paper, 0.005), 4.0, 0.4);
   // The relative-degree-1 bias: (h/2) |C B| max|u| = 0.015 on an output of amplitude
-  // 3 / sqrt(4.01) = 1.5, i.e. ~1% (ERRATA: "a visible bias"); 20% for the O(h^2) remainder.
+  // 3 / sqrt(4.01) = 1.5, i.e. ~1% (the paper's "visible bias" of its partition method); 20% for the O(h^2) remainder.
   EXPECT_NEAR(difference(lag, 0.01), 0.5 * 0.01 * 3.0, 0.2 * 0.015);
 
-  // Through runCase (ERRATA: about 4e-6 on the paper plant after the transient). The interval
+  // Through runCase (about 4e-6 on the paper plant after the transient). The interval
   // is a factor ~4-5 either side of the documented value: it catches a changed method (FOH
   // everywhere gives ~1e-11, ZOH ~1e-3) but not a harmless change in the last digit.
   CaseSpec spec = testing::paperCase();

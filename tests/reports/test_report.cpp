@@ -527,7 +527,7 @@ TEST(Viridis, EndsAndMiddleAreTheMapsColours) {
 
 int main(int argc, char** argv) {
   if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
-  // As koopinv's main does (reports/figure_export.h): Qt's PDFs are written in UTC, and Qt's
+  // As koopinv's main does (reports/base/figure_export.h): Qt's PDFs are written in UTC, and Qt's
   // runtime folder is a private one of this process (silencing XDG_RUNTIME_DIR warnings).
   qputenv("TZ", "UTC");
   tzset();

@@ -50,6 +50,12 @@ const BadInput kBadInputs[] = {
   {"ClaimWithoutBound", "report.claim.bound", nullptr, "report.claim.bound: required field is missing (expected a positive number)"},
   {"BoundOfFallingClaim", "report.claim", R"({"kind": "falls-with-repetitions", "text": "x", "bound": 1})", "report.claim.bound: applies to the kinds max-error and relative-bound, not falls-with-repetitions"},
   {"ClaimWithoutText", "report.claim.text", nullptr, "report.claim.text: required field is missing (expected a non-empty string)"},
+  {"CaptionsNotObject", "report.captions", R"("x")", R"(report.captions: expected an object, got "x")"},
+  {"CaptionNotString", "report.captions.error", "3", "report.captions.error: expected a non-empty string, got 3"},
+  {"ClaimNotObject", "report.claim", "3", "report.claim: expected an object, got 3"},
+  {"ZeroBound", "report.claim.bound", "0", "report.claim.bound: expected a positive number, got 0"},
+  {"EmptyHeading", "report.claim.heading", R"("")", R"(report.claim.heading: expected a non-empty string, got "")"},
+  {"EmptyNote", "report.note", R"("")", R"(report.note: expected a non-empty string, got "")"},
 
   {"MissingPlant", "plant", nullptr, "plant: required field is missing (expected an object)"},
   {"PlantNotObject", "plant", "[1, 2]", "plant: expected an object, got [1,2]"},
