@@ -392,6 +392,43 @@ TEST_F(Rig, APlanStaysValidWhenOnlyHowTheReportPresentsTheStudyChanges) {
                      QStringLiteral("--out"), path(QStringLiteral("m3"))}).exitCode, 2);
 }
 
+TEST_F(Rig, FeedforwardOfTheSampledReferenceIsFeedforwardOfTheReference) {
+  // Eq. (9) on a trajectory given as samples (a CSV with its derivatives) is Eq. (9) on the
+  // reference itself, bit for bit, wherever every shifted copy lies inside the samples: one
+  // operatorInput, and the samples are the doubles the reference gives on the grid.
+  const QString id = QString::number(identifiedOnTheRig(*this, writeStudy(QStringLiteral("small.json"), smallStudy()))[QStringLiteral("run_id")].toInteger());
+  write(QStringLiteral("sine.json"), R"({"kind": "sine", "amplitude": 1, "frequency": 0.3, "phase": 0})");
+  // sin(0.3 t) on the grid t_k = k 0.01, k = 0..3000, with its derivatives, each the very
+  // expression core/reference.cpp evaluates (so the CSV holds the same doubles, 17 digits each).
+  QByteArray csv = "t,y_d,y_d1,y_d2\n";
+  for (int k = 0; k <= 3000; ++k) {
+    const double angle = 0.3 * (static_cast<double>(k) * 0.01) + 0.0;
+    const double values[3] = {1.0 * std::pow(0.3, 0) * std::sin(angle), 1.0 * std::pow(0.3, 1) * std::cos(angle),
+                              -(1.0 * std::pow(0.3, 2)) * std::sin(angle)};
+    csv += QByteArray::number(static_cast<double>(k) * 0.01, 'g', 17);
+    for (const double v : values) csv += ',' + QByteArray::number(v, 'g', 17);
+    csv += '\n';
+  }
+  write(QStringLiteral("sine.csv"), csv);
+  ok({QStringLiteral("feedforward"), id, QStringLiteral("--reference"), path(QStringLiteral("sine.json")), QStringLiteral("--span"),
+      QStringLiteral("0,30"), QStringLiteral("-o"), path(QStringLiteral("from-json.csv"))});
+  ok({QStringLiteral("feedforward"), id, QStringLiteral("--reference"), path(QStringLiteral("sine.csv")), QStringLiteral("-o"),
+      path(QStringLiteral("from-csv.csv"))});
+  const std::vector<std::vector<double>> fromJson = rows(fileBytes(path(QStringLiteral("from-json.csv"))).value());
+  const std::vector<std::vector<double>> fromCsv = rows(fileBytes(path(QStringLiteral("from-csv.csv"))).value());
+  // Both start (N - 1) dt = 1 s before y_d moves, at t = -1 (grid index -100): row i is k = i - 100.
+  ASSERT_EQ(fromJson.front()[0], -1.0);
+  ASSERT_EQ(fromCsv.front()[0], -1.0);
+  // With N = 3 and dt = 50 steps, the copies at k - d 50, d = -2..3, lie in 0..3000 for k in 150..2900.
+  ASSERT_GT(fromJson.size(), 2900u + 100u);
+  ASSERT_GT(fromCsv.size(), 2900u + 100u);
+  for (std::size_t k = 150; k <= 2900; ++k) {
+    ASSERT_EQ(fromCsv[k + 100][1], fromJson[k + 100][1]) << "t = " << fromJson[k + 100][0];
+  }
+  // Outside, the CSV's trajectory is held at its ends and differs from the sine.
+  EXPECT_NE(fromCsv[100 + 10][1], fromJson[100 + 10][1]);
+}
+
 TEST_F(Rig, FeedforwardRunsOnUntilTheDelayedCopiesHaveSettledAndRefusesAnInfiniteSpan) {
   const QString study = writeStudy(QStringLiteral("small.json"), smallStudy());
   const QString id = QString::number(identifiedOnTheRig(*this, study)[QStringLiteral("run_id")].toInteger());
