@@ -1,4 +1,5 @@
-# core: the mathematics. Links Eigen only, so a stray Qt or SQLite include fails to compile.
+# core: the mathematics. Links Eigen and the standard library's threads only, so a stray Qt or SQLite
+# include fails to compile.
 add_library(koopinv_core STATIC
   plant.cpp
   reference.cpp
@@ -12,6 +13,9 @@ add_library(koopinv_core STATIC
   model_inverse.cpp
   regularisation.cpp
   differentiator.cpp
+  work_pool.cpp
 )
 target_include_directories(koopinv_core PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(koopinv_core PUBLIC Eigen3::Eigen)
+# The work pool uses std::thread: Threads::Threads is the standard library's own.
+find_package(Threads REQUIRED)
+target_link_libraries(koopinv_core PUBLIC Eigen3::Eigen Threads::Threads)
