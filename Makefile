@@ -1,6 +1,6 @@
 # koopinv: a thin wrapper over CMake.
 #   make report   install missing Debian packages, build, run the paper's study
-#   make test     the same set-up, then the whole test suite through CTest
+#   make test     the same set-up and the tests' packages, then the whole test suite through CTest
 #   make bench    build and run the benchmarks
 # SPDX-License-Identifier: GPL-3.0-or-later
 
@@ -15,16 +15,26 @@ PACKAGES := build-essential cmake pkg-config ninja-build git \
   libeigen3-dev libosmesa6-dev libsqlite3-dev fonts-dejavu-core poppler-utils \
   libgtest-dev libgmock-dev libbenchmark-dev libpoppler-qt6-dev
 
-.PHONY: all deps configure build report test bench clean
+# What only the tests need, on top of PACKAGES: a private Slurm cluster for the sharded-run
+# test (tests/slurm), and python3 to compare its databases. make test installs them as root;
+# make report does not.
+TEST_PACKAGES := slurm-wlm munge python3
+
+.PHONY: all deps test-deps configure build report test bench clean
 
 all: build
 
+# The packages of $(1) that are not installed, in the shell variable missing.
+define find_missing
+missing=""; \
+	for p in $(1); do \
+	  dpkg-query -W -f='$${db:Status-Status}' $$p 2>/dev/null | grep -qx installed || missing="$$missing $$p"; \
+	done
+endef
+
 deps:
 	@command -v dpkg-query >/dev/null 2>&1 || { echo "make deps: not a Debian system; install the equivalents of: $(PACKAGES)"; exit 0; }; \
-	missing=""; \
-	for p in $(PACKAGES); do \
-	  dpkg-query -W -f='$${db:Status-Status}' $$p 2>/dev/null | grep -qx installed || missing="$$missing $$p"; \
-	done; \
+	$(call find_missing,$(PACKAGES)); \
 	if [ -n "$$missing" ]; then \
 	  echo "make deps: installing missing Debian packages:$$missing"; \
 	  if [ "$$(id -u)" -eq 0 ]; then sudo=""; \
@@ -32,6 +42,27 @@ deps:
 	  else echo "make deps: packages missing ($$missing) and not root: run 'make deps' as root" >&2; exit 2; fi; \
 	  $$sudo apt-get update && \
 	  DEBIAN_FRONTEND=noninteractive $$sudo apt-get install -y --no-install-recommends $$missing; \
+	fi
+
+# Installed as root only: the Slurm test needs root and skips without it. The packages' own
+# services (munge, slurmctld, slurmd) are kept from starting while they install, so that no
+# system daemon is left running; the test starts its own on a private socket and ports.
+test-deps:
+	@command -v dpkg-query >/dev/null 2>&1 || { echo "make test-deps: not a Debian system; install the equivalents of: $(TEST_PACKAGES)"; exit 0; }; \
+	$(call find_missing,$(TEST_PACKAGES)); \
+	if [ -n "$$missing" ]; then \
+	  if [ "$$(id -u)" -ne 0 ]; then \
+	    echo "make test-deps: not root, not installing$$missing (the tests that need them are skipped)"; exit 0; \
+	  fi; \
+	  echo "make test-deps: installing missing Debian packages:$$missing"; \
+	  policy=/usr/sbin/policy-rc.d; \
+	  if [ ! -e $$policy ]; then \
+	    trap "rm -f $$policy" EXIT; \
+	    printf '#!/bin/sh\n# make test-deps: no service starts while packages install\nexit 101\n' > $$policy && \
+	    chmod 755 $$policy || exit 2; \
+	  fi; \
+	  apt-get update && \
+	  DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends $$missing; \
 	fi
 
 configure: deps
@@ -43,7 +74,7 @@ build: configure
 report: build
 	$(KOOPINV) run paper
 
-test: build
+test: build test-deps
 	ctest --test-dir $(BUILD_DIR) $(CTEST_FLAGS)
 
 bench: build
