@@ -67,7 +67,7 @@ stop_all() {
     # Cancel what is still queued or running so that no job step outlives its slurmd.
     scancel --quiet --user=root >/dev/null 2>&1
     for _ in $(seq 1 50); do
-      [ -z "$(squeue --noheader --states=all 2>/dev/null | grep -Ev ' (CD|F|CA|TO|NF|OOM|PR|BF|DL) ')" ] && break
+      [ -z "$(squeue --noheader --format=%i --states=PENDING,CONFIGURING,RUNNING,COMPLETING,SUSPENDED 2>/dev/null)" ] && break
       sleep 0.2
     done
   fi
@@ -220,6 +220,20 @@ cat "$dir/out/logs/merge.out"
   { cat "$dir/single.log"; fail "the single-process run failed"; }
 python3 "$source_dir/tests/slurm/compare_runs.py" "$dir/single.sqlite" "$dir/out/merged.sqlite" ||
   fail "the merged database differs from the single-process one"
+
+# The comparison sees one changed bit: the last bit of one stored sample of one series.
+cp "$dir/out/merged.sqlite" "$dir/changed.sqlite"
+python3 - "$dir/changed.sqlite" <<'EOF' || fail "cannot change a series in a copy of the merged database"
+import sqlite3, sys
+db = sqlite3.connect(sys.argv[1])
+row_id, data = db.execute("SELECT rowid, data FROM series WHERE count > 0 ORDER BY rowid LIMIT 1").fetchone()
+db.execute("UPDATE series SET data = ? WHERE rowid = ?", (bytes([data[0] ^ 1]) + data[1:], row_id))
+db.commit()
+EOF
+python3 "$source_dir/tests/slurm/compare_runs.py" "$dir/single.sqlite" "$dir/changed.sqlite" >"$dir/changed.log"
+code=$?
+[ "$code" -eq 1 ] || { cat "$dir/changed.log"; fail "compare_runs.py did not find a changed bit (exit $code)"; }
+echo "a changed bit in a copy: $(head -n 1 "$dir/changed.log")"
 
 # The merge refuses while the parts of a shard are missing.
 partial=()
