@@ -85,6 +85,7 @@ QJsonObject storedRunJson(const StoredRun& run) {
   json[QStringLiteral("source")] = run.source;
   json[QStringLiteral("study_document")] = run.document;
   json[QStringLiteral("measurement")] = run.measurement.isEmpty() ? QJsonValue() : QJsonValue(run.measurement);
+  json[QStringLiteral("merged_from")] = run.mergedFrom > 0 ? QJsonValue(run.mergedFrom) : QJsonValue();
   json[QStringLiteral("cases")] = cases;
   return json;
 }
@@ -166,6 +167,7 @@ int showCommand(const QStringList& arguments) {
               .arg(p.computeSeconds, 0, 'f', 3)
               .arg(p.threads);
   text += QStringLiteral("  command: %1\n").arg(p.command);
+  if (run.mergedFrom > 0) text += QStringLiteral("  merged from %1 shards\n").arg(run.mergedFrom);
   text += QStringLiteral("  code %1%2; Eigen %3, Qt %4, SQLite %5, %6; host %7\n")
               .arg(p.codeVersion, p.codeDirty ? QStringLiteral(" (uncommitted changes)") : QString(), p.eigenVersion,
                    p.qtVersion, p.sqliteVersion, p.compiler, p.host);

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <stdexcept>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -42,7 +43,8 @@ CREATE TABLE runs (
   sqlite_version  TEXT    NOT NULL,
   compiler        TEXT    NOT NULL,
   host            TEXT    NOT NULL,
-  measurement     TEXT                -- koopinv identify: the plan's manifest and the measured files' hashes (JSON); NULL when simulated
+  measurement     TEXT,               -- koopinv identify: the plan's manifest and the measured files' hashes (JSON); NULL when simulated
+  merged_from     INTEGER             -- N for a run assembled from N shards (koopinv db merge); NULL when computed in one process
 );
 CREATE INDEX runs_by_study ON runs (study, started_at);
 CREATE TABLE cases (
@@ -84,6 +86,18 @@ CREATE TABLE series (
 );
 )sql";
 
+/// The parts of a sharded study (koopinv run --shard I/N): in a shard file every run is a part,
+/// its cases the entries the shard computed, at their positions in the complete run.
+constexpr const char* kPartsTable = R"sql(
+CREATE TABLE parts (
+  run_id          INTEGER PRIMARY KEY REFERENCES runs (id) ON DELETE CASCADE,
+  shard_index     INTEGER NOT NULL,   -- I of --shard I/N, from 1
+  shard_count     INTEGER NOT NULL,   -- N
+  entry_count     INTEGER NOT NULL,   -- the entries of the complete run
+  CHECK (shard_index BETWEEN 1 AND shard_count)
+);
+)sql";
+
 /// From schema version 1: the entries of a case (one per test reference), the identification
 /// design and the ridge lambda. Rows of version 1 are single entries of the per-basis design.
 constexpr const char* kMigrationTo2 = R"sql(
@@ -95,6 +109,10 @@ UPDATE cases SET design = 'per-basis' WHERE method = 'koopman';
 ALTER TABLE cases ADD COLUMN lambda REAL;
 ALTER TABLE runs ADD COLUMN measurement TEXT;
 )sql";
+
+/// From schema version 2: the runs assembled from shards, and the parts of a sharded study
+/// (kPartsTable). The runs of version 2 were computed in one process.
+constexpr const char* kMigrationTo3 = "ALTER TABLE runs ADD COLUMN merged_from INTEGER;";
 
 /// The ridge trade-off as series of its case.
 struct PathField {
@@ -136,16 +154,61 @@ QJsonObject objectFromText(const QString& text) { return QJsonDocument::fromJson
 /// A database problem the user can act on: InputError (exit code 2) naming the file.
 [[noreturn]] void refuse(const QString& path, const QString& reason) { throw InputError(path, reason); }
 
+/// Whether `access` opens a file that must exist.
+bool mustExist(RunDatabase::Access access) {
+  return access != RunDatabase::Access::create && access != RunDatabase::Access::shard;
+}
+
+/// The refusals of a file of the wrong kind, at opening and when storing.
+const QString kHoldsParts = QStringLiteral(
+    "holds the parts of a sharded study (koopinv run --shard); assemble them with "
+    "'koopinv db merge OUT.sqlite SHARD...' first");
+const QString kHoldsRunsForShard = QStringLiteral(
+    "holds complete runs; koopinv run --shard stores its parts in a shard file of their own (--db shard-I.sqlite)");
+const QString kHoldsRunsForMerge = QStringLiteral(
+    "holds complete runs, not the parts of a sharded study: koopinv db merge assembles the shard files of koopinv run --shard");
+const QString kHoldsNoParts = QStringLiteral(
+    "holds no parts of a sharded study (koopinv run --shard I/N --db FILE stores them)");
+
+/// Whether the file holds parts, and whether it holds complete runs.
+std::pair<bool, bool> fileKind(Connection& db) {
+  Statement kind = db.prepare(
+      "SELECT EXISTS (SELECT 1 FROM parts), "
+      "EXISTS (SELECT 1 FROM runs r WHERE NOT EXISTS (SELECT 1 FROM parts p WHERE p.run_id = r.id))");
+  kind.step();
+  return {kind.integer(0) != 0, kind.integer(1) != 0};
+}
+
+/// The provenance of runs read from `select`, columns `first`... in the order started_at,
+/// finished_at, wall_seconds, compute_seconds, threads, command, code_version, code_dirty,
+/// eigen_version, qt_version, sqlite_version, compiler, host.
+RunProvenance readProvenance(const Statement& select, int first) {
+  RunProvenance p;
+  p.started = fromIso(select.text(first));
+  p.finished = fromIso(select.text(first + 1));
+  p.wallSeconds = select.real(first + 2);
+  p.computeSeconds = select.real(first + 3);
+  p.threads = static_cast<int>(select.integer(first + 4));
+  p.command = select.text(first + 5);
+  p.codeVersion = select.text(first + 6);
+  p.codeDirty = select.integer(first + 7) != 0;
+  p.eigenVersion = select.text(first + 8);
+  p.qtVersion = select.text(first + 9);
+  p.sqliteVersion = select.text(first + 10);
+  p.compiler = select.text(first + 11);
+  p.host = select.text(first + 12);
+  return p;
+}
+
 }  // namespace
 
 RunDatabase::RunDatabase(const QString& path, Access access) : path_(path) {
   const QFileInfo info(path);
-  if (access == Access::existing && !info.exists())
+  if (mustExist(access) && !info.exists())
     refuse(path, QStringLiteral("no such database (koopinv run creates it; --db PATH or KOOPINV_DB choose another)"));
   if (info.exists() && !info.isFile()) refuse(path, QStringLiteral("expected a database file, got a directory or special file"));
   try {
-    connection_.emplace(path, access == Access::create ? Connection::Mode::readWriteCreate
-                                                       : Connection::Mode::readWrite);
+    connection_.emplace(path, mustExist(access) ? Connection::Mode::readWrite : Connection::Mode::readWriteCreate);
   } catch (const DatabaseError& error) {
     refuse(path, QStringLiteral("cannot open or create the database here (%1)").arg(QString::fromUtf8(error.what())));
   }
@@ -175,12 +238,13 @@ void RunDatabase::prepareSchema(Access access) {
   auto [applicationId, version, objects] = header();
   // Empty: no application id, no schema version and nothing in it (a new or 0-byte file).
   if (applicationId == 0 && version == 0 && objects == 0) {
-    if (access == Access::existing) refuse(path_, QStringLiteral("not a koopinv database (it is empty)"));
+    if (mustExist(access)) refuse(path_, QStringLiteral("not a koopinv database (it is empty)"));
     db.execute("PRAGMA journal_mode = WAL");
     Transaction transaction(db);
     std::tie(applicationId, version, objects) = header();  // another process may have been first
     if (applicationId == 0 && version == 0 && objects == 0) {
       db.execute(kSchema);
+      db.execute(kPartsTable);
       // Pragmas take no bound parameters; the values are the constants of this class.
       db.execute(("PRAGMA application_id = " + std::to_string(kApplicationId)).c_str());
       db.execute(("PRAGMA user_version = " + std::to_string(kSchemaVersion)).c_str());
@@ -200,30 +264,120 @@ void RunDatabase::prepareSchema(Access access) {
                       .arg(kSchemaVersion));
   }
   if (version < 1) refuse(path_, QStringLiteral("unknown koopinv schema version %1").arg(version));
-  // Migrations from version v to v + 1, each inside a transaction with the version bump (a
-  // failed or interrupted migration leaves the file at version v).
-  if (version == 1) {
+  // The migrations from version v to the current one, all in one transaction with the version
+  // bump: a failed or interrupted migration leaves the file at version v.
+  if (version < kSchemaVersion) {
     Transaction transaction(db);
-    Statement current = db.prepare("PRAGMA user_version");
-    current.step();
-    if (current.integer(0) == 1) {  // another process may have migrated it meanwhile
-      db.execute(kMigrationTo2);
-      db.execute("PRAGMA user_version = 2");
+    {
+      Statement current = db.prepare("PRAGMA user_version");
+      current.step();
+      version = static_cast<int>(current.integer(0));  // another process may have migrated it meanwhile
     }
+    if (version == 1) db.execute(kMigrationTo2);
+    if (version <= 2) {
+      db.execute(kMigrationTo3);
+      db.execute(kPartsTable);
+    }
+    db.execute(("PRAGMA user_version = " + std::to_string(kSchemaVersion)).c_str());
     transaction.commit();
   }
   db.execute("PRAGMA foreign_keys = ON");
+  checkKind(access);
+}
+
+void RunDatabase::checkKind(Access access) {
+  const auto [parts, runs] = fileKind(*connection_);
+  switch (access) {
+    case Access::create:
+    case Access::existing:
+      if (parts) refuse(path_, kHoldsParts);
+      break;
+    case Access::shard:
+      if (runs) refuse(path_, kHoldsRunsForShard);
+      break;
+    case Access::shardInput:
+      if (runs) refuse(path_, kHoldsRunsForMerge);
+      if (!parts) refuse(path_, kHoldsNoParts);
+      break;
+    case Access::inspect:
+      break;
+  }
 }
 
 std::int64_t RunDatabase::storeRun(const StoredRun& run) {
+  Transaction transaction(*connection_);
+  if (fileKind(*connection_).first) refuse(path_, kHoldsParts);  // a shard process may have been first
+  const std::int64_t id = insertRun(run, nullptr);
+  transaction.commit();
+  return id;
+}
+
+std::vector<std::int64_t> RunDatabase::storeRuns(const std::function<std::optional<StoredRun>()>& next) {
+  Transaction transaction(*connection_);
+  if (fileKind(*connection_).first) refuse(path_, kHoldsParts);
+  std::vector<std::int64_t> ids;
+  for (std::optional<StoredRun> run = next(); run; run = next()) ids.push_back(insertRun(*run, nullptr));
+  transaction.commit();
+  return ids;
+}
+
+std::int64_t RunDatabase::storePart(const RunPart& part) {
+  // What storedPart makes; anything else is a defect of the caller, not of user input.
+  if (part.positions.size() != part.run.cases.size())
+    throw std::invalid_argument("storePart: expected one position per entry");
+  for (std::size_t i = 0; i < part.positions.size(); ++i)
+    if (part.positions[i] < 0 || part.positions[i] >= part.entryCount || (i > 0 && part.positions[i] <= part.positions[i - 1]))
+      throw std::invalid_argument("storePart: expected increasing positions below the entry count");
+  if (part.shardCount < 1 || part.shardIndex < 1 || part.shardIndex > part.shardCount)
+    throw std::invalid_argument("storePart: expected a shard I/N with 1 <= I <= N");
   Connection& db = *connection_;
   Transaction transaction(db);
+  if (fileKind(db).second) refuse(path_, kHoldsRunsForShard);  // a process storing runs may have been first
+  const std::int64_t id = insertRun(part.run, &part.positions);
+  db.prepare("INSERT INTO parts (run_id, shard_index, shard_count, entry_count) VALUES (?1, ?2, ?3, ?4)")
+      .bind(1, id)
+      .bind(2, static_cast<std::int64_t>(part.shardIndex))
+      .bind(3, static_cast<std::int64_t>(part.shardCount))
+      .bind(4, part.entryCount)
+      .run();
+  transaction.commit();
+  return id;
+}
+
+std::optional<std::int64_t> RunDatabase::findRun(const QJsonObject& studyDocument, std::uint64_t seed,
+                                                 const QString& codeVersion) {
+  Statement select = connection_->prepare(
+      "SELECT max(r.id) FROM runs r WHERE r.study_document = ?1 AND r.seed = ?2 AND r.code_version = ?3 "
+      "AND NOT EXISTS (SELECT 1 FROM parts p WHERE p.run_id = r.id)");
+  select.bind(1, objectText(studyDocument)).bind(2, static_cast<std::int64_t>(seed)).bind(3, codeVersion);
+  select.step();
+  if (select.isNull(0)) return std::nullopt;
+  return select.integer(0);
+}
+
+std::optional<std::int64_t> RunDatabase::findPart(const QJsonObject& studyDocument, std::uint64_t seed,
+                                                  const QString& codeVersion, int shardIndex, int shardCount) {
+  Statement select = connection_->prepare(
+      "SELECT max(r.id) FROM runs r JOIN parts p ON p.run_id = r.id WHERE r.study_document = ?1 AND r.seed = ?2 "
+      "AND r.code_version = ?3 AND p.shard_index = ?4 AND p.shard_count = ?5");
+  select.bind(1, objectText(studyDocument))
+      .bind(2, static_cast<std::int64_t>(seed))
+      .bind(3, codeVersion)
+      .bind(4, static_cast<std::int64_t>(shardIndex))
+      .bind(5, static_cast<std::int64_t>(shardCount));
+  select.step();
+  if (select.isNull(0)) return std::nullopt;
+  return select.integer(0);
+}
+
+std::int64_t RunDatabase::insertRun(const StoredRun& run, const std::vector<std::int64_t>* positions) {
+  Connection& db = *connection_;
   const RunProvenance& p = run.provenance;
   Statement insertRun = db.prepare(
         "INSERT INTO runs (study, study_document, source, seed, status, started_at, finished_at, "
         "wall_seconds, compute_seconds, threads, command, code_version, code_dirty, eigen_version, "
-        "qt_version, sqlite_version, compiler, host, measurement) "
-        "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19)");
+        "qt_version, sqlite_version, compiler, host, measurement, merged_from) "
+        "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20)");
   insertRun.bind(1, run.study)
       .bind(2, objectText(run.document))
       .bind(3, run.source)
@@ -247,6 +401,11 @@ std::int64_t RunDatabase::storeRun(const StoredRun& run) {
   } else {
     insertRun.bind(19, objectText(run.measurement));
   }
+  if (run.mergedFrom > 0) {
+    insertRun.bind(20, static_cast<std::int64_t>(run.mergedFrom));
+  } else {
+    insertRun.bindNull(20);
+  }
   insertRun.run();
   const std::int64_t runId = db.lastInsertId();
 
@@ -260,7 +419,7 @@ std::int64_t RunDatabase::storeRun(const StoredRun& run) {
     const CaseResult& c = run.cases[i].result;
     insertCase.reset();
     insertCase.bind(1, runId)
-        .bind(2, static_cast<std::int64_t>(i))
+        .bind(2, positions ? (*positions)[i] : static_cast<std::int64_t>(i))
         .bind(3, QString::fromStdString(c.label))
         .bind(4, objectText(run.cases[i].overrides))
         .bind(5, QString::fromUtf8(methodName(c.method)))
@@ -326,7 +485,6 @@ std::int64_t RunDatabase::storeRun(const StoredRun& run) {
           .run();
     }
   }
-  transaction.commit();
   return runId;
 }
 
@@ -369,12 +527,54 @@ bool RunDatabase::runExists(std::int64_t id) {
   return select.step();
 }
 
-StoredRun RunDatabase::loadRun(std::int64_t id, bool withSeries) {
+StoredRun RunDatabase::loadRun(std::int64_t id, bool withSeries) { return loadStored(id, withSeries, nullptr); }
+
+std::vector<PartListing> RunDatabase::listParts() {
+  Connection& db = *connection_;
+  Statement select = db.prepare(
+      "SELECT r.id, r.study, r.study_document, r.source, r.seed, p.shard_index, p.shard_count, p.entry_count, "
+      "r.started_at, r.finished_at, r.wall_seconds, r.compute_seconds, r.threads, r.command, r.code_version, "
+      "r.code_dirty, r.eigen_version, r.qt_version, r.sqlite_version, r.compiler, r.host "
+      "FROM runs r JOIN parts p ON p.run_id = r.id ORDER BY r.id");
+  Statement positions = db.prepare("SELECT position FROM cases WHERE run_id = ?1 ORDER BY position");
+  std::vector<PartListing> parts;
+  while (select.step()) {
+    PartListing part;
+    part.id = select.integer(0);
+    part.study = select.text(1);
+    part.documentText = select.text(2);
+    part.source = select.text(3);
+    part.seed = static_cast<std::uint64_t>(select.integer(4));
+    part.shardIndex = static_cast<int>(select.integer(5));
+    part.shardCount = static_cast<int>(select.integer(6));
+    part.entryCount = select.integer(7);
+    part.provenance = readProvenance(select, 8);
+    positions.reset();
+    positions.bind(1, part.id);
+    while (positions.step()) part.positions.push_back(positions.integer(0));
+    parts.push_back(std::move(part));
+  }
+  return parts;
+}
+
+RunPart RunDatabase::loadPart(std::int64_t id, bool withSeries) {
+  Statement select = connection_->prepare("SELECT shard_index, shard_count, entry_count FROM parts WHERE run_id = ?1");
+  select.bind(1, id);
+  if (!select.step()) refuse(QStringLiteral("part %1").arg(id), QStringLiteral("no such part in %1").arg(path_));
+  RunPart part;
+  part.shardIndex = static_cast<int>(select.integer(0));
+  part.shardCount = static_cast<int>(select.integer(1));
+  part.entryCount = select.integer(2);
+  part.run = loadStored(id, withSeries, &part.positions);
+  return part;
+}
+
+StoredRun RunDatabase::loadStored(std::int64_t id, bool withSeries, std::vector<std::int64_t>* positions) {
   Connection& db = *connection_;
   Statement select = db.prepare(
       "SELECT study, study_document, source, seed, status, started_at, finished_at, wall_seconds, "
       "compute_seconds, threads, command, code_version, code_dirty, eigen_version, qt_version, "
-      "sqlite_version, compiler, host, measurement FROM runs WHERE id = ?1");
+      "sqlite_version, compiler, host, measurement, merged_from FROM runs WHERE id = ?1");
   select.bind(1, id);
   if (!select.step()) refuse(QStringLiteral("run %1").arg(id), QStringLiteral("no such run in %1").arg(path_));
   StoredRun run;
@@ -384,25 +584,13 @@ StoredRun RunDatabase::loadRun(std::int64_t id, bool withSeries) {
   run.source = select.text(2);
   run.seed = static_cast<std::uint64_t>(select.integer(3));
   run.status = select.text(4);
-  RunProvenance& p = run.provenance;
-  p.started = fromIso(select.text(5));
-  p.finished = fromIso(select.text(6));
-  p.wallSeconds = select.real(7);
-  p.computeSeconds = select.real(8);
-  p.threads = static_cast<int>(select.integer(9));
-  p.command = select.text(10);
-  p.codeVersion = select.text(11);
-  p.codeDirty = select.integer(12) != 0;
-  p.eigenVersion = select.text(13);
-  p.qtVersion = select.text(14);
-  p.sqliteVersion = select.text(15);
-  p.compiler = select.text(16);
-  p.host = select.text(17);
+  run.provenance = readProvenance(select, 5);
   if (!select.isNull(18)) run.measurement = objectFromText(select.text(18));
+  run.mergedFrom = select.isNull(19) ? 0 : static_cast<int>(select.integer(19));
 
   Statement cases = db.prepare(
       "SELECT id, label, overrides, method, status, experiments, rank, threshold, residual, K, "
-      "singular_values, diverged_at, case_label, reference, design, lambda FROM cases "
+      "singular_values, diverged_at, case_label, reference, design, lambda, position FROM cases "
       "WHERE run_id = ?1 ORDER BY position");
   cases.bind(1, id);
   Statement metrics = db.prepare("SELECT name, value FROM metrics WHERE case_id = ?1");
@@ -410,6 +598,7 @@ StoredRun RunDatabase::loadRun(std::int64_t id, bool withSeries) {
   while (cases.step()) {
     StoredCase stored;
     const std::int64_t caseId = cases.integer(0);
+    if (positions) positions->push_back(cases.integer(16));
     CaseResult& c = stored.result;
     c.label = cases.text(1).toStdString();
     stored.overrides = objectFromText(cases.text(2));
@@ -489,10 +678,13 @@ DatabaseCheck RunDatabase::check() {
   Statement version = db.prepare("PRAGMA user_version");
   version.step();
   result.schemaVersion = static_cast<int>(version.integer(0));
-  Statement runs = db.prepare("SELECT (SELECT count(*) FROM runs), (SELECT count(*) FROM cases)");
+  Statement runs = db.prepare(
+      "SELECT (SELECT count(*) FROM runs WHERE id NOT IN (SELECT run_id FROM parts)), (SELECT count(*) FROM cases), "
+      "(SELECT count(*) FROM parts)");
   runs.step();
   result.runs = runs.integer(0);
   result.cases = runs.integer(1);
+  result.parts = runs.integer(2);
   return result;
 }
 

@@ -56,5 +56,21 @@ StoredRun storedRun(const RunResult& run, const RunProvenance& environment) {
   return stored;
 }
 
+RunPart storedPart(const RunResult& run, const RunProvenance& environment, int shardIndex, int shardCount) {
+  RunPart part;
+  part.run = storedRun(run, environment);
+  part.shardIndex = shardIndex;
+  part.shardCount = shardCount;
+  // The position of each case's first entry in the complete run.
+  const std::vector<CaseSpec>& cases = run.study->study.cases;
+  std::vector<std::int64_t> first(cases.size());
+  for (std::size_t c = 0; c < cases.size(); ++c) {
+    first[c] = part.entryCount;
+    part.entryCount += static_cast<std::int64_t>(testReferences(cases[c]).size());
+  }
+  for (std::size_t i = 0; i < run.cases.size(); ++i)
+    part.positions.push_back(first[run.caseOf[i]] + static_cast<std::int64_t>(run.referenceOf[i]));
+  return part;
+}
 
 }  // namespace koopinv::app

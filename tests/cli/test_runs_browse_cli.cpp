@@ -92,7 +92,7 @@ TEST_F(RunsCli, ShowGivesBackEveryFieldOfTheRun) {
   QStringList keys = shown.keys();
   std::sort(keys.begin(), keys.end());
   EXPECT_EQ(keys, words(QStringLiteral("cases code_dirty code_version command compiler compute_seconds eigen_version "
-                                       "finished_at host measurement qt_version run_id seed source sqlite_version started_at status "
+                                       "finished_at host measurement merged_from qt_version run_id seed source sqlite_version started_at status "
                                        "study study_document threads wall_seconds")));
   EXPECT_EQ(shown[QStringLiteral("run_id")].toInteger(), id);
   EXPECT_EQ(shown[QStringLiteral("study")].toString(), QStringLiteral("paper-monte-carlo"));

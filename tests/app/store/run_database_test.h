@@ -2,13 +2,15 @@
 #pragma once
 /// The run database on real SQLite files, as its tests drive it: the RunDatabaseTest fixture (a
 /// temporary directory of each test), runs computed with runCase as `koopinv run` computes them
-/// or made by hand, the rows of each table counted through a connection of the test's own
+/// or made by hand, the parts of a hand-made run split over shards, the tables of schema version
+/// 2, the rows of each table counted through a connection of the test's own
 /// (raw_sqlite_file.h), and a stored run compared field by field, doubles to the bit.
 
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -102,6 +104,106 @@ inline StoredRun handMadeRun(const QString& study, const QDateTime& started, int
   }
   return run;
 }
+
+/// The parts of handMadeRun(study, started, entries) split round-robin over `shards` shards, as
+/// koopinv run --shard I/N stores them: shard I holds the entries I-1, I-1+N, ... Shard I ran
+/// on host "node-I" with I threads, I seconds after `started`, for 0.25 I seconds of compute;
+/// every part has code version "v1.0".
+inline std::vector<RunPart> handMadeParts(const QString& study, const QDateTime& started, int shards, int entries = 8) {
+  const StoredRun whole = handMadeRun(study, started, entries);
+  std::vector<RunPart> parts;
+  for (int index = 1; index <= shards; ++index) {
+    RunPart part;
+    part.run = whole;
+    part.run.cases.clear();
+    for (int i = index - 1; i < entries; i += shards) {
+      part.run.cases.push_back(whole.cases[static_cast<std::size_t>(i)]);
+      part.positions.push_back(i);
+    }
+    part.entryCount = entries;
+    part.shardIndex = index;
+    part.shardCount = shards;
+    RunProvenance& p = part.run.provenance;
+    p.codeVersion = QStringLiteral("v1.0");
+    p.host = QStringLiteral("node-%1").arg(index);
+    p.threads = index;
+    p.started = started.addSecs(index);
+    p.finished = p.started.addMSecs(250);
+    p.computeSeconds = 0.25 * index;
+    parts.push_back(std::move(part));
+  }
+  return parts;
+}
+
+/// Stores `parts` in the shard file `path` (created when missing).
+inline void storeParts(const QString& path, const std::vector<RunPart>& parts) {
+  RunDatabase db(path, RunDatabase::Access::shard);
+  for (const RunPart& part : parts) db.storePart(part);
+}
+
+/// The tables of schema version 2, as koopinv wrote them before the parts of sharded studies.
+inline constexpr const char* kVersion2Schema = R"sql(
+CREATE TABLE runs (
+  id              INTEGER PRIMARY KEY AUTOINCREMENT,
+  study           TEXT    NOT NULL,
+  study_document  TEXT    NOT NULL,   -- the resolved study (JSON): the run can be replayed
+  source          TEXT    NOT NULL,   -- "built-in" or the study file's path
+  seed            INTEGER NOT NULL,
+  status          TEXT    NOT NULL,
+  started_at      TEXT    NOT NULL,   -- ISO 8601, UTC
+  finished_at     TEXT    NOT NULL,
+  wall_seconds    REAL    NOT NULL,
+  compute_seconds REAL    NOT NULL,
+  threads         INTEGER NOT NULL,
+  command         TEXT    NOT NULL,
+  code_version    TEXT    NOT NULL,   -- git describe of the build
+  code_dirty      INTEGER NOT NULL,   -- 1 when the build's tree had uncommitted changes
+  eigen_version   TEXT    NOT NULL,
+  qt_version      TEXT    NOT NULL,
+  sqlite_version  TEXT    NOT NULL,
+  compiler        TEXT    NOT NULL,
+  host            TEXT    NOT NULL,
+  measurement     TEXT                -- koopinv identify: the plan's manifest and the measured files' hashes (JSON); NULL when simulated
+);
+CREATE INDEX runs_by_study ON runs (study, started_at);
+CREATE TABLE cases (
+  id              INTEGER PRIMARY KEY,
+  run_id          INTEGER NOT NULL REFERENCES runs (id) ON DELETE CASCADE,
+  position        INTEGER NOT NULL,   -- order in the study
+  label           TEXT    NOT NULL,   -- "<case>" or "<case> / <reference>"
+  overrides       TEXT    NOT NULL,   -- the case as written in the study (JSON)
+  method          TEXT    NOT NULL,   -- koopman | stable-inverse | causal-inverse
+  status          TEXT    NOT NULL,   -- ok | diverged | identified (measured, nothing tracked)
+  experiments     INTEGER NOT NULL,
+  rank            INTEGER,            -- NULL for a baseline (no identification)
+  threshold       REAL,
+  residual        REAL,
+  K               BLOB,               -- little-endian IEEE 754 float64, like series.data
+  singular_values BLOB,               -- little-endian IEEE 754 float64
+  diverged_at     REAL,
+  case_label      TEXT    NOT NULL,   -- the case the entry belongs to
+  reference       TEXT,               -- the test reference's label; NULL for the default
+  design          TEXT,               -- per-basis | shifted; NULL for a baseline
+  lambda          REAL,               -- ridge lambda relative to s_1^2; NULL without ridge
+  UNIQUE (run_id, position),
+  UNIQUE (run_id, label)
+);
+CREATE TABLE metrics (
+  run_id          INTEGER NOT NULL REFERENCES runs (id) ON DELETE CASCADE,
+  case_id         INTEGER NOT NULL REFERENCES cases (id) ON DELETE CASCADE,
+  name            TEXT    NOT NULL,
+  value           REAL,               -- NULL when the metric does not apply
+  PRIMARY KEY (case_id, name)
+);
+CREATE INDEX metrics_by_run ON metrics (run_id);
+CREATE TABLE series (
+  case_id         INTEGER NOT NULL REFERENCES cases (id) ON DELETE CASCADE,
+  name            TEXT    NOT NULL,   -- t | y_d | u | y | y_clean | ridge.lambda | ridge.criterion | ridge.residual | ridge.norm
+  count           INTEGER NOT NULL,
+  data            BLOB    NOT NULL,   -- count little-endian IEEE 754 float64
+  PRIMARY KEY (case_id, name)
+);
+)sql";
 
 /// Every stored field of `b` equals `a`'s, doubles to the bit; series too when `withSeries`.
 inline void expectSameRun(const StoredRun& a, const StoredRun& b, bool withSeries) {

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The run database on real SQLite files, the round trip: what is stored comes back to the bit,
-// entries of test references, designs, ridge paths and baselines too, a file of schema version 1
-// is migrated and keeps its runs, and K keeps a signed zero and non-finite values. Files are
+// entries of test references, designs, ridge paths and baselines too, files of schema versions 1
+// and 2 are migrated in one transaction and keep their runs, and K keeps a signed zero and
+// non-finite values. Files are
 // inspected with SQLite's own C API, through connections of their own, as another program would
 // see them (run_database_test.h).
 
@@ -167,7 +168,7 @@ INSERT INTO metrics VALUES (1, 1, 'max_abs_error', 8.7e-12);
 )sql");
   }
   RunDatabase db(file(), RunDatabase::Access::existing);
-  EXPECT_EQ(db.check().schemaVersion, 2);
+  EXPECT_EQ(db.check().schemaVersion, RunDatabase::kSchemaVersion);  // through version 2, in one transaction
   EXPECT_TRUE(db.check().ok());
   const StoredRun old = db.loadRun(1, true);
   ASSERT_EQ(old.cases.size(), 1u);
@@ -181,8 +182,81 @@ INSERT INTO metrics VALUES (1, 1, 'max_abs_error', 8.7e-12);
   const std::int64_t id = db.storeRun(computedRun(QStringLiteral("paper-nominal"), 1));
   EXPECT_EQ(id, 2);
   RawFile raw(file());
-  EXPECT_EQ(raw.integer("PRAGMA user_version"), 2);
+  EXPECT_EQ(raw.integer("PRAGMA user_version"), RunDatabase::kSchemaVersion);
   EXPECT_EQ(raw.integer("SELECT count(*) FROM cases WHERE design = 'per-basis' AND case_label = label"), 2);
+}
+
+// A file of schema version 2 (before the parts of sharded studies) is migrated when it is opened:
+// its rows are the rows a run stored today has, copied into the tables of version 2, and after
+// the migration every row reads back unchanged, byte for byte, in tables of the same columns as
+// a new file's.
+TEST_F(RunDatabaseTest, AVersionTwoFileIsMigratedAndKeepsItsRowsByteForByte) {
+  const StoredRun run = computedRun(QStringLiteral("generalization"), 3);
+  {
+    RunDatabase today(file("today.sqlite"), RunDatabase::Access::create);
+    today.storeRun(run);
+    today.storeRun(handMadeRun(QStringLiteral("hand"), utc(1765541594123), 2));
+  }
+  {
+    RawFile v2(file(), true);
+    v2.execute("PRAGMA journal_mode = WAL");
+    v2.execute(kVersion2Schema);
+    v2.execute("PRAGMA application_id = 1263488848; PRAGMA user_version = 2;");
+    v2.real("ATTACH ?2 AS today", 0, file("today.sqlite"));
+    v2.execute(
+        "INSERT INTO runs SELECT id, study, study_document, source, seed, status, started_at, finished_at, wall_seconds, "
+        "compute_seconds, threads, command, code_version, code_dirty, eigen_version, qt_version, sqlite_version, compiler, "
+        "host, measurement FROM today.runs; "
+        "INSERT INTO cases SELECT * FROM today.cases; INSERT INTO metrics SELECT * FROM today.metrics; "
+        "INSERT INTO series SELECT * FROM today.series; DETACH today;");
+  }
+  ASSERT_EQ(RawFile(file()).integer("SELECT count(*) FROM series"), RawFile(file("today.sqlite")).integer("SELECT count(*) FROM series"));
+
+  RunDatabase db(file(), RunDatabase::Access::existing);
+  EXPECT_EQ(db.check().schemaVersion, 3);
+  EXPECT_TRUE(db.check().ok());
+  EXPECT_EQ(db.check().parts, 0);
+  const StoredRun old = db.loadRun(1, true);
+  expectSameRun(run, old, true);
+  EXPECT_EQ(old.mergedFrom, 0);
+
+  RawFile raw(file());
+  EXPECT_EQ(raw.integer("PRAGMA user_version"), 3);
+  raw.real("ATTACH ?2 AS today", 0, file("today.sqlite"));
+  for (const char* table : {"runs", "cases", "metrics", "series", "parts"}) {
+    SCOPED_TRACE(table);
+    const std::string name = table;
+    // The same rows, value for value: texts and blobs compared byte for byte.
+    EXPECT_EQ(raw.integer(("SELECT count(*) FROM " + name).c_str()), raw.integer(("SELECT count(*) FROM today." + name).c_str()));
+    EXPECT_EQ(raw.integer(("SELECT count(*) FROM (SELECT * FROM " + name + " EXCEPT SELECT * FROM today." + name + ")").c_str()), 0);
+    // The same columns in the same order, of the same types, constraints and defaults.
+    const std::int64_t columns = raw.integer(("SELECT count(*) FROM pragma_table_info('" + name + "', 'today')").c_str());
+    EXPECT_GT(columns, 0);
+    EXPECT_EQ(raw.integer(("SELECT count(*) FROM pragma_table_info('" + name + "') a JOIN pragma_table_info('" + name +
+                           "', 'today') b ON a.cid = b.cid AND a.name = b.name AND a.type = b.type AND a.\"notnull\" = b.\"notnull\" "
+                           "AND a.dflt_value IS b.dflt_value AND a.pk = b.pk").c_str()),
+              columns);
+  }
+  EXPECT_EQ(raw.integer("SELECT count(*) FROM runs WHERE merged_from IS NULL"), 2);
+
+  // It holds complete runs: new runs are stored beside them, parts are refused.
+  EXPECT_EQ(db.storeRun(handMadeRun(QStringLiteral("new"), utc(0), 1)), 3);
+  EXPECT_THROW(db.storePart(handMadeParts(QStringLiteral("new"), utc(0), 2).front()), InputError);
+}
+
+// The migration is one transaction: when a step fails (here a table of the user's own named
+// parts), the file stays at version 2 with none of the steps done.
+TEST_F(RunDatabaseTest, AMigrationThatFailsLeavesTheFileAtItsVersion) {
+  {
+    RawFile v2(file(), true);
+    v2.execute(kVersion2Schema);
+    v2.execute("PRAGMA application_id = 1263488848; PRAGMA user_version = 2; CREATE TABLE parts (note TEXT);");
+  }
+  EXPECT_THROW(RunDatabase(file(), RunDatabase::Access::existing), DatabaseError);
+  RawFile raw(file());
+  EXPECT_EQ(raw.integer("PRAGMA user_version"), 2);
+  EXPECT_EQ(raw.integer("SELECT count(*) FROM pragma_table_info('runs') WHERE name = 'merged_from'"), 0);
+  EXPECT_EQ(raw.integer("SELECT count(*) FROM pragma_table_info('parts')"), 1);
 }
 
 // K and the singular values are numbers like the series: -0.0 keeps its sign and a non-finite

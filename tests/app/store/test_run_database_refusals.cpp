@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The run database on real SQLite files, the refusals: another application's database, a newer
-// schema, a file that is not SQLite, an empty or missing file for browsing, a directory and a
-// location that cannot be created are refused and left as they were; a new file gets the
-// schema and its marks (run_database_test.h).
+// schema, a file that is not SQLite, an empty or missing file for browsing, a directory, a
+// location that cannot be created and a file of the wrong kind (the parts of a sharded study
+// where complete runs are expected, and the other way round) are refused and left as they were;
+// a new file gets the schema and its marks (run_database_test.h).
 
 #include <optional>
 
@@ -24,7 +25,8 @@ namespace {
 /// Opening `path` throws InputError naming the path with `reason` in its message, and leaves the
 /// file, or its absence, exactly as it was (no journal or WAL left behind either).
 void expectRefused(const QString& path, RunDatabase::Access access, const QString& reason) {
-  SCOPED_TRACE(path.toStdString() + (access == RunDatabase::Access::create ? " (create)" : " (existing)"));
+  static const char* const kNames[] = {"create", "existing", "shard", "shardInput", "inspect"};
+  SCOPED_TRACE(path.toStdString() + " (" + kNames[static_cast<int>(access)] + ")");
   const std::optional<QByteArray> before = fileBytes(path);
   const bool existed = QFileInfo::exists(path);
   try {
@@ -62,7 +64,7 @@ TEST_F(RunDatabaseTest, ANewerSchemaIsRefused) {
   }
   ASSERT_EQ(RunDatabase::kApplicationId, 1263488848);
   for (const RunDatabase::Access access : kBothAccesses)
-    expectRefused(file(), access, QStringLiteral("schema version 99 is newer than this koopinv's (2): use a newer koopinv"));
+    expectRefused(file(), access, QStringLiteral("schema version 99 is newer than this koopinv's (3): use a newer koopinv"));
 }
 
 TEST_F(RunDatabaseTest, AFileThatIsNotSqliteIsRefused) {
@@ -114,6 +116,78 @@ TEST_F(RunDatabaseTest, ANewFileGetsTheSchemaAndItsMarks) {
   EXPECT_TRUE(check.ok()) << check.integrity.toStdString();
   EXPECT_EQ(check.schemaVersion, RunDatabase::kSchemaVersion);
   EXPECT_EQ(check.runs, 0);
+}
+
+// A file holds complete runs or the parts of a sharded study, never both: a shard file is refused
+// where complete runs are read or stored, a database of complete runs where parts are stored or
+// merged; db check (inspect) opens both and tells them apart.
+TEST_F(RunDatabaseTest, AShardFileAndADatabaseOfCompleteRunsAreKeptApart) {
+  storeParts(file("shard.sqlite"), handMadeParts(QStringLiteral("s"), utc(0), 2));
+  RunDatabase(file("runs.sqlite"), RunDatabase::Access::create).storeRun(handMadeRun(QStringLiteral("s"), utc(0)));
+  { RunDatabase empty(file("empty.sqlite"), RunDatabase::Access::shard); }
+
+  const QString holdsParts = QStringLiteral(
+      "holds the parts of a sharded study (koopinv run --shard); assemble them with 'koopinv db merge OUT.sqlite SHARD...' first");
+  expectRefused(file("shard.sqlite"), RunDatabase::Access::create, holdsParts);
+  expectRefused(file("shard.sqlite"), RunDatabase::Access::existing, holdsParts);
+  expectRefused(file("runs.sqlite"), RunDatabase::Access::shard,
+                QStringLiteral("holds complete runs; koopinv run --shard stores its parts in a shard file of their own (--db shard-I.sqlite)"));
+  expectRefused(file("runs.sqlite"), RunDatabase::Access::shardInput,
+                QStringLiteral("holds complete runs, not the parts of a sharded study: koopinv db merge assembles the shard files of koopinv run --shard"));
+  expectRefused(file("empty.sqlite"), RunDatabase::Access::shardInput,
+                QStringLiteral("holds no parts of a sharded study (koopinv run --shard I/N --db FILE stores them)"));
+  expectRefused(file("missing.sqlite"), RunDatabase::Access::shardInput, QStringLiteral("no such database"));
+  expectRefused(file("missing.sqlite"), RunDatabase::Access::inspect, QStringLiteral("no such database"));
+
+  // A new shard file is created like a database; one without parts yet takes parts and runs.
+  { RunDatabase created(file("new-shard.sqlite"), RunDatabase::Access::shard); }
+  EXPECT_EQ(RawFile(file("new-shard.sqlite")).integer("PRAGMA user_version"), RunDatabase::kSchemaVersion);
+  { RunDatabase again(file("empty.sqlite"), RunDatabase::Access::create); }
+
+  const DatabaseCheck shard = RunDatabase(file("shard.sqlite"), RunDatabase::Access::inspect).check();
+  EXPECT_TRUE(shard.ok());
+  EXPECT_EQ(shard.parts, 2);
+  EXPECT_EQ(shard.runs, 0);
+  EXPECT_EQ(shard.cases, 8);
+  const DatabaseCheck runs = RunDatabase(file("runs.sqlite"), RunDatabase::Access::inspect).check();
+  EXPECT_EQ(runs.parts, 0);
+  EXPECT_EQ(runs.runs, 1);
+  EXPECT_EQ(RunDatabase(file("shard.sqlite"), RunDatabase::Access::shardInput).listParts().size(), 2u);
+}
+
+// Two processes opening one new file, one for parts and one for runs: the first to store decides
+// the kind, and the other's store is refused inside its transaction with nothing written.
+TEST_F(RunDatabaseTest, TheFirstStoreDecidesTheKindOfANewFile) {
+  RunDatabase shard(file(), RunDatabase::Access::shard);
+  RunDatabase runs(file(), RunDatabase::Access::create);
+  shard.storePart(handMadeParts(QStringLiteral("s"), utc(0), 2).front());
+  const TableCounts before = tableCounts(file());
+  try {
+    runs.storeRun(handMadeRun(QStringLiteral("s"), utc(0)));
+    ADD_FAILURE() << "a run was stored beside parts";
+  } catch (const InputError& error) {
+    EXPECT_EQ(error.path(), file());
+    EXPECT_TRUE(error.reason().startsWith(QStringLiteral("holds the parts of a sharded study"))) << error.what();
+  }
+  bool given = false;
+  EXPECT_THROW(runs.storeRuns([&]() -> std::optional<StoredRun> {
+    if (given) return std::nullopt;
+    given = true;
+    return handMadeRun(QStringLiteral("s"), utc(0));
+  }),
+               InputError);
+  EXPECT_EQ(tableCounts(file()), before);
+
+  RunDatabase otherRuns(file("other.sqlite"), RunDatabase::Access::create);
+  RunDatabase otherShard(file("other.sqlite"), RunDatabase::Access::shard);
+  otherRuns.storeRun(handMadeRun(QStringLiteral("s"), utc(0)));
+  try {
+    otherShard.storePart(handMadeParts(QStringLiteral("s"), utc(0), 2).front());
+    ADD_FAILURE() << "a part was stored beside complete runs";
+  } catch (const InputError& error) {
+    EXPECT_TRUE(error.reason().startsWith(QStringLiteral("holds complete runs"))) << error.what();
+  }
+  EXPECT_EQ(tableCounts(file("other.sqlite")), (TableCounts{1, 2, 10, 10}));
 }
 
 }  // namespace

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The run database on real SQLite files, its runs: one run is one transaction, deleting removes
 // a run's rows from every table and nothing else, loading and deleting unknown runs name them,
-// listing is newest first with its filters, and two connections to one file both store
-// (run_database_test.h).
+// listing is newest first with its filters, two connections to one file both store, the parts
+// of a sharded study come back with their positions, and a run is found by its study document,
+// seed and code version (run_database_test.h); merging parts: test_shard_merge.cpp.
 
 #include <cstdint>
 #include <functional>
@@ -162,6 +163,88 @@ TEST_F(RunDatabaseTest, TwoConnectionsToOneFileBothStore) {
   EXPECT_EQ(first.listRuns({}).size(), 2u + 2 * kEach);
   EXPECT_EQ(tableCounts(file()), (TableCounts{2 + 2 * kEach, 3 * (2 + 2 * kEach), 15 * (2 + 2 * kEach), 15 * (2 + 2 * kEach)}));
   EXPECT_TRUE(second.check().ok());
+}
+
+// 7. Parts and finding runs ----------------------------------------------------------------------
+
+TEST_F(RunDatabaseTest, APartComesBackWithItsPositionsAndShard) {
+  const std::vector<RunPart> parts = handMadeParts(QStringLiteral("s"), utc(1765541594123), 3, 8);
+  RunDatabase db(file(), RunDatabase::Access::shard);
+  std::vector<std::int64_t> ids;
+  for (const RunPart& part : parts) ids.push_back(db.storePart(part));
+  EXPECT_EQ(RawFile(file()).integer("SELECT count(*) FROM parts"), 3);
+  // The entries are stored at their positions in the complete run.
+  EXPECT_EQ(RawFile(file()).integer("SELECT group_concat(position, ',') = '1,4,7' FROM cases WHERE run_id = ?1", ids[1]), 1);
+  for (std::size_t k = 0; k < parts.size(); ++k) {
+    SCOPED_TRACE(k);
+    const RunPart loaded = db.loadPart(ids[k], true);
+    expectSameRun(parts[k].run, loaded.run, true);
+    EXPECT_EQ(loaded.positions, parts[k].positions);
+    EXPECT_EQ(loaded.entryCount, 8);
+    EXPECT_EQ(loaded.shardIndex, static_cast<int>(k) + 1);
+    EXPECT_EQ(loaded.shardCount, 3);
+    EXPECT_EQ(loaded.run.mergedFrom, 0);
+  }
+  const std::vector<PartListing> listed = db.listParts();
+  ASSERT_EQ(listed.size(), 3u);
+  EXPECT_EQ(listed[2].id, ids[2]);
+  EXPECT_EQ(listed[2].study, QStringLiteral("s"));
+  EXPECT_EQ(listed[2].documentText, QStringLiteral("{\"name\":\"s\"}"));
+  EXPECT_EQ(listed[2].positions, (std::vector<std::int64_t>{2, 5}));
+  EXPECT_EQ(listed[2].entryCount, 8);
+  EXPECT_EQ(listed[2].shardIndex, 3);
+  EXPECT_EQ(listed[2].provenance.host, QStringLiteral("node-3"));
+  EXPECT_EQ(listed[2].provenance.codeVersion, QStringLiteral("v1.0"));
+  EXPECT_THROW(db.loadPart(999, false), InputError);
+
+  // A shard that computed none of a run's cases stores a part without entries.
+  RunPart empty = parts[0];
+  empty.run.cases.clear();
+  empty.positions.clear();
+  const std::int64_t emptyId = db.storePart(empty);
+  EXPECT_TRUE(db.loadPart(emptyId, true).run.cases.empty());
+  // A part that is not what storedPart makes is a defect of the caller.
+  RunPart unordered = parts[0];
+  std::swap(unordered.positions[0], unordered.positions[1]);
+  EXPECT_THROW(db.storePart(unordered), std::invalid_argument);
+  RunPart beyond = parts[0];
+  beyond.shardIndex = 4;
+  EXPECT_THROW(db.storePart(beyond), std::invalid_argument);
+
+  EXPECT_EQ(db.findPart(parts[1].run.document, 1, QStringLiteral("v1.0"), 2, 3), ids[1]);
+  EXPECT_EQ(db.findPart(parts[1].run.document, 1, QStringLiteral("v1.0"), 2, 4), std::nullopt);
+  EXPECT_EQ(db.findPart(parts[1].run.document, 2, QStringLiteral("v1.0"), 2, 3), std::nullopt);
+  EXPECT_EQ(db.findRun(parts[1].run.document, 1, QStringLiteral("v1.0")), std::nullopt);  // a part is no complete run
+}
+
+// koopinv run --resume: the newest complete run of exactly this study document, seed and code
+// version.
+TEST_F(RunDatabaseTest, ARunIsFoundByItsStudyDocumentSeedAndCodeVersion) {
+  RunDatabase db(file(), RunDatabase::Access::create);
+  StoredRun run = handMadeRun(QStringLiteral("s"), utc(0));
+  run.provenance.codeVersion = QStringLiteral("v1.0");
+  run.seed = 7;
+  EXPECT_EQ(db.findRun(run.document, 7, QStringLiteral("v1.0")), std::nullopt);
+  const std::int64_t first = db.storeRun(run);
+  EXPECT_EQ(db.findRun(run.document, 7, QStringLiteral("v1.0")), first);
+  const std::int64_t second = db.storeRun(run);
+  EXPECT_EQ(db.findRun(run.document, 7, QStringLiteral("v1.0")), second);
+  EXPECT_EQ(db.findRun(run.document, 8, QStringLiteral("v1.0")), std::nullopt);
+  EXPECT_EQ(db.findRun(run.document, 7, QStringLiteral("v1.1")), std::nullopt);
+  QJsonObject other = run.document;
+  other[QStringLiteral("seed")] = 7;
+  EXPECT_EQ(db.findRun(other, 7, QStringLiteral("v1.0")), std::nullopt);
+}
+
+// A merged run keeps the number of its shards.
+TEST_F(RunDatabaseTest, TheShardsOfAMergedRunComeBack) {
+  RunDatabase db(file(), RunDatabase::Access::create);
+  StoredRun run = handMadeRun(QStringLiteral("s"), utc(0));
+  run.mergedFrom = 4;
+  const std::int64_t id = db.storeRun(run);
+  EXPECT_EQ(db.loadRun(id, false).mergedFrom, 4);
+  EXPECT_EQ(RawFile(file()).integer("SELECT merged_from FROM runs WHERE id = ?1", id), 4);
+  EXPECT_EQ(RawFile(file()).integer("SELECT merged_from IS NULL FROM runs WHERE id = ?1", db.storeRun(handMadeRun(QStringLiteral("s"), utc(0)))), 1);
 }
 
 }  // namespace
