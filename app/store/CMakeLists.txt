@@ -3,4 +3,5 @@ target_sources(koopinv_app PRIVATE
   sqlite.cpp
   run_database.cpp
   stored_run.cpp
+  shard_merge.cpp
 )

@@ -8,6 +8,7 @@ add_executable(koopinv_app_tests
   store/test_run_database.cpp
   store/test_run_database_refusals.cpp
   store/test_run_database_runs.cpp
+  store/test_shard_merge.cpp
   rig/test_csv_table.cpp
   rig/test_measurements.cpp
   test_beyond_paper.cpp

@@ -6,6 +6,9 @@ koopinv_cli_test(koopinv_runs_cli_tests
                  SOURCES test_runs_cli.cpp test_runs_browse_cli.cpp test_runs_diff_export_cli.cpp test_runs_errors_cli.cpp
                  LIBRARIES Qt6::Core SQLite::SQLite3)
 
+# koopinv db merge; the shard files made from a stored run with SQLite itself.
+koopinv_cli_test(koopinv_db_merge_cli_tests SOURCES test_db_merge_cli.cpp LIBRARIES Qt6::Core SQLite::SQLite3)
+
 # Reports: report.pdf and the figures checked with poppler (pdfinfo, pdffonts, pdftoppm,
 # pdftotext) and by their pixels; the database changed with SQLite itself to show that a report
 # draws what is stored.
