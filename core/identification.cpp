@@ -51,6 +51,17 @@ Eigen::MatrixXd experimentInputs(const Reference& training, const ExperimentPlan
   return referenceOnGrid(training, plan.step, 0, last, orders);  // y_d, y_d', ..., y_d^(r)
 }
 
+Eigen::MatrixXd experimentInputs(const Reference& training, const ExperimentPlan& plan, Eigen::Index firstRow,
+                                 Eigen::Index rowCount) {
+  const Eigen::Index last = plan.lastStep();
+  if (firstRow < 0 || rowCount < 1 || firstRow + rowCount > plan.experiments())
+    throw std::invalid_argument("experimentInputs: the rows lie outside the plan's experiments");
+  if (plan.design == Design::per_basis)  // Eq. (25): u = phi_i
+    return basisRowsOnGrid(training, plan.shape, plan.step, plan.dtSteps, firstRow, rowCount, 0, last);
+  const int orders = plan.derivatives == DerivativeSource::experiments ? plan.shape.r : 0;
+  return referenceOnGrid(training, plan.step, 0, last, orders).middleRows(firstRow, rowCount);
+}
+
 std::vector<double> centralDifferenceWeights(int order) {
   if (order < 1) throw std::invalid_argument("centralDifferenceWeights: expected order >= 1");
   const int m = (order + 1) / 2;
@@ -141,11 +152,13 @@ Eigen::MatrixXd assembleOutputs(const ExperimentPlan& plan, const Eigen::Ref<con
   return O;
 }
 
-Eigen::MatrixXd simulateReadings(const Plant& plant, const Discretisation& discretisation,
-                                 const Eigen::MatrixXd& inputs, const ExperimentPlan& plan,
-                                 std::uint64_t seed, int repetition, const std::vector<Eigen::Index>& recordAt) {
-  if (inputs.rows() != plan.experiments() || inputs.cols() <= plan.lastStep())
-    throw std::invalid_argument("simulateReadings: the inputs do not match the plan");
+namespace {
+
+/// The experiments whose inputs are the rows of `inputs` and whose streams are the rows
+/// `rows` (streamRows of the plan, one per input row), repetition m, recorded at `recordAt`.
+Eigen::MatrixXd simulateRows(const Plant& plant, const Discretisation& discretisation, const Eigen::MatrixXd& inputs,
+                             const ExperimentPlan& plan, const std::uint64_t* rows, std::uint64_t seed, int repetition,
+                             const std::vector<Eigen::Index>& recordAt) {
   BatchRequest request;
   request.inputs = &inputs;
   request.steps = plan.lastStep();  // each experiment runs from x0 to its last reading
@@ -153,9 +166,31 @@ Eigen::MatrixXd simulateReadings(const Plant& plant, const Discretisation& discr
   request.disturbance = plan.disturbance;
   request.divergenceBound = std::numeric_limits<double>::infinity();
   if (plan.disturbance.active())
-    for (const std::uint64_t row : streamRows(plan))
-      request.streams.push_back(streamKey(seed, Phase::identification, static_cast<std::uint64_t>(repetition), row));
+    for (Eigen::Index e = 0; e < inputs.rows(); ++e)
+      request.streams.push_back(streamKey(seed, Phase::identification, static_cast<std::uint64_t>(repetition), rows[e]));
   return simulateBatch(plant, discretisation, request).measured;
+}
+
+void checkDiscretisation(const Discretisation& disc, const ExperimentPlan& plan) {
+  if (plan.sampleSteps.empty() || plan.repetitions < 1)
+    throw std::invalid_argument("averagedOutputs: expected samples and at least one repetition");
+  if (disc.hold != plan.hold || disc.step != plan.step)
+    throw std::invalid_argument("averagedOutputs: the discretisation does not match the plan");
+}
+
+/// Without disturbance every repetition is the same experiment: averaging would change nothing
+/// but round-off, so one is simulated.
+int simulatedRepetitions(const ExperimentPlan& plan) { return plan.disturbance.active() ? plan.repetitions : 1; }
+
+}  // namespace
+
+Eigen::MatrixXd simulateReadings(const Plant& plant, const Discretisation& discretisation,
+                                 const Eigen::MatrixXd& inputs, const ExperimentPlan& plan,
+                                 std::uint64_t seed, int repetition, const std::vector<Eigen::Index>& recordAt) {
+  if (inputs.rows() != plan.experiments() || inputs.cols() <= plan.lastStep())
+    throw std::invalid_argument("simulateReadings: the inputs do not match the plan");
+  const std::vector<std::uint64_t> rows = streamRows(plan);
+  return simulateRows(plant, discretisation, inputs, plan, rows.data(), seed, repetition, recordAt);
 }
 
 Eigen::MatrixXd measureOutputs(const Plant& plant, const Discretisation& discretisation,
@@ -176,15 +211,71 @@ Eigen::MatrixXd averagedOutputs(const ExperimentPlan& plan, int count, const Rep
 Eigen::MatrixXd averagedOutputs(const Plant& plant, const Discretisation& disc,
                                 const Eigen::MatrixXd& inputs, const ExperimentPlan& plan,
                                 std::uint64_t seed) {
-  if (plan.sampleSteps.empty() || plan.repetitions < 1)
-    throw std::invalid_argument("averagedOutputs: expected samples and at least one repetition");
-  if (disc.hold != plan.hold || disc.step != plan.step)
-    throw std::invalid_argument("averagedOutputs: the discretisation does not match the plan");
+  checkDiscretisation(disc, plan);
   const std::vector<Eigen::Index> read = readingSteps(plan);
-  // Without disturbance every repetition is the same experiment: averaging would change
-  // nothing but round-off.
-  const int count = plan.disturbance.active() ? plan.repetitions : 1;
-  return averagedOutputs(plan, count, [&](int m) { return simulateReadings(plant, disc, inputs, plan, seed, m, read); });
+  return averagedOutputs(plan, simulatedRepetitions(plan),
+                         [&](int m) { return simulateReadings(plant, disc, inputs, plan, seed, m, read); });
+}
+
+Eigen::Index experimentBlockRows(const ExperimentPlan& plan, int threads) {
+  return experimentBlockRows(plan.experiments(), plan.lastStep() + 1, threads);
+}
+
+Eigen::Index experimentBlockRows(Eigen::Index experiments, Eigen::Index gridPoints, int threads) {
+  constexpr Eigen::Index bytes = Eigen::Index{8} << 20;
+  const Eigen::Index byMemory =
+      std::clamp<Eigen::Index>(bytes / (std::max<Eigen::Index>(gridPoints, 1) * static_cast<Eigen::Index>(sizeof(double))) / 8 * 8, 8, 256);
+  const Eigen::Index share = (experiments + std::max(threads, 1) - 1) / std::max(threads, 1);
+  return std::min(byMemory, std::max<Eigen::Index>(8, (share + 7) / 8 * 8));
+}
+
+int repetitionsInFlight(const ExperimentPlan& plan, int threads) {
+  return std::max(1, std::min(simulatedRepetitions(plan), threads));
+}
+
+Eigen::MatrixXd simulatedOutputs(const Plant& plant, const Discretisation& disc, const Reference& training,
+                                 const ExperimentPlan& plan, std::uint64_t seed, const ExperimentSchedule& schedule) {
+  checkDiscretisation(disc, plan);
+  const std::vector<Eigen::Index> read = readingSteps(plan);
+  const std::vector<std::uint64_t> rows = streamRows(plan);
+  const int count = simulatedRepetitions(plan);
+  const int threads = schedule.pool != nullptr ? schedule.pool->threads() : 1;
+  const bool perBasis = plan.design == Design::per_basis;
+  const Eigen::Index experiments = plan.experiments();
+  // Per-basis: a block of experiments is a block of rows of O. Shifted: O^m mixes the readings of
+  // all 1 + r experiments, which are one block.
+  const Eigen::Index blockRows =
+      perBasis ? (schedule.blockRows > 0 ? schedule.blockRows : experimentBlockRows(plan, threads)) : experiments;
+  const Eigen::Index blocks = (experiments + blockRows - 1) / blockRows;
+  const int inFlight = repetitionsInFlight(plan, threads);
+
+  Eigen::MatrixXd O(plan.shape.size(), static_cast<Eigen::Index>(plan.sampleSteps.size()));
+  forEach(schedule.pool, static_cast<std::size_t>(blocks), [&](std::size_t b) {
+    const Eigen::Index first = static_cast<Eigen::Index>(b) * blockRows;
+    const Eigen::Index rowCount = std::min(blockRows, experiments - first);
+    const Eigen::MatrixXd inputs = experimentInputs(training, plan, first, rowCount);
+    // The rows of O this block gives: its own (per-basis), or all of them (shifted).
+    Eigen::Block<Eigen::MatrixXd> target = perBasis ? O.middleRows(first, rowCount) : O.middleRows(0, O.rows());
+    std::vector<Eigen::MatrixXd> outputs(static_cast<std::size_t>(inFlight));
+    for (int m0 = 0; m0 < count; m0 += inFlight) {
+      const int n = std::min(inFlight, count - m0);
+      forEach(schedule.pool, static_cast<std::size_t>(n), [&](std::size_t i) {
+        const int m = m0 + static_cast<int>(i);
+        Eigen::MatrixXd readings = simulateRows(plant, disc, inputs, plan, rows.data() + first, seed, m, read);
+        outputs[i] = perBasis ? std::move(readings) : assembleOutputs(plan, readings);  // O^m of the block
+      });
+      // Eq. (32): the O^m added in the order m = 0, 1, ..., as averagedOutputs adds them.
+      for (int i = 0; i < n; ++i) {
+        if (m0 + i == 0) {
+          target = outputs[static_cast<std::size_t>(i)];
+        } else {
+          target += outputs[static_cast<std::size_t>(i)];
+        }
+      }
+    }
+  });
+  if (count > 1) O /= static_cast<double>(count);  // Theorem 2: the Monte Carlo mean
+  return O;
 }
 
 Eigen::RowVectorXd desiredOutputs(const Reference& training, const ExperimentPlan& plan) {

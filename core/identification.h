@@ -37,6 +37,7 @@
 #include "core/plant.h"
 #include "core/reference.h"
 #include "core/simulation.h"
+#include "core/work_pool.h"
 
 namespace koopinv {
 
@@ -86,6 +87,11 @@ struct ExperimentPlan {
 /// experiment: the basis functions of the training reference (per-basis), or y_d and its
 /// derivatives 1..r (shifted; y_d alone with finite differences).
 Eigen::MatrixXd experimentInputs(const Reference& training, const ExperimentPlan& plan);
+
+/// Rows firstRow..firstRow+rowCount-1 of experimentInputs(training, plan), the same numbers: the
+/// inputs of a block of experiments, without the others.
+Eigen::MatrixXd experimentInputs(const Reference& training, const ExperimentPlan& plan, Eigen::Index firstRow,
+                                 Eigen::Index rowCount);
 
 /// The central finite-difference weights of the k-th derivative on the offsets -m..m (step 1),
 /// m = (k + 1) / 2, by Fornberg's algorithm (second order accurate); 2m + 1 weights.
@@ -144,6 +150,44 @@ Eigen::MatrixXd averagedOutputs(const ExperimentPlan& plan, int count, const Rep
 Eigen::MatrixXd averagedOutputs(const Plant& plant, const Discretisation& discretisation,
                                 const Eigen::MatrixXd& inputs, const ExperimentPlan& plan,
                                 std::uint64_t seed);
+
+/// How simulatedOutputs spreads the experiments over threads and memory. The numbers do not
+/// depend on it.
+struct ExperimentSchedule {
+  WorkPool* pool = nullptr;     ///< the threads; nullptr: all on the caller
+  Eigen::Index blockRows = 0;   ///< per-basis experiments simulated together; 0: experimentBlockRows
+};
+
+/// The per-basis experiments simulated together by default: as many as keep one block's inputs
+/// within about 8 MB (rows x (lastStep() + 1) doubles), a multiple of 8 from 8 to 256, and no more
+/// than an equal share of the experiments per thread (so that a single repetition still uses
+/// every thread). The shifted design simulates its 1 + r experiments as one block.
+Eigen::Index experimentBlockRows(const ExperimentPlan& plan, int threads);
+/// The same rule for `experiments` experiments of `gridPoints` grid points each.
+Eigen::Index experimentBlockRows(Eigen::Index experiments, Eigen::Index gridPoints, int threads);
+
+/// The per-basis experiments in flight per block: min(M, threads) repetitions of a block are
+/// simulated at once, then added in order (Eq. (32)).
+int repetitionsInFlight(const ExperimentPlan& plan, int threads);
+
+/// averagedOutputs(plant, discretisation, experimentInputs(training, plan), plan, seed), bit for
+/// bit, without the experiments' inputs of all rows at once:
+///
+///     for each block b of experiments (rows of O; the shifted design: one block), on the pool:
+///         U_b = experimentInputs(training, plan, rows of b)
+///         for m = 0..count-1, min(count, threads) repetitions at a time, on the pool:
+///             O^m_b = the rows b of O^m (per-basis: the block's readings; shifted: assembled)
+///         O_b = O^0_b + O^1_b + ... + O^(count-1)_b    in this order, element by element
+///     O = O / count                                    when count > 1 (count = M, or 1 without
+///                                                      a disturbance)
+///
+/// Each experiment's numbers do not depend on the experiments that share its batch
+/// (simulateBatch), and every element of O is the same sum in the same order, so neither the
+/// threads nor the block size change a bit. Memory: one block's inputs, min(count, threads)
+/// blocks of O^m and the simulation buffers per block in flight (at most `threads` blocks), and O.
+Eigen::MatrixXd simulatedOutputs(const Plant& plant, const Discretisation& discretisation, const Reference& training,
+                                 const ExperimentPlan& plan, std::uint64_t seed,
+                                 const ExperimentSchedule& schedule = {});
 
 /// Eq. (27): O_d = y_d(t_j) of the training reference at the plan's sample times (on the grid,
 /// t_j = sampleSteps[j] step).

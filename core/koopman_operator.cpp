@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "core/koopman_operator.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace koopinv {
@@ -10,27 +11,65 @@ Eigen::MatrixXd basisOnGrid(const Reference& reference, const OperatorShape& sha
   return basisOnGrid(reference, shape, step, dtSteps, 0, last);
 }
 
-Eigen::MatrixXd basisOnGrid(const Reference& reference, const OperatorShape& shape, double step,
-                            Eigen::Index dtSteps, Eigen::Index first, Eigen::Index last) {
+namespace {
+
+void checkShape(const OperatorShape& shape, Eigen::Index dtSteps, Eigen::Index first, Eigen::Index last) {
   if (shape.N < 1 || shape.r < 0 || dtSteps < 1 || last < first)
     throw std::invalid_argument("basisOnGrid: expected N >= 1, r >= 0, dt >= one step");
-  const Eigen::Index N = shape.N;
-  // y_d on the extended grid m = first - N s .. last + (N-1) s covers every shifted copy.
-  const Eigen::Index lo = first - N * dtSteps;
-  const Eigen::Index hi = last + (N - 1) * dtSteps;
-  const Eigen::MatrixXd extended = referenceOnGrid(reference, step, lo, hi, 0);
-  const Eigen::MatrixXd derivatives = referenceOnGrid(reference, step, first, last, shape.r);
+}
 
-  // Filled column by column (the matrix is column-major): entry i at t_k is extended sample
-  // k - d_i s, i.e. for the advance-first order, (k + (N-1) s - i s) - lo.
-  Eigen::MatrixXd basis(shape.size(), last - first + 1);
+/// Rows firstRow.. of the basis at the grid points first..first + out.cols() - 1 into `out`, from
+/// y_d at the grid points lo.. (`extended`, covering every shifted copy) and the derivatives
+/// 0..maxOrder at first.. (`derivatives`, one column per grid point of out). Filled column by
+/// column (the matrix is column-major): entry i at t_k is y_d at k - d_i s.
+void fillBasis(const Eigen::Ref<const Eigen::RowVectorXd>& extended, Eigen::Index lo,
+               const Eigen::MatrixXd& derivatives, const OperatorShape& shape, Eigen::Index dtSteps,
+               Eigen::Index firstRow, Eigen::Index first, Eigen::Ref<Eigen::MatrixXd> out) {
   const Eigen::Index shifts = 2 * shape.N;
-  for (Eigen::Index k = first; k <= last; ++k) {
-    const double* newest = extended.data() + (k + (N - 1) * dtSteps - lo);
-    double* column = basis.col(k - first).data();
-    for (Eigen::Index i = 0; i < shifts; ++i) column[i] = newest[-i * dtSteps];
-    for (int order = 1; order <= shape.r; ++order) column[shifts + order - 1] = derivatives(order, k - first);
+  const Eigen::Index rows = out.rows();
+  const Eigen::Index shiftEnd = std::min(shifts, firstRow + rows);
+  const double* y = extended.data();
+  for (Eigen::Index c = 0; c < out.cols(); ++c) {
+    // Entry i at t_k is sample k - d_i s of y_d, i.e. for the advance-first order,
+    // (k + (N-1) s - i s) - lo of `extended`.
+    const Eigen::Index newest = first + c + (shape.N - 1) * dtSteps - lo;
+    double* column = out.col(c).data();
+    for (Eigen::Index i = firstRow; i < shiftEnd; ++i) column[i - firstRow] = y[newest - i * dtSteps];
+    for (Eigen::Index i = std::max(shifts, firstRow); i < firstRow + rows; ++i)
+      column[i - firstRow] = derivatives(i - shifts + 1, c);
   }
+}
+
+}  // namespace
+
+Eigen::MatrixXd basisOnGrid(const Reference& reference, const OperatorShape& shape, double step,
+                            Eigen::Index dtSteps, Eigen::Index first, Eigen::Index last) {
+  return basisRowsOnGrid(reference, shape, step, dtSteps, 0, shape.size(), first, last);
+}
+
+Eigen::MatrixXd basisRowsOnGrid(const Reference& reference, const OperatorShape& shape, double step,
+                                Eigen::Index dtSteps, Eigen::Index firstRow, Eigen::Index rowCount,
+                                Eigen::Index first, Eigen::Index last) {
+  checkShape(shape, dtSteps, first, last);
+  if (firstRow < 0 || rowCount < 1 || firstRow + rowCount > shape.size())
+    throw std::invalid_argument("basisRowsOnGrid: the rows lie outside the basis");
+  const Eigen::Index shifts = 2 * shape.N, endRow = firstRow + rowCount;
+  // y_d on the grid points the block's shifted copies reach: row i is y_d at k - d_i s with
+  // d_i = i - N + 1 increasing in i, so rows firstRow..endRow-1 reach first - d_(endRow-1) s ..
+  // last - d_firstRow s. Every value depends on its grid index alone.
+  Eigen::RowVectorXd extended;
+  Eigen::Index lo = 0;
+  if (firstRow < shifts) {
+    const Eigen::Index lastShift = std::min(endRow, shifts) - 1;
+    lo = first - shape.shiftOf(static_cast<int>(lastShift)) * dtSteps;
+    const Eigen::Index hi = last - shape.shiftOf(static_cast<int>(firstRow)) * dtSteps;
+    extended = referenceOnGrid(reference, step, lo, hi, 0);
+  }
+  const int maxOrder = endRow > shifts ? static_cast<int>(endRow - shifts) : 0;
+  const Eigen::MatrixXd derivatives =
+      maxOrder > 0 ? referenceOnGrid(reference, step, first, last, maxOrder) : Eigen::MatrixXd();
+  Eigen::MatrixXd basis(rowCount, last - first + 1);
+  fillBasis(extended, lo, derivatives, shape, dtSteps, firstRow, first, basis);
   return basis;
 }
 
@@ -57,6 +96,37 @@ Eigen::MatrixXd basisOnSamples(const Eigen::Ref<const Eigen::MatrixXd>& samples,
 Eigen::RowVectorXd operatorInput(const Eigen::Ref<const Eigen::VectorXd>& K, const Eigen::Ref<const Eigen::MatrixXd>& basis) {
   if (K.size() != basis.rows()) throw std::invalid_argument("operatorInput: K and Phi differ in size");
   return K.transpose() * basis;  // Eq. (9)
+}
+
+Eigen::Index operatorInputChunk(const OperatorShape& shape) {
+  constexpr Eigen::Index bytes = Eigen::Index{4} << 20;
+  const Eigen::Index columns = bytes / (static_cast<Eigen::Index>(sizeof(double)) * std::max(1, shape.size()));
+  return std::max<Eigen::Index>(8, columns / 8 * 8);
+}
+
+Eigen::RowVectorXd operatorInputOnGrid(const Eigen::Ref<const Eigen::VectorXd>& K, const Reference& reference,
+                                       const OperatorShape& shape, double step, Eigen::Index dtSteps,
+                                       Eigen::Index last, Eigen::Index chunkColumns) {
+  checkShape(shape, dtSteps, 0, last);
+  if (K.size() != shape.size()) throw std::invalid_argument("operatorInput: K and Phi differ in size");
+  const Eigen::Index chunk = chunkColumns > 0 ? std::max<Eigen::Index>(2, chunkColumns) : operatorInputChunk(shape);
+  // y_d on every grid point a shifted copy reaches, once: -N s .. last + (N-1) s.
+  const Eigen::Index lo = -shape.N * dtSteps;
+  const Eigen::RowVectorXd extended = referenceOnGrid(reference, step, lo, last + (shape.N - 1) * dtSteps, 0);
+  Eigen::MatrixXd basis(shape.size(), std::min(chunk + 1, last + 1));
+  Eigen::RowVectorXd u(last + 1);
+  for (Eigen::Index first = 0; first <= last;) {
+    Eigen::Index columns = std::min(chunk, last + 1 - first);
+    // A single column would be reduced by Eigen as a dot product, in another order than the
+    // matrix-vector kernel: it joins the chunk before it.
+    if (last + 1 - first - columns == 1) ++columns;
+    const Eigen::MatrixXd derivatives =
+        shape.r > 0 ? referenceOnGrid(reference, step, first, first + columns - 1, shape.r) : Eigen::MatrixXd();
+    fillBasis(extended, lo, derivatives, shape, dtSteps, 0, first, basis.leftCols(columns));
+    u.segment(first, columns) = operatorInput(K, basis.leftCols(columns));  // Eq. (9)
+    first += columns;
+  }
+  return u;
 }
 
 }  // namespace koopinv

@@ -44,6 +44,12 @@ Eigen::MatrixXd basisOnGrid(const Reference& reference, const OperatorShape& sha
 Eigen::MatrixXd basisOnGrid(const Reference& reference, const OperatorShape& shape, double step,
                             Eigen::Index dtSteps, Eigen::Index first, Eigen::Index last);
 
+/// Rows firstRow..firstRow+rowCount-1 of basisOnGrid(reference, shape, step, dtSteps, first, last),
+/// the same numbers: a block of the per-basis experiments' inputs without the other rows.
+Eigen::MatrixXd basisRowsOnGrid(const Reference& reference, const OperatorShape& shape, double step,
+                                Eigen::Index dtSteps, Eigen::Index firstRow, Eigen::Index rowCount,
+                                Eigen::Index first, Eigen::Index last);
+
 /// The basis functions of a sampled trajectory, at grid indices k = first..last (column k - first):
 /// `samples` holds y_d (row 0) and its derivatives 1..r (rows 1..r) at the n grid points
 /// k = 0..n-1 of a uniform grid on which dt is `dtSteps` steps; k may lie outside 0..n-1, where
@@ -55,5 +61,19 @@ Eigen::MatrixXd basisOnSamples(const Eigen::Ref<const Eigen::MatrixXd>& samples,
 
 /// Eq. (9) on the grid: u_k = <K, Phi(t_k)>, one value per column of `basis` (a row).
 Eigen::RowVectorXd operatorInput(const Eigen::Ref<const Eigen::VectorXd>& K, const Eigen::Ref<const Eigen::MatrixXd>& basis);
+
+/// Eq. (9) on the grid k = 0..last without the whole basis: operatorInput(K, basisOnGrid(reference,
+/// shape, step, dtSteps, last)) bit for bit, with Phi formed `chunkColumns` grid points at a time
+/// (0: as many as fit in about 4 MB, at least 8). Each u_k is the same dot product of K with the
+/// same column, whichever chunk holds it (Eigen's matrix-vector kernel reduces every column alone;
+/// a chunk never holds a single column unless the grid does, which Eigen would reduce otherwise).
+/// Memory: y_d on the shifted grid (last + 2N dtSteps + 1 values), one chunk and u.
+Eigen::RowVectorXd operatorInputOnGrid(const Eigen::Ref<const Eigen::VectorXd>& K, const Reference& reference,
+                                       const OperatorShape& shape, double step, Eigen::Index dtSteps,
+                                       Eigen::Index last, Eigen::Index chunkColumns = 0);
+
+/// The grid points per chunk operatorInputOnGrid uses for chunkColumns = 0: about 4 MB of Phi,
+/// a multiple of 8, at least 8.
+Eigen::Index operatorInputChunk(const OperatorShape& shape);
 
 }  // namespace koopinv

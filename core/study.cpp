@@ -158,7 +158,13 @@ OperatorFit identifyOperator(const CaseSpec& spec, const ExperimentPlan& plan, c
                                  : fitOperator(O, Od, id.rankThreshold);                 // Eq. (29)
 }
 
-std::vector<CaseResult> runCase(const CaseSpec& spec, std::uint64_t seed) {
+std::vector<CaseResult> runCase(const CaseSpec& spec, std::uint64_t seed, WorkPool* pool) {
+  CaseOptions options;
+  options.pool = pool;
+  return runCase(spec, seed, options);
+}
+
+std::vector<CaseResult> runCase(const CaseSpec& spec, std::uint64_t seed, const CaseOptions& options) {
   const std::vector<std::string> problems = gridProblems(spec);
   if (!problems.empty()) throw std::invalid_argument(problems.front());
   const double step = spec.simulation.step;
@@ -173,19 +179,22 @@ std::vector<CaseResult> runCase(const CaseSpec& spec, std::uint64_t seed) {
   if (spec.method == Method::koopman) {
     // The experiments' inputs are the method's only knowledge besides the measured outputs.
     const Reference& training = trainingReference(spec);
-    const Eigen::MatrixXd inputs = experimentInputs(training, plan);
     const Discretisation identifyWith = spec.simulation.identifyWith == spec.simulation.trackWith
                                             ? trackWith
                                             : discretise(spec.plant, step, spec.simulation.identifyWith);
-    fit = identifyOperator(spec, plan, averagedOutputs(spec.plant, identifyWith, inputs, plan, seed));
+    ExperimentSchedule schedule;
+    schedule.pool = options.pool;
+    schedule.blockRows = options.blockRows;
+    fit = identifyOperator(spec, plan, simulatedOutputs(spec.plant, identifyWith, training, plan, seed, schedule));
     experiments = plan.repetitions * plan.experiments();
   }
 
-  std::vector<CaseResult> entries;
   const std::vector<TestReference> tests = testReferences(spec);
-  for (std::size_t q = 0; q < tests.size(); ++q) {
+  std::vector<CaseResult> entries(tests.size());
+  // Each test reference is tracked alone, from its own stream: in parallel, in any order.
+  forEach(options.pool, tests.size(), [&](std::size_t q) {
     const TestReference& test = tests[q];
-    CaseResult result;
+    CaseResult& result = entries[q];
     result.label = entryLabel(spec, test);
     result.caseLabel = spec.label;
     result.reference = test.label;
@@ -206,11 +215,14 @@ std::vector<CaseResult> runCase(const CaseSpec& spec, std::uint64_t seed) {
     tracking.hold = spec.simulation.trackWith;
     const std::uint64_t stream = streamKey(seed, Phase::tracking, 0, static_cast<std::uint64_t>(q));
     switch (spec.method) {
-      case Method::koopman: {
-        const Eigen::MatrixXd basis = basisOnGrid(test.reference, shape, step, plan.dtSteps, horizonSteps);
-        result.tracking = trackReference(spec.plant, trackWith, test.reference, basis, fit.K, tracking, stream);
+      case Method::koopman:
+        // Eq. (9), Phi formed a chunk of grid points at a time: the numbers of trackReference
+        // with the whole basis.
+        result.tracking = trackInput(spec.plant, trackWith, test.reference,
+                                     operatorInputOnGrid(fit.K, test.reference, shape, step, plan.dtSteps,
+                                                         horizonSteps, options.inputChunk),
+                                     tracking, stream);
         break;
-      }
       case Method::stable_inverse:
         result.tracking = trackInput(spec.plant, trackWith, test.reference,
                                      stableInverseInput(spec.plant, spec.relativeDegree, test.reference, step, horizonSteps),
@@ -223,8 +235,7 @@ std::vector<CaseResult> runCase(const CaseSpec& spec, std::uint64_t seed) {
         break;
     }
     result.status = result.tracking.diverged ? CaseStatus::diverged : CaseStatus::ok;
-    entries.push_back(std::move(result));
-  }
+  });
   return entries;
 }
 

@@ -14,12 +14,14 @@
 ///
 ///     runCase(case, seed):                      // one entry per test reference
 ///         if method is koopman:
-///             O   = averagedOutputs(...)        // M repetitions of the design's experiments,
-///                                               //   driven by the training reference
+///             O   = simulatedOutputs(...)       // M repetitions of the design's experiments,
+///                                               //   driven by the training reference, in
+///                                               //   blocks on the pool (identification.h)
 ///             fit = identifyOperator(case, O)   // O_d (Eq. (27)), then Eq. (29) (operator_fit.h)
 ///                                               //   or the ridge fit (regularisation.h)
 ///         for each test reference q:
-///             u   = <K, Phi_q> (Eq. (9)), or the stable / causal inverse (model_inverse.h)
+///             u   = <K, Phi_q> (Eq. (9), Phi in chunks of grid points: operatorInputOnGrid),
+///                   or the stable / causal inverse (model_inverse.h)
 ///             trk = trackInput(u, ...)          // stream (seed, tracking, 0, q), metrics on
 ///                                               //   the reference's window
 ///
@@ -38,6 +40,7 @@
 #include "core/regularisation.h"
 #include "core/simulation.h"
 #include "core/tracking.h"
+#include "core/work_pool.h"
 
 namespace koopinv {
 
@@ -176,8 +179,18 @@ ExperimentPlan experimentPlan(const CaseSpec& spec);
 /// threshold. `plan` is experimentPlan(spec).
 OperatorFit identifyOperator(const CaseSpec& spec, const ExperimentPlan& plan, const Eigen::Ref<const Eigen::MatrixXd>& O);
 
+/// How runCase spreads a case over threads and memory. The numbers do not depend on it.
+struct CaseOptions {
+  WorkPool* pool = nullptr;        ///< nullptr: everything on the caller
+  Eigen::Index blockRows = 0;      ///< per-basis experiments simulated together (ExperimentSchedule)
+  Eigen::Index inputChunk = 0;     ///< grid points of Phi formed at a time for Eq. (9) (operatorInputOnGrid)
+};
+
 /// Identification then tracking of every test reference: one entry per test reference, in
-/// order. Throws std::invalid_argument when gridProblems is not empty.
-std::vector<CaseResult> runCase(const CaseSpec& spec, std::uint64_t seed);
+/// order. The experiments run in blocks on the pool (simulatedOutputs), the test references are
+/// tracked in parallel; every number is the same with any pool and any block size. Throws
+/// std::invalid_argument when gridProblems is not empty; Cancelled when the pool was cancelled.
+std::vector<CaseResult> runCase(const CaseSpec& spec, std::uint64_t seed, WorkPool* pool = nullptr);
+std::vector<CaseResult> runCase(const CaseSpec& spec, std::uint64_t seed, const CaseOptions& options);
 
 }  // namespace koopinv

@@ -100,6 +100,14 @@ void WorkPool::forEach(std::size_t count, const std::function<void(std::size_t)>
   if (group.skipped) throw Cancelled();
 }
 
+void forEach(WorkPool* pool, std::size_t count, const std::function<void(std::size_t)>& body) {
+  if (pool != nullptr) {
+    pool->forEach(count, body);
+    return;
+  }
+  for (std::size_t i = 0; i < count; ++i) body(i);
+}
+
 void WorkPool::work() {
   std::unique_lock<std::mutex> lock(mutex_);
   for (;;) {

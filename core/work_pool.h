@@ -82,4 +82,7 @@ class WorkPool {
   std::vector<std::thread> workers_;
 };
 
+/// pool->forEach(count, body), or body(0), body(1), ... on the caller when there is no pool.
+void forEach(WorkPool* pool, std::size_t count, const std::function<void(std::size_t)>& body);
+
 }  // namespace koopinv
