@@ -3,3 +3,6 @@
 find_package(benchmark REQUIRED)
 add_executable(koopinv-bench bench_identification.cpp)
 target_link_libraries(koopinv-bench PRIVATE koopinv_app benchmark::benchmark)
+# The memory of single cases against their estimate (bench/memory.sh runs a set): a measurement.
+add_executable(koopinv-bench-memory bench_memory.cpp)
+target_link_libraries(koopinv-bench-memory PRIVATE koopinv_app)

@@ -14,6 +14,7 @@ add_library(koopinv_core STATIC
   regularisation.cpp
   differentiator.cpp
   work_pool.cpp
+  cost.cpp
 )
 target_include_directories(koopinv_core PUBLIC ${CMAKE_SOURCE_DIR})
 # The work pool uses std::thread: Threads::Threads is the standard library's own.

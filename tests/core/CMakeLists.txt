@@ -15,6 +15,7 @@ add_executable(koopinv_core_tests
   test_differentiator.cpp
   test_work_pool.cpp
   test_case_schedule.cpp
+  test_cost.cpp
 )
 target_link_libraries(koopinv_core_tests PRIVATE koopinv_core GTest::gtest_main)
 gtest_discover_tests(koopinv_core_tests DISCOVERY_TIMEOUT 60)
