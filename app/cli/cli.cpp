@@ -30,7 +30,7 @@ const QString kUsage = QStringLiteral(
     "                       browse the run database (koopinv runs --help)\n"
     "  report ID...         render one report for stored runs (koopinv report --help)\n"
     "  compare REF NEW      compare figures with their references (koopinv compare --help)\n"
-    "  db check             check the run database's integrity and schema version\n"
+    "  db check|merge       check the run database; merge the databases of a study's shards\n"
     "  studies              list the built-in studies\n"
     "  studies show NAME    print a built-in study file (a template for your own)\n"
     "\n"
@@ -45,8 +45,10 @@ const QString kUsage = QStringLiteral(
     "  -h, --help           this help (koopinv COMMAND --help for a command's options)\n"
     "  --version            the version of koopinv and of its libraries\n"
     "\n"
-    "Exit codes: 0 success, 1 differences found (commands that compare), 2 invalid input,\n"
-    "3 internal failure.\n");
+    "Exit codes: 0 success; 1 differences found (compare, runs diff); 2 the input or the\n"
+    "environment cannot be used (runs completed before the problem are kept, and listed);\n"
+    "3 internal failure (a bug); 130 / 143 interrupted by SIGINT / SIGTERM (completed runs are\n"
+    "kept, none is partial).\n");
 
 QString versionText() {
   return QStringLiteral("%1\nEigen %2.%3.%4, Qt %5 (built with %6), %7\n")

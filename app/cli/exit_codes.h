@@ -1,14 +1,22 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
-/// The exit codes of every koopinv command.
+/// The exit codes of every koopinv command (README, "Exit codes").
 
 namespace koopinv::app {
 
 enum ExitCode : int {
   kSuccess = 0,
-  kDifferences = 1,   ///< only commands that compare
-  kInvalidInput = 2,  ///< nothing else was done
+  /// Differences found (compare, runs diff).
+  kDifferences = 1,
+  /// The input or the environment cannot be used. Nothing was done, except that runs completed
+  /// before the problem are kept (and listed).
+  kInvalidInput = 2,
+  /// A bug: a failure koopinv did not expect.
   kInternalFailure = 3,
+  /// Stopped by SIGINT (128 + 2) or SIGTERM (128 + 15): completed runs are kept, no partial run
+  /// is stored.
+  kInterrupted = 130,
+  kTerminated = 143,
 };
 
 }  // namespace koopinv::app

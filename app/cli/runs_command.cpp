@@ -288,6 +288,12 @@ int diffCommand(const QStringList& arguments) {
     }
   }
 
+  // Differences found (exit 1): a parameter, or a metric that is not the same number. The code
+  // and environment alone are no difference of the results.
+  bool metricsDiffer = false;
+  for (const QJsonValue& row : metrics) metricsDiffer = metricsDiffer || row[QStringLiteral("a")] != row[QStringLiteral("b")];
+  const int exitCode = !parameters.isEmpty() || metricsDiffer ? kDifferences : kSuccess;
+
   if (parser.isSet(QStringLiteral("json"))) {
     const auto strip = [](QJsonArray rows) {
       for (qsizetype i = 0; i < rows.size(); ++i) {
@@ -303,7 +309,7 @@ int diffCommand(const QStringList& arguments) {
                           {QStringLiteral("parameters"), strip(parameters)},
                           {QStringLiteral("environment"), strip(environment)},
                           {QStringLiteral("metrics"), metrics}});
-    return kSuccess;
+    return exitCode;
   }
   QString text = QStringLiteral("runs %1 (%2, seed %3) and %4 (%5, seed %6)\n").arg(idA).arg(a.study).arg(a.seed).arg(idB).arg(b.study).arg(b.seed);
   const auto listDifferences = [&](const QString& title, const QJsonArray& rows) {
@@ -339,7 +345,7 @@ int diffCommand(const QStringList& arguments) {
                 .arg(change);
   }
   writeOut(text);
-  return kSuccess;
+  return exitCode;
 }
 
 QString csvNumber(double value) { return QString::number(value, 'g', 17); }

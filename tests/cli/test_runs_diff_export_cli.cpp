@@ -28,7 +28,7 @@ TEST_F(RunsCli, DiffShowsTheSeedAndTheMetricsSideBySide) {
   const std::vector<std::int64_t> ids = store(QStringLiteral("paper-disturbed --seeds 7-8"));
   ASSERT_EQ(ids.size(), 2u);
   const Outcome diff = koopinvDb({QStringLiteral("runs"), QStringLiteral("diff"), QString::number(ids[0]), QString::number(ids[1]), QStringLiteral("--json")});
-  EXPECT_EQ(diff.exitCode, 0) << diff.err.toStdString();  // differences are the answer, not a failure
+  EXPECT_EQ(diff.exitCode, 1) << diff.err.toStdString();  // differences found
   const QJsonObject result = parseObject(diff.out);
   EXPECT_EQ(result[QStringLiteral("parameters")].toArray(),
             (QJsonArray{QJsonObject{{QStringLiteral("path"), QStringLiteral("seed")}, {QStringLiteral("a"), 7}, {QStringLiteral("b"), 8}}}));
@@ -49,7 +49,7 @@ TEST_F(RunsCli, DiffShowsTheSeedAndTheMetricsSideBySide) {
   EXPECT_GT(differing, 0);  // the disturbance differs with the seed
 
   const Outcome text = koopinvDb({QStringLiteral("runs"), QStringLiteral("diff"), QString::number(ids[0]), QString::number(ids[1])});
-  EXPECT_EQ(text.exitCode, 0);
+  EXPECT_EQ(text.exitCode, 1);
   const QString out = QString::fromUtf8(text.out);
   EXPECT_TRUE(out.contains(QStringLiteral("parameters that differ:\n  seed: 7 -> 8\ncode and environment that differ: none\n"))) << out.toStdString();
   EXPECT_TRUE(QRegularExpression(QStringLiteral("\n  default +max_abs_error +[0-9.e-]+ +[0-9.e-]+  [+-][0-9.e-]+ \\(x[0-9.]+\\)\n")).match(out).hasMatch())
