@@ -11,7 +11,7 @@
 ///     studies [show NAME]             the built-in studies
 ///     runs list|show|diff|export|delete
 ///                                     browse the run database
-///     db check                        the run database's integrity and schema version
+///     db check | merge                 the run database's integrity; merge a sharded study's files
 ///     compare REF NEW                 figures against their references (compare_command.h)
 ///     design STUDY --out PLAN         the experiments of a real plant, as files
 ///     simulate-rig STUDY PLAN --out DIR | STUDY --apply u.csv -o y.csv

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// koopinv run: load and check the studies, compute one run per study and seed on a pool of
-// threads, store each run, print them, and render their report.
+// koopinv run: load and check the studies, estimate what each run costs, then compute one run
+// per study and seed on a pool of threads, storing and printing each run as it completes, and
+// render their report. SIGINT / SIGTERM stop the work: completed runs are kept, none is partial.
 
 #include <chrono>
 #include <memory>
@@ -18,33 +19,47 @@
 #include "app/cli/commands.h"
 #include "app/cli/exit_codes.h"
 #include "app/report/report_builder.h"
+#include "app/run/interruption.h"
+#include "app/run/run_costs.h"
 #include "app/run/run_executor.h"
 #include "app/run/run_output.h"
 #include "app/store/run_database.h"
 #include "app/study/builtin_studies.h"
 #include "app/study/study_file.h"
+#include "common/version.h"
 
 namespace koopinv::app {
 namespace {
 
 const QString kRunUsage = QStringLiteral(
-    "Usage: koopinv run [STUDY...] [--seed N | --seeds A-B] [--threads N] [--check] [--json]\n"
-    "                   [--db PATH | --no-store] [--out DIR | --no-report]\n"
+    "Usage: koopinv run [STUDY...] [--seed N | --seeds A-B] [--threads N] [--check] [--json | --jsonl]\n"
+    "                   [--db PATH | --no-store] [--out DIR | --no-report] [--resume]\n"
+    "                   [--shard I/N] [--allow-large]\n"
     "\n"
     "STUDY is a built-in study name (koopinv studies) or a study file path; default: paper\n"
-    "(paper-nominal, paper-disturbed and paper-monte-carlo). One run per study and seed.\n"
+    "(paper-nominal, paper-disturbed and paper-monte-carlo). One run per study and seed; each\n"
+    "run is stored and printed as soon as it is complete.\n"
     "\n"
     "Options:\n"
     "  --seed N       the seed of every run (default: the study's \"seed\")\n"
     "  --seeds A-B    one run per seed A, A+1, ..., B\n"
     "  --threads N    worker threads (default: the number of cores); results do not depend on it\n"
-    "  --check        validate and print the resolved studies without running them\n"
-    "  --json         machine-readable output on stdout\n"
+    "  --check        validate, print the resolved studies and what each run costs, run nothing\n"
+    "  --json         machine-readable output on stdout, one document at the end\n"
+    "  --jsonl        machine-readable output on stdout, one JSON object per run as it completes\n"
     "  --db PATH      the run database (default: $KOOPINV_DB, else koopinv.sqlite here)\n"
     "  --no-store     do not store the runs (and so make no report)\n"
     "  --out DIR      render the report into DIR/<name>-<first run id>/ (default: koopinv-out)\n"
     "  --no-report    store the runs but render no report\n"
-    "  -h, --help     this help\n");
+    "  --resume       skip every run (resolved study, seed, code version) stored already\n"
+    "  --shard I/N    compute shard I of N of the work into the shard database --db PATH;\n"
+    "                 koopinv db merge assembles the shards into complete runs\n"
+    "  --allow-large  run even when a run's memory estimate exceeds half of this machine's memory\n"
+    "  -h, --help     this help\n"
+    "\n"
+    "Exit codes: 0 success, 2 the input or the environment cannot be used (runs completed\n"
+    "before the problem are kept), 3 internal failure, 130 / 143 interrupted by SIGINT / SIGTERM\n"
+    "(completed runs are kept; --resume continues).\n");
 
 int threadOption(const QCommandLineParser& parser) {
   if (!parser.isSet(QStringLiteral("threads"))) {
@@ -80,6 +95,23 @@ std::optional<std::vector<std::uint64_t>> seedOption(const QCommandLineParser& p
   return seeds;
 }
 
+/// Shard I of N (1-based I).
+struct Shard {
+  int index = 0, count = 0;
+  bool active() const { return count > 0; }
+};
+
+Shard shardOption(const QCommandLineParser& parser) {
+  if (!parser.isSet(QStringLiteral("shard"))) return {};
+  const QString text = parser.value(QStringLiteral("shard"));
+  const QRegularExpressionMatch match = QRegularExpression(QStringLiteral("^(\\d{1,6})/(\\d{1,6})$")).match(text);
+  const int index = match.hasMatch() ? match.captured(1).toInt() : 0;
+  const int count = match.hasMatch() ? match.captured(2).toInt() : 0;
+  if (index < 1 || count < 1 || index > count)
+    throw UsageError{QStringLiteral("--shard: expected I/N with 1 <= I <= N (at most 999999), got '%1'").arg(text)};
+  return Shard{index, count};
+}
+
 /// A progress bar on stderr for runs that take more than a moment, when stderr is a terminal.
 ProgressCallback progressBar() {
   if (!isatty(fileno(stderr))) return {};
@@ -99,6 +131,57 @@ ProgressCallback progressBar() {
   };
 }
 
+/// An argument as a POSIX shell reads it back.
+QString shellWord(const QString& word) {
+  if (!word.isEmpty() && QRegularExpression(QStringLiteral("^[A-Za-z0-9_./:=@%+,-]+$")).match(word).hasMatch()) return word;
+  QString quoted = word;
+  quoted.replace(QLatin1Char('\''), QStringLiteral("'\\''"));
+  return QLatin1Char('\'') + quoted + QLatin1Char('\'');
+}
+
+/// The command that continues an interrupted `koopinv run`: the same one with --resume.
+QString continueCommand(const QStringList& arguments) {
+  QStringList words{QStringLiteral("koopinv"), QStringLiteral("run")};
+  for (const QString& a : arguments.mid(1)) words << shellWord(a);
+  if (!arguments.contains(QStringLiteral("--resume"))) words << QStringLiteral("--resume");
+  return words.join(QLatin1Char(' '));
+}
+
+/// One line per stored run (or part): "  paper-nominal seed 1: run 4".
+QString storedList(const std::vector<QString>& stored) {
+  QString text;
+  for (const QString& line : stored) text += QStringLiteral("  %1\n").arg(line);
+  return text;
+}
+
+/// The (study, seed) runs of the invocation, before shards and --resume choose among them.
+std::vector<RunRequest> allRequests(const std::vector<LoadedStudy>& studies,
+                                    const std::optional<std::vector<std::uint64_t>>& seeds) {
+  std::vector<RunRequest> requests;
+  for (const LoadedStudy& loaded : studies) {
+    // --seed/--seeds, else the study's list of seeds, else its seed.
+    std::vector<std::uint64_t> runSeeds{loaded.study.seed};
+    if (seeds) {
+      runSeeds = *seeds;
+    } else if (!loaded.study.seeds.empty()) {
+      runSeeds = loaded.study.seeds;
+    }
+    for (const std::uint64_t seed : runSeeds) requests.push_back({&loaded, seed, true, {}});
+  }
+  return requests;
+}
+
+/// Shard I of N takes every N-th case of the invocation, counted over all runs in order:
+/// the N shards together compute every case once, and a study with one seed spreads too.
+void chooseShard(std::vector<RunRequest>& requests, const Shard& shard) {
+  std::size_t unit = 0;
+  for (RunRequest& request : requests) {
+    request.allCases = false;
+    for (std::size_t c = 0; c < request.study->study.cases.size(); ++c, ++unit)
+      if (unit % static_cast<std::size_t>(shard.count) == static_cast<std::size_t>(shard.index - 1)) request.cases.push_back(c);
+  }
+}
+
 }  // namespace
 
 int runCommand(const QStringList& arguments) {
@@ -108,21 +191,35 @@ int runCommand(const QStringList& arguments) {
   parser.addOption({QStringLiteral("threads"), QStringLiteral("threads"), QStringLiteral("N")});
   parser.addOption({QStringLiteral("check"), QStringLiteral("validate only")});
   parser.addOption({QStringLiteral("json"), QStringLiteral("machine-readable output")});
+  parser.addOption({QStringLiteral("jsonl"), QStringLiteral("one JSON object per run")});
   parser.addOption({QStringLiteral("no-store"), QStringLiteral("do not store the runs")});
   parser.addOption({QStringLiteral("no-report"), QStringLiteral("render no report")});
   parser.addOption({QStringLiteral("out"), QStringLiteral("the report folder"), QStringLiteral("DIR")});
+  parser.addOption({QStringLiteral("resume"), QStringLiteral("skip the runs stored already")});
+  parser.addOption({QStringLiteral("shard"), QStringLiteral("shard I of N"), QStringLiteral("I/N")});
+  parser.addOption({QStringLiteral("allow-large"), QStringLiteral("run large studies")});
   addDatabaseOption(parser);
   if (parseOrHelp(parser, arguments, kRunUsage)) return kSuccess;
   const bool json = parser.isSet(QStringLiteral("json"));
+  const bool jsonl = parser.isSet(QStringLiteral("jsonl"));
+  if (json && jsonl) throw UsageError{QStringLiteral("--json and --jsonl: expected one of them, got both")};
   const std::optional<std::vector<std::uint64_t>> seeds = seedOption(parser);
   const int threads = threadOption(parser);
+  const Shard shard = shardOption(parser);
+  const bool resume = parser.isSet(QStringLiteral("resume"));
   const bool store = !parser.isSet(QStringLiteral("no-store"));
   if (!store && parser.isSet(QStringLiteral("db")))
     throw UsageError{QStringLiteral("--db and --no-store: expected one of them, got both")};
-  // A report draws stored runs only: --no-store implies --no-report.
-  const bool report = store && !parser.isSet(QStringLiteral("no-report"));
+  if (!store && resume) throw UsageError{QStringLiteral("--resume: expected runs to be stored, got --no-store")};
+  if (shard.active() && !store) throw UsageError{QStringLiteral("--shard: expected a shard database, got --no-store")};
+  if (shard.active() && !parser.isSet(QStringLiteral("db")))
+    throw UsageError{QStringLiteral("--shard: expected --db PATH, the shard's own database file")};
+  if (shard.active() && resume)
+    throw UsageError{QStringLiteral("--shard and --resume: expected one of them, got both (a shard run again skips the parts its file holds)")};
+  // A report draws stored runs only: --no-store implies --no-report, and so do shards, which store parts.
+  const bool report = store && !shard.active() && !parser.isSet(QStringLiteral("no-report"));
   if (parser.isSet(QStringLiteral("out")) && !report)
-    throw UsageError{QStringLiteral("--out: no report is rendered with --no-report or --no-store")};
+    throw UsageError{QStringLiteral("--out: no report is rendered with --no-report, --no-store or --shard")};
   const QString out = parser.isSet(QStringLiteral("out")) ? parser.value(QStringLiteral("out")) : QStringLiteral("koopinv-out");
 
   QStringList names = parser.positionalArguments();
@@ -135,7 +232,11 @@ int runCommand(const QStringList& arguments) {
     for (const std::string& warning : loaded.warnings)
       writeErr(QStringLiteral("koopinv: warning: %1: %2\n")
                    .arg(QString::fromStdString(loaded.study.name), QString::fromStdString(warning)));
+  std::vector<RunRequest> requests = allRequests(studies, seeds);
+  if (shard.active()) chooseShard(requests, shard);
 
+  // What every run costs, before any of it is computed.
+  const std::vector<RunCost> costs = estimateRunCosts(requests, threads);
   if (parser.isSet(QStringLiteral("check"))) {
     QJsonArray resolved;
     QString text;
@@ -146,66 +247,148 @@ int runCommand(const QStringList& arguments) {
                   .arg(loaded.study.cases.size());
       text += QString::fromUtf8(QJsonDocument(loaded.resolved).toJson(QJsonDocument::Indented));
     }
+    writeErr(costsText(costs, availableMemory()));
     if (json) {
-      writeJson(QJsonObject{{QStringLiteral("studies"), resolved}});
+      writeJson(QJsonObject{{QStringLiteral("studies"), resolved}, {QStringLiteral("costs"), costsJson(costs)}});
     } else {
       writeOut(text);
     }
     return kSuccess;
   }
+  if (!parser.isSet(QStringLiteral("allow-large"))) refuseLargeRuns(costs, availableMemory());
 
   // The database is opened (and created) before anything is computed, so a bad location
   // fails at once.
   std::optional<RunDatabase> database;
-  if (store) database.emplace(databasePath(parser), RunDatabase::Access::create);
+  if (store) database.emplace(databasePath(parser), shard.active() ? RunDatabase::Access::shard : RunDatabase::Access::create);
 
-  std::vector<RunRequest> requests;
-  for (const LoadedStudy& loaded : studies) {
-    // --seed/--seeds, else the study's list of seeds, else its seed.
-    std::vector<std::uint64_t> runSeeds{loaded.study.seed};
-    if (seeds) {
-      runSeeds = *seeds;
-    } else if (!loaded.study.seeds.empty()) {
-      runSeeds = loaded.study.seeds;
+  // --resume: the runs stored complete already, by the same code, are not computed again.
+  // A shard run again into its own file skips the parts that file holds.
+  std::vector<QString> skipped;
+  if (resume || shard.active()) {
+    std::vector<RunRequest> remaining;
+    for (RunRequest& request : requests) {
+      const std::optional<std::int64_t> id =
+          shard.active() ? database->findPart(request.study->resolved, request.seed, codeVersion(), shard.index, shard.count)
+                         : database->findRun(request.study->resolved, request.seed, codeVersion());
+      if (id) {
+        skipped.push_back(QStringLiteral("%1 seed %2: %3 %4")
+                              .arg(QString::fromStdString(request.study->study.name))
+                              .arg(request.seed)
+                              .arg(shard.active() ? QStringLiteral("part") : QStringLiteral("run"))
+                              .arg(*id));
+      } else {
+        remaining.push_back(std::move(request));
+      }
     }
-    for (const std::uint64_t seed : runSeeds) requests.push_back({&loaded, seed});
+    requests = std::move(remaining);
+    if (!skipped.empty())
+      writeErr(QStringLiteral("koopinv: %1 %2 stored already, not computed again:\n%3")
+                   .arg(skipped.size())
+                   .arg(shard.active() ? QStringLiteral("part(s) of this shard") : QStringLiteral("run(s)"))
+                   .arg(storedList(skipped)));
   }
-  const std::vector<RunResult> runs = executeRuns(requests, threads, progressBar());
 
-  // Each run is one transaction: stored whole, or (failed, interrupted) not at all.
+  RunProvenance environment = currentProvenance();
+  environment.threads = threads;
+  environment.command = commandLine(QStringLiteral("run"), arguments);
   std::vector<std::int64_t> ids;
-  if (database) {
-    RunProvenance environment = currentProvenance();
-    environment.threads = threads;
-    environment.command = commandLine(QStringLiteral("run"), arguments);
-    for (const RunResult& run : runs) ids.push_back(database->storeRun(storedRun(run, environment)));
+  std::vector<QString> stored;  // "<study> seed <s>: run <id>", for the lists of what was kept
+  QJsonArray documents;
+  double seconds = 0.0;
+  std::size_t entries = 0, done = 0;
+  // Each run is stored in one transaction as soon as it is complete, then printed.
+  const CompletedCallback completed = [&](RunResult&& run) {
+    std::optional<std::int64_t> id;
+    if (database) {
+      id = shard.active() ? database->storePart(storedPart(run, environment, shard.index, shard.count))
+                          : database->storeRun(storedRun(run, environment));
+      ids.push_back(*id);
+      stored.push_back(QStringLiteral("%1 seed %2: %3 %4")
+                           .arg(QString::fromStdString(run.study->study.name))
+                           .arg(run.seed)
+                           .arg(shard.active() ? QStringLiteral("part") : QStringLiteral("run"))
+                           .arg(*id));
+    }
+    ++done;
+    seconds += run.computeSeconds;
+    entries += run.cases.size();
+    if (json || jsonl) {
+      QJsonObject object = runJson(run);
+      object[QStringLiteral("run_id")] = id && !shard.active() ? QJsonValue(static_cast<qint64>(*id)) : QJsonValue();
+      if (shard.active()) {
+        object[QStringLiteral("part_id")] = static_cast<qint64>(*id);
+        object[QStringLiteral("shard")] = QStringLiteral("%1/%2").arg(shard.index).arg(shard.count);
+      }
+      if (jsonl) {
+        writeOut(QString::fromUtf8(QJsonDocument(object).toJson(QJsonDocument::Compact)) + QLatin1Char('\n'));
+      } else {
+        documents.append(object);
+      }
+    } else {
+      QString where;
+      if (database)
+        where = shard.active() ? QStringLiteral("  stored as part %1 (shard %2/%3) in %4\n").arg(*id).arg(shard.index).arg(shard.count).arg(database->path())
+                               : QStringLiteral("  stored as run %1 in %2\n").arg(*id).arg(database->path());
+      writeOut(runSummary(run) + where + QLatin1Char('\n'));
+    }
+  };
+
+  int interruptedBy = 0;
+  {
+    WorkPool* running = nullptr;
+    Interruption interruption([&running](int) {
+      if (running) running->cancel();
+    });
+    WorkPool pool(threads);
+    running = &pool;
+    if (interruption.signal() != 0) pool.cancel();  // a signal before the pool existed
+    try {
+      executeRuns(requests, pool, completed, progressBar());
+    } catch (const Cancelled&) {
+    } catch (const InputError& error) {
+      // The environment failed under the work (a full disk, a database made read-only): what
+      // was stored before is kept.
+      if (!stored.empty())
+        throw InputError(error.path(), error.reason() + QStringLiteral("\n%1 %2 completed before the problem are kept:\n%3")
+                                                            .arg(stored.size())
+                                                            .arg(shard.active() ? QStringLiteral("part(s)") : QStringLiteral("run(s)"))
+                                                            .arg(storedList(stored).chopped(1)));
+      throw;
+    }
+    running = nullptr;
+    interruptedBy = interruption.signal();
   }
 
   if (json) {
-    QJsonArray array;
-    for (std::size_t i = 0; i < runs.size(); ++i) {
-      QJsonObject run = runJson(runs[i]);
-      run[QStringLiteral("run_id")] = database ? QJsonValue(static_cast<qint64>(ids[i])) : QJsonValue();
-      array.append(run);
-    }
-    writeJson(QJsonObject{{QStringLiteral("runs"), array}});
-  } else {
-    double seconds = 0.0;
-    std::size_t cases = 0;
-    for (std::size_t i = 0; i < runs.size(); ++i) {
-      const RunResult& run = runs[i];
-      QString stored = database ? QStringLiteral("  stored as run %1 in %2\n").arg(ids[i]).arg(database->path()) : QString();
-      writeOut(runSummary(run) + stored + QLatin1Char('\n'));
-      seconds += run.computeSeconds;
-      cases += run.cases.size();
-    }
+    QJsonObject document{{QStringLiteral("runs"), documents}, {QStringLiteral("interrupted"), interruptedBy != 0}};
+    writeJson(document);
+  } else if (!jsonl) {
     writeOut(QStringLiteral("%1 run(s), %2 case(s), %3 ms of compute on %4 thread(s)\n")
-                 .arg(runs.size())
-                 .arg(cases)
+                 .arg(done)
+                 .arg(entries)
                  .arg(seconds * 1e3, 0, 'f', 1)
                  .arg(threads));
   }
-  if (report) {
+  if (interruptedBy != 0) {
+    QString message = QStringLiteral("koopinv: interrupted by %1: %2 of %3 %4 complete and stored, no partial one\n")
+                          .arg(QString::fromLatin1(signalName(interruptedBy)))
+                          .arg(stored.size())
+                          .arg(requests.size())
+                          .arg(shard.active() ? QStringLiteral("part(s)") : QStringLiteral("run(s)"));
+    message += storedList(stored);
+    if (!database) {
+      message += QStringLiteral("nothing was stored (--no-store)\n");
+    } else if (shard.active()) {
+      message += QStringLiteral("continue with the same command; it skips the parts stored already:\n  %1\n")
+                     .arg(QStringList(QStringList{QStringLiteral("koopinv"), QStringLiteral("run")} + arguments.mid(1)).join(QLatin1Char(' ')));
+    } else {
+      message += QStringLiteral("continue with:\n  %1\n").arg(continueCommand(arguments));
+    }
+    writeErr(message);
+    return interruptedBy == SIGINT ? kInterrupted : kTerminated;
+  }
+  if (report && !ids.empty()) {
     const QString path = renderStoredReport(*database, ids, out, reports::FigureFormats::all);
     writeErr(QStringLiteral("koopinv: report: %1\n").arg(path));
   }

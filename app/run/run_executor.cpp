@@ -2,88 +2,145 @@
 #include "app/run/run_executor.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <exception>
 #include <mutex>
-#include <thread>
+#include <optional>
 
 namespace koopinv::app {
+namespace {
 
-std::vector<RunResult> executeRuns(const std::vector<RunRequest>& requests, int threads,
-                                   const ProgressCallback& progress) {
-  struct Unit {
-    std::size_t run, index;
-  };
-  std::vector<RunResult> results(requests.size());
-  std::vector<std::vector<std::vector<CaseResult>>> entries(requests.size());
-  std::vector<Unit> units;
-  struct Timing {
-    double seconds = 0.0;
-    std::chrono::system_clock::time_point started, finished;
-  };
-  std::vector<std::vector<Timing>> timings(requests.size());
-  for (std::size_t r = 0; r < requests.size(); ++r) {
-    const std::size_t count = requests[r].study->study.cases.size();
-    results[r].study = requests[r].study;
-    results[r].seed = requests[r].seed;
-    entries[r].resize(count);
-    timings[r].assign(count, Timing{});
-    for (std::size_t c = 0; c < count; ++c) units.push_back({r, c});
+/// One case of one run, computed by a body of the pool.
+struct Unit {
+  std::size_t run, slot, index;  ///< request, position among the request's cases, case index
+};
+
+struct CaseOutcome {
+  std::vector<CaseResult> entries;
+  double seconds = 0.0;
+  std::chrono::system_clock::time_point started, finished;
+};
+
+/// The runs being computed: each run's case outcomes until its last case is done, then handed
+/// over in request order.
+class Collector {
+ public:
+  Collector(const std::vector<RunRequest>& requests, const std::vector<std::vector<std::size_t>>& cases,
+            const CompletedCallback& completed)
+      : requests_(requests), cases_(cases), completed_(completed), outcomes_(requests.size()), remaining_(requests.size()) {
+    for (std::size_t r = 0; r < requests.size(); ++r) {
+      outcomes_[r].resize(cases[r].size());
+      remaining_[r] = cases[r].size();
+    }
+    handedOver_.assign(requests.size(), false);
   }
 
-  std::atomic<std::size_t> next{0};
-  std::exception_ptr failure;
-  std::mutex failureMutex;
+  /// Records a finished case and hands over every run that is now next in order and complete.
+  void finish(const Unit& unit, CaseOutcome&& outcome) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    outcomes_[unit.run][unit.slot] = std::move(outcome);
+    --remaining_[unit.run];
+    handOverNext();
+  }
+
+  /// Hands over the runs that are next in order and complete (runs without cases at the start).
+  void handOverReady() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    handOverNext();
+  }
+
+  /// After a cancellation: the complete runs not yet handed over, in order, past the gaps of
+  /// the incomplete ones.
+  void handOverCompleted() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    for (; next_ < requests_.size(); ++next_)
+      if (remaining_[next_] == 0 && !handedOver_[next_]) handOver(next_);
+  }
+
+ private:
+  void handOverNext() {
+    while (next_ < requests_.size() && remaining_[next_] == 0) handOver(next_++);
+  }
+
+  void handOver(std::size_t r) {
+    RunResult result;
+    result.study = requests_[r].study;
+    result.seed = requests_[r].seed;
+    std::vector<std::optional<CaseOutcome>>& outcomes = outcomes_[r];
+    for (std::size_t slot = 0; slot < outcomes.size(); ++slot) {
+      CaseOutcome& outcome = *outcomes[slot];
+      for (std::size_t q = 0; q < outcome.entries.size(); ++q) {
+        result.cases.push_back(std::move(outcome.entries[q]));
+        result.caseOf.push_back(cases_[r][slot]);
+        result.referenceOf.push_back(q);
+      }
+      result.computeSeconds += outcome.seconds;
+      result.started = slot == 0 ? outcome.started : std::min(result.started, outcome.started);
+      result.finished = slot == 0 ? outcome.finished : std::max(result.finished, outcome.finished);
+    }
+    if (outcomes.empty()) result.started = result.finished = std::chrono::system_clock::now();
+    outcomes.clear();
+    outcomes.shrink_to_fit();  // the run's series leave with it
+    handedOver_[r] = true;
+    completed_(std::move(result));
+  }
+
+  const std::vector<RunRequest>& requests_;
+  const std::vector<std::vector<std::size_t>>& cases_;
+  const CompletedCallback& completed_;
+  std::vector<std::vector<std::optional<CaseOutcome>>> outcomes_;
+  std::vector<std::size_t> remaining_;
+  std::vector<bool> handedOver_;
+  std::size_t next_ = 0;
+  std::mutex mutex_;
+};
+
+}  // namespace
+
+void executeRuns(const std::vector<RunRequest>& requests, WorkPool& pool, const CompletedCallback& completed,
+                 const ProgressCallback& progress) {
+  std::vector<std::vector<std::size_t>> cases(requests.size());
+  std::vector<Unit> units;
+  for (std::size_t r = 0; r < requests.size(); ++r) {
+    if (requests[r].allCases) {
+      for (std::size_t c = 0; c < requests[r].study->study.cases.size(); ++c) cases[r].push_back(c);
+    } else {
+      cases[r] = requests[r].cases;
+    }
+    for (std::size_t slot = 0; slot < cases[r].size(); ++slot) units.push_back({r, slot, cases[r][slot]});
+  }
+  Collector collector(requests, cases, completed);
   std::mutex progressMutex;
   std::size_t done = 0;
-  const auto work = [&] {
-    for (std::size_t u = next++; u < units.size(); u = next++) {
+  try {
+    // Runs without cases (a shard's share of them is empty) are complete before any work.
+    collector.handOverReady();
+    pool.forEach(units.size(), [&](std::size_t u) {
       const Unit unit = units[u];
-      try {
-        Timing& timing = timings[unit.run][unit.index];
-        timing.started = std::chrono::system_clock::now();
-        const auto start = std::chrono::steady_clock::now();
-        const CaseSpec& spec = requests[unit.run].study->study.cases[unit.index];
-        entries[unit.run][unit.index] = runCase(spec, requests[unit.run].seed);
-        timing.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        timing.finished = std::chrono::system_clock::now();
-        if (progress) {
-          const std::lock_guard<std::mutex> lock(progressMutex);
-          progress(++done, units.size());
-        }
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(failureMutex);
-        if (!failure) failure = std::current_exception();
+      CaseOutcome outcome;
+      outcome.started = std::chrono::system_clock::now();
+      const auto start = std::chrono::steady_clock::now();
+      const CaseSpec& spec = requests[unit.run].study->study.cases[unit.index];
+      outcome.entries = runCase(spec, requests[unit.run].seed, &pool);
+      outcome.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      outcome.finished = std::chrono::system_clock::now();
+      collector.finish(unit, std::move(outcome));
+      if (progress) {
+        const std::lock_guard<std::mutex> lock(progressMutex);
+        progress(++done, units.size());
       }
-    }
-  };
-  const std::size_t poolSize =
-      std::min<std::size_t>(static_cast<std::size_t>(threads > 1 ? threads : 1), units.size());
-  std::vector<std::thread> pool;
-  for (std::size_t i = 1; i < poolSize; ++i) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
-
-  for (std::size_t r = 0; r < results.size(); ++r) {
-    for (std::size_t c = 0; c < entries[r].size(); ++c) {
-      for (std::size_t q = 0; q < entries[r][c].size(); ++q) {
-        results[r].cases.push_back(std::move(entries[r][c][q]));
-        results[r].caseOf.push_back(c);
-        results[r].referenceOf.push_back(q);
-      }
-    }
-    if (timings[r].empty()) continue;
-    results[r].started = timings[r].front().started;
-    results[r].finished = timings[r].front().finished;
-    for (const Timing& t : timings[r]) {
-      results[r].computeSeconds += t.seconds;
-      results[r].started = std::min(results[r].started, t.started);
-      results[r].finished = std::max(results[r].finished, t.finished);
-    }
+    });
+  } catch (const Cancelled&) {
+    collector.handOverCompleted();
+    throw;
   }
-  return results;
+}
+
+std::vector<RunResult> executeRuns(const std::vector<RunRequest>& requests, int threads, const ProgressCallback& progress) {
+  WorkPool pool(threads > 1 ? threads : 1);
+  std::vector<RunResult> runs;
+  executeRuns(requests, pool, [&](RunResult&& run) { runs.push_back(std::move(run)); }, progress);
+  return runs;
 }
 
 }  // namespace koopinv::app

@@ -34,3 +34,8 @@ add_test(NAME Golden.PaperFigures
           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/golden
           -P ${CMAKE_CURRENT_SOURCE_DIR}/golden_check.cmake)
 set_tests_properties(Golden.PaperFigures PROPERTIES TIMEOUT 300)
+
+# Large studies: costs, runs stored as they complete, interruption by signals, --resume; the
+# children's peak memory measured with wait4.
+koopinv_cli_test(koopinv_large_studies_cli_tests SOURCES test_large_studies_cli.cpp
+                 LIBRARIES Qt6::Core SQLite::SQLite3 TIMEOUT 240)

@@ -75,7 +75,6 @@ class RawFile {
     return values;
   }
 
- private:
   /// Column `column` of `row`: little-endian float64.
   static std::vector<double> decoded(sqlite3_stmt* row, int column) {
     const auto* bytes = static_cast<const char*>(sqlite3_column_blob(row, column));
@@ -103,6 +102,7 @@ class RawFile {
     sqlite3_finalize(statement);
   }
 
+ private:
   sqlite3* db_ = nullptr;
 };
 

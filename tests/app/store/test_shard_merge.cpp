@@ -92,7 +92,7 @@ void expectMergeRefused(const QString& out, const QStringList& inputs, const QSt
 TEST_F(RunDatabaseTest, AMergedRunIsByteIdenticalToTheRunStoredByOneProcess) {
   const LoadedStudy generalization = loadStudy(QStringLiteral("generalization"));
   const LoadedStudy sweep = loadStudy(QStringLiteral("paper-sweep"));
-  const std::vector<RunResult> runs = executeRuns({{&generalization, 1}, {&sweep, 2}}, 2);
+  const std::vector<RunResult> runs = executeRuns({{&generalization, 1, true, {}}, {&sweep, 2, true, {}}}, 2);
   RunProvenance environment = currentProvenance();
   environment.threads = 2;
   environment.command = QStringLiteral("koopinv run generalization paper-sweep");
