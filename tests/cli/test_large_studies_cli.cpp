@@ -221,5 +221,43 @@ TEST_F(LargeStudiesCli, TheMemoryEstimateOfALargeRunIsWithinTwiceItsMeasuredPeak
   std::cout << "estimate " << estimate / 1e6 << " MB, measured " << measured / 1e6 << " MB\n";
 }
 
+TEST_F(LargeStudiesCli, FourShardsOfOneSeedMergeIntoTheRunOfOneProcessBitForBit) {
+  // paper-sweep: one seed, 260 sweep points; a shard takes every 4th case, so all four work.
+  QTemporaryDir shards;
+  QStringList files;
+  for (int i = 1; i <= 4; ++i) {
+    files << shards.filePath(QStringLiteral("shard-%1.sqlite").arg(i));
+    const Outcome shard = koopinv(words(QStringLiteral("run paper-sweep --threads 1 --jsonl --shard %1/4 --db ").arg(i) + files.back()));
+    ASSERT_EQ(shard.exitCode, 0) << shard.err.toStdString();
+    const QJsonObject part = parseObject(shard.out.trimmed());
+    EXPECT_EQ(part[QStringLiteral("shard")].toString(), QStringLiteral("%1/4").arg(i));
+    EXPECT_EQ(part[QStringLiteral("cases")].toArray().size(), 65);  // 260 / 4
+    EXPECT_TRUE(part[QStringLiteral("run_id")].isNull());
+  }
+  // A shard file holds parts, not runs: browsing it, resuming into it and reporting it name the merge.
+  for (const QString& command : {QStringLiteral("runs list --db {f}"), QStringLiteral("run paper-sweep --resume --no-report --db {f}"),
+                                 QStringLiteral("report 1 --db {f}")}) {
+    const Outcome refused = koopinv(words(command, {{QStringLiteral("f"), files[0]}}));
+    EXPECT_EQ(refused.exitCode, 2) << command.toStdString();
+    EXPECT_TRUE(refused.err.contains("koopinv db merge")) << command.toStdString() << ": " << refused.err.toStdString();
+  }
+  // The same shard again into its own file skips the part it holds.
+  const Outcome again = koopinv(words(QStringLiteral("run paper-sweep --shard 2/4 --db ") + files[1]));
+  EXPECT_EQ(again.exitCode, 0) << again.err.toStdString();
+  EXPECT_TRUE(again.err.contains("stored already")) << again.err.toStdString();
+  EXPECT_TRUE(again.out.contains("0 run(s), 0 case(s)")) << again.out.toStdString();
+
+  const Outcome merged = koopinv(QStringList{QStringLiteral("db"), QStringLiteral("merge"), db()} + files);
+  ASSERT_EQ(merged.exitCode, 0) << merged.err.toStdString();
+  QTemporaryDir other;
+  const QString single = other.filePath(QStringLiteral("single.sqlite"));
+  const Outcome whole = koopinv(words(QStringLiteral("run paper-sweep --threads 2 --db ") + single));
+  ASSERT_EQ(whole.exitCode, 0) << whole.err.toStdString();
+  const std::map<std::string, std::string> a = runContents(db()), b = runContents(single);
+  ASSERT_EQ(a.size(), 1u);
+  EXPECT_TRUE(a == b) << "the merged run differs from the run of one process";
+  EXPECT_TRUE(koopinvDb(words(QStringLiteral("runs show 1"))).out.contains("merged from 4 shards"));
+}
+
 }  // namespace
 }  // namespace koopinv::testing::runs_cli
