@@ -2,6 +2,7 @@
 target_sources(koopinv_app PRIVATE
   sqlite.cpp
   run_database.cpp
+  run_database_schema.cpp
   stored_run.cpp
   shard_merge.cpp
 )

@@ -133,6 +133,9 @@ class RunDatabase {
   void prepareSchema(Access access);
   /// Refuses a file of the wrong kind for `access`.
   void checkKind(Access access);
+  /// Inside the transaction of a store: refuses when the file has become of the other kind
+  /// (another process stored parts into a file of runs, or runs into a shard file, first).
+  void checkStoring(bool part);
   bool runExists(std::int64_t id);
   /// Inserts the run's rows (in the caller's transaction); `positions` are its entries' positions,
   /// 0..E-1 when null.
