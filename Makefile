@@ -1,6 +1,8 @@
 # koopinv: a thin wrapper over CMake.
-#   make report   install missing Debian packages, build, run the paper's study
-#   make test     the same set-up and the tests' packages, then the whole test suite through CTest
+#   make report   install the missing Debian packages of the main job, build koopinv alone, run
+#                 the paper's study into its report
+#   make test     the same set-up with the tests' and benchmarks' packages, then the whole test
+#                 suite through CTest
 #   make bench    build and run the benchmarks
 # SPDX-License-Identifier: GPL-3.0-or-later
 
@@ -9,18 +11,21 @@ CMAKE_FLAGS ?=
 CTEST_FLAGS ?= --output-on-failure -j 2
 KOOPINV := $(BUILD_DIR)/bin/koopinv
 
-# The Debian 12 packages the build, the tests and the reports need.
+# The Debian 12 packages of the main job: building koopinv, running a study, rendering its report.
 PACKAGES := build-essential cmake pkg-config ninja-build git \
   qt6-base-dev libqt6sql6-sqlite libqcustomplot-dev libqcustomplot2.1-qt6 \
-  libeigen3-dev libosmesa6-dev libsqlite3-dev fonts-dejavu-core poppler-utils \
-  libgtest-dev libgmock-dev libbenchmark-dev libpoppler-qt6-dev
+  libeigen3-dev libosmesa6-dev libsqlite3-dev fonts-dejavu-core libpoppler-qt6-dev
+
+# What building and running the tests and benchmarks adds: GoogleTest, Google Benchmark, and
+# poppler's tools, with which the tests rasterise and read the PDFs.
+BUILD_TEST_PACKAGES := libgtest-dev libgmock-dev libbenchmark-dev poppler-utils
 
 # What only the tests need, on top of PACKAGES: a private Slurm cluster for the sharded-run
 # test (tests/slurm), and python3 to compare its databases. make test installs them as root;
 # make report does not.
 TEST_PACKAGES := slurm-wlm munge python3
 
-.PHONY: all deps test-deps configure build report test bench clean
+.PHONY: all deps build-test-deps test-deps configure configure-report build report test bench clean
 
 all: build
 
@@ -32,17 +37,25 @@ missing=""; \
 	done
 endef
 
-deps:
-	@command -v dpkg-query >/dev/null 2>&1 || { echo "make deps: not a Debian system; install the equivalents of: $(PACKAGES)"; exit 0; }; \
-	$(call find_missing,$(PACKAGES)); \
+# Installs the missing packages of $(1) with apt-get, as root or through sudo; $(2) names the target.
+define install_missing
+	@command -v dpkg-query >/dev/null 2>&1 || { echo "make $(2): not a Debian system; install the equivalents of: $(1)"; exit 0; }; \
+	$(call find_missing,$(1)); \
 	if [ -n "$$missing" ]; then \
-	  echo "make deps: installing missing Debian packages:$$missing"; \
+	  echo "make $(2): installing missing Debian packages:$$missing"; \
 	  if [ "$$(id -u)" -eq 0 ]; then sudo=""; \
 	  elif command -v sudo >/dev/null 2>&1; then sudo="sudo"; \
-	  else echo "make deps: packages missing ($$missing) and not root: run 'make deps' as root" >&2; exit 2; fi; \
+	  else echo "make $(2): packages missing ($$missing) and not root: run 'make $(2)' as root" >&2; exit 2; fi; \
 	  $$sudo apt-get update && \
 	  DEBIAN_FRONTEND=noninteractive $$sudo apt-get install -y --no-install-recommends $$missing; \
 	fi
+endef
+
+deps:
+	$(call install_missing,$(PACKAGES),deps)
+
+build-test-deps:
+	$(call install_missing,$(BUILD_TEST_PACKAGES),build-test-deps)
 
 # Installed as root only: the Slurm test needs root and skips without it. The packages' own
 # services (munge, slurmctld, slurmd) are kept from starting while they install, so that no
@@ -65,13 +78,20 @@ test-deps:
 	  DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends $$missing; \
 	fi
 
-configure: deps
-	cmake -S . -B $(BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)
+# The main job alone: no tests or benchmarks, so none of their packages is needed.
+configure-report: deps
+	cmake -S . -B $(BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release \
+	  -DKOOPINV_BUILD_TESTS=OFF -DKOOPINV_BUILD_BENCH=OFF $(CMAKE_FLAGS)
+
+configure: deps build-test-deps
+	cmake -S . -B $(BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release \
+	  -DKOOPINV_BUILD_TESTS=ON -DKOOPINV_BUILD_BENCH=ON $(CMAKE_FLAGS)
 
 build: configure
 	cmake --build $(BUILD_DIR)
 
-report: build
+report: configure-report
+	cmake --build $(BUILD_DIR) --target koopinv
 	$(KOOPINV) run paper
 
 test: build test-deps
