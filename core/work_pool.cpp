@@ -8,8 +8,15 @@ namespace koopinv {
 
 const char* Cancelled::what() const noexcept { return "cancelled"; }
 
-/// One forEach call. Every field is guarded by the pool's mutex.
+namespace {
+/// The group whose body this thread is running, innermost (of any pool); nullptr outside bodies.
+thread_local const void* currentGroup = nullptr;
+}  // namespace
+
+/// One forEach call. Every field but `parent` is guarded by the pool's mutex.
 struct WorkPool::Group {
+  const WorkPool* pool = nullptr;
+  const Group* parent = nullptr;  ///< the group whose body opened this one; it outlives this group
   const std::function<void(std::size_t)>* body = nullptr;
   std::size_t count = 0;
   std::size_t next = 0;     ///< the first unstarted body
@@ -65,6 +72,8 @@ bool WorkPool::claim(Group& group, std::size_t& index) {
 
 void WorkPool::run(Group& group, std::size_t index, std::unique_lock<std::mutex>& lock) {
   std::exception_ptr error;
+  const void* outer = currentGroup;
+  currentGroup = &group;
   lock.unlock();
   try {
     (*group.body)(index);
@@ -72,6 +81,7 @@ void WorkPool::run(Group& group, std::size_t index, std::unique_lock<std::mutex>
     error = std::current_exception();
   }
   lock.lock();
+  currentGroup = outer;
   if (error && !group.error) {
     group.error = error;
     close(group);  // the group's unstarted bodies are skipped
@@ -79,23 +89,44 @@ void WorkPool::run(Group& group, std::size_t index, std::unique_lock<std::mutex>
   if (--group.running == 0 && group.next >= group.count) groupDone_.notify_all();
 }
 
+WorkPool::Group* WorkPool::openDescendant(const Group& group) const {
+  for (auto it = open_.rbegin(); it != open_.rend(); ++it)
+    for (const Group* g = (*it)->parent; g != nullptr; g = g->parent)
+      if (g == &group) return *it;
+  return nullptr;
+}
+
 void WorkPool::forEach(std::size_t count, const std::function<void(std::size_t)>& body) {
   if (count == 0) return;
   Group group;
+  group.pool = this;
   group.body = &body;
   group.count = count;
+  // Opened from a body of this pool: the group is that body's descendant.
+  const auto* running = static_cast<const Group*>(currentGroup);
+  if (running != nullptr && running->pool == this) group.parent = running;
   std::unique_lock<std::mutex> lock(mutex_);
   if (!workers_.empty()) {
     open_.push_back(&group);
     lock.unlock();
     workAvailable_.notify_all();
+    groupDone_.notify_all();  // a caller waiting for an ancestor may help
     lock.lock();
   } else {
     group.open = false;  // no worker would look at it
   }
   std::size_t index = 0;
   while (claim(group, index)) run(group, index, lock);
-  groupDone_.wait(lock, [&] { return group.running == 0; });
+  // While the group's last bodies run elsewhere, help the groups they opened (work the group
+  // waits for in any case), never an unrelated group.
+  while (group.running > 0) {
+    Group* nested = openDescendant(group);
+    if (nested != nullptr) {
+      if (claim(*nested, index)) run(*nested, index, lock);
+      continue;
+    }
+    groupDone_.wait(lock);
+  }
   if (group.error) std::rethrow_exception(group.error);
   if (group.skipped) throw Cancelled();
 }

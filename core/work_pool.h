@@ -9,12 +9,15 @@
 ///     forEach(count, body):                  // on the calling thread
 ///         open a group of `count` bodies      // the workers may claim any open group's bodies
 ///         while the group has an unstarted body: claim it, run it
-///         wait until the group's running bodies have finished
+///         until the group's running bodies have finished:
+///             run unstarted bodies of groups they opened (nested), else wait
 ///         rethrow the first exception of a body, or throw Cancelled if a body was skipped
 ///
-/// A caller only ever runs bodies of its own group, so a body may call forEach (nesting): the
-/// nested caller works on the nested group and waits only for bodies that are running on other
-/// threads, which finish or nest further; nesting is finite, so nothing waits forever.
+/// A caller only ever runs bodies of its own group and of the groups its bodies opened, so a
+/// body may call forEach (nesting): the nested caller works on the nested group and waits only
+/// for bodies that are running on other threads, which finish or nest further; nesting is
+/// finite, so nothing waits forever. Helping the nested groups of its own bodies, work it waits
+/// for anyway, keeps a caller busy while another thread's body of its group still nests.
 ///
 /// threads = 1 has no workers: forEach runs body(0), body(1), ... on the caller, in order.
 
@@ -48,8 +51,9 @@ class WorkPool {
 
   /// Runs body(i) for i = 0..count-1, each exactly once, on the workers and the calling thread;
   /// returns when all have finished. Nested calls from inside a body are allowed: a caller that
-  /// waits for its own group runs only its own group's queued bodies (it never picks up an
-  /// unrelated long body), so nesting never deadlocks. When a body throws, the remaining bodies
+  /// waits for its own group runs only its own group's queued bodies, and those of the groups
+  /// its group's bodies opened (it never picks up an unrelated long body), so nesting never
+  /// deadlocks. When a body throws, the remaining bodies
   /// of that group that have not started are skipped and the first exception is rethrown after
   /// the group's running bodies have finished.
   void forEach(std::size_t count, const std::function<void(std::size_t)>& body);
@@ -70,6 +74,8 @@ class WorkPool {
   /// Runs body `index` of `group` with the lock released, and records its exception.
   void run(Group& group, std::size_t index, std::unique_lock<std::mutex>& lock);
   void close(Group& group);
+  /// The newest open group opened, directly or not, by a body of `group` (the lock held).
+  Group* openDescendant(const Group& group) const;
   void work();
 
   int threads_;

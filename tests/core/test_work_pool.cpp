@@ -97,6 +97,25 @@ TEST(WorkPool, NoDeadlockWhenEveryThreadWaitsInANestedGroup) {
   }
 }
 
+TEST(WorkPool, AWaitingCallerHelpsTheGroupsItsBodiesOpened) {
+  // Body 1 opens a nested group of slow bodies; whichever thread ran the quick body 0 (the caller
+  // waiting for the outer group, or the worker) joins in, so the nested bodies use both threads.
+  for (int round = 0; round < 5; ++round) {
+    WorkPool pool(2);
+    std::mutex mutex;
+    std::set<std::thread::id> seen;
+    pool.forEach(2, [&](std::size_t i) {
+      if (i == 0) return;
+      pool.forEach(20, [&](std::size_t) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+        const std::lock_guard<std::mutex> lock(mutex);
+        seen.insert(std::this_thread::get_id());
+      });
+    });
+    EXPECT_EQ(seen.size(), 2u) << "round " << round;
+  }
+}
+
 TEST(WorkPool, AWaitingCallerRunsOnlyItsOwnGroup) {
   // While a thread waits in a nested forEach, it must not start another outer body.
   for (const int threads : {2, 4}) {
