@@ -82,11 +82,12 @@ CaseCost estimateCaseCost(const CaseSpec& spec, int threads) {
   const double E = perBasis ? p : (differences ? 1.0 : 1.0 + r);
   const double c = id.disturbance.active() ? std::max(1, id.repetitions) : 1.0;
   const double R = perBasis ? J : std::min(L, J * (2.0 * N + (differences ? 2.0 * reach + 1.0 : 0.0)));
-  const double b = perBasis ? static_cast<double>(experimentBlockRows(static_cast<Eigen::Index>(E),
-                                                                      static_cast<Eigen::Index>(L), static_cast<int>(T)))
+  const double b = perBasis ? static_cast<double>(experimentBlockRows(static_cast<Eigen::Index>(E), static_cast<Eigen::Index>(L),
+                                                                      static_cast<int>(c), static_cast<int>(T)))
                             : E;
   const double B = std::ceil(E / b);
-  const double F = std::min(c, T);
+  const double F = repetitionsInFlight(static_cast<int>(c), static_cast<Eigen::Index>((perBasis ? b : p) * J),
+                                       static_cast<int>(T));
   const double active = std::min(T, B);
   const double q = std::min(p, J), a = std::max(p, J);
   const double chunk = static_cast<double>(operatorInputChunk(OperatorShape{spec.op.N, spec.op.dt, spec.relativeDegree}));

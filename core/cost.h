@@ -16,7 +16,7 @@
 /// | R      | readings per experiment: J (per-basis), at most J (2N + r + 2) (shifted)    |
 /// | H      | tracking.horizon / step + 1, the grid points of a tracking run              |
 /// | Q      | test references                                                             |
-/// | T      | threads; b = experimentBlockRows, B = ceil(E / b) blocks, F = min(c, T)     |
+/// | T      | threads; b = experimentBlockRows, B = ceil(E / b) blocks, F = repetitionsInFlight |
 ///
 /// In doubles (8 bytes each), the peak of the three phases of runCase:
 ///

@@ -218,19 +218,31 @@ Eigen::MatrixXd averagedOutputs(const Plant& plant, const Discretisation& disc,
 }
 
 Eigen::Index experimentBlockRows(const ExperimentPlan& plan, int threads) {
-  return experimentBlockRows(plan.experiments(), plan.lastStep() + 1, threads);
+  return experimentBlockRows(plan.experiments(), plan.lastStep() + 1, simulatedRepetitions(plan), threads);
 }
 
-Eigen::Index experimentBlockRows(Eigen::Index experiments, Eigen::Index gridPoints, int threads) {
+Eigen::Index experimentBlockRows(Eigen::Index experiments, Eigen::Index gridPoints, int repetitions, int threads) {
   constexpr Eigen::Index bytes = Eigen::Index{8} << 20;
   const Eigen::Index byMemory =
       std::clamp<Eigen::Index>(bytes / (std::max<Eigen::Index>(gridPoints, 1) * static_cast<Eigen::Index>(sizeof(double))) / 8 * 8, 8, 256);
-  const Eigen::Index share = (experiments + std::max(threads, 1) - 1) / std::max(threads, 1);
+  // The blocks a repetition needs so that all threads have work: threads / repetitions.
+  const Eigen::Index T = std::max(threads, 1), c = std::max(repetitions, 1);
+  const Eigen::Index groups = (T + c - 1) / c;
+  const Eigen::Index share = (experiments + groups - 1) / groups;
   return std::min(byMemory, std::max<Eigen::Index>(8, (share + 7) / 8 * 8));
 }
 
-int repetitionsInFlight(const ExperimentPlan& plan, int threads) {
-  return std::max(1, std::min(simulatedRepetitions(plan), threads));
+int repetitionsInFlight(const ExperimentPlan& plan, Eigen::Index blockRows, int threads) {
+  const Eigen::Index J = static_cast<Eigen::Index>(plan.sampleSteps.size());
+  const Eigen::Index rows = plan.design == Design::per_basis ? std::min<Eigen::Index>(blockRows, plan.experiments()) : plan.shape.size();
+  return repetitionsInFlight(simulatedRepetitions(plan), rows * J, threads);
+}
+
+int repetitionsInFlight(int repetitions, Eigen::Index outputDoubles, int threads) {
+  constexpr Eigen::Index bytes = Eigen::Index{16} << 20;
+  const Eigen::Index byMemory = bytes / (std::max<Eigen::Index>(outputDoubles, 1) * static_cast<Eigen::Index>(sizeof(double)));
+  const Eigen::Index inFlight = std::max<Eigen::Index>(byMemory, std::max(threads, 1));
+  return static_cast<int>(std::max<Eigen::Index>(1, std::min<Eigen::Index>(inFlight, std::max(repetitions, 1))));
 }
 
 Eigen::MatrixXd simulatedOutputs(const Plant& plant, const Discretisation& disc, const Reference& training,
@@ -247,7 +259,7 @@ Eigen::MatrixXd simulatedOutputs(const Plant& plant, const Discretisation& disc,
   const Eigen::Index blockRows =
       perBasis ? (schedule.blockRows > 0 ? schedule.blockRows : experimentBlockRows(plan, threads)) : experiments;
   const Eigen::Index blocks = (experiments + blockRows - 1) / blockRows;
-  const int inFlight = repetitionsInFlight(plan, threads);
+  const int inFlight = repetitionsInFlight(plan, blockRows, threads);
 
   Eigen::MatrixXd O(plan.shape.size(), static_cast<Eigen::Index>(plan.sampleSteps.size()));
   forEach(schedule.pool, static_cast<std::size_t>(blocks), [&](std::size_t b) {

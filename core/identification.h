@@ -159,23 +159,29 @@ struct ExperimentSchedule {
 };
 
 /// The per-basis experiments simulated together by default: as many as keep one block's inputs
-/// within about 8 MB (rows x (lastStep() + 1) doubles), a multiple of 8 from 8 to 256, and no more
-/// than an equal share of the experiments per thread (so that a single repetition still uses
-/// every thread). The shifted design simulates its 1 + r experiments as one block.
+/// within about 8 MB (rows x (lastStep() + 1) doubles), a multiple of 8 from 8 to 256, and, when
+/// there are fewer repetitions to simulate than threads, no more than an equal share of the
+/// experiments per ceil(threads / repetitions) (so that a single repetition still uses every
+/// thread). The shifted design simulates its 1 + r experiments as one block.
 Eigen::Index experimentBlockRows(const ExperimentPlan& plan, int threads);
-/// The same rule for `experiments` experiments of `gridPoints` grid points each.
-Eigen::Index experimentBlockRows(Eigen::Index experiments, Eigen::Index gridPoints, int threads);
+/// The same rule for `experiments` experiments of `gridPoints` grid points each, `repetitions`
+/// of them simulated.
+Eigen::Index experimentBlockRows(Eigen::Index experiments, Eigen::Index gridPoints, int repetitions, int threads);
 
-/// The per-basis experiments in flight per block: min(M, threads) repetitions of a block are
-/// simulated at once, then added in order (Eq. (32)).
-int repetitionsInFlight(const ExperimentPlan& plan, int threads);
+/// The repetitions of a block simulated at once before their O^m are added in order (Eq. (32)):
+/// as many as keep the block's O^m within about 16 MB, at least `threads` and at most the
+/// repetitions simulated (M with a disturbance, else 1). More than `threads` lets threads of
+/// unequal speed share them as they come free. `blockRows` is the block's experiments.
+int repetitionsInFlight(const ExperimentPlan& plan, Eigen::Index blockRows, int threads);
+/// The same rule for `repetitions` repetitions whose O^m of a block hold `outputDoubles` doubles.
+int repetitionsInFlight(int repetitions, Eigen::Index outputDoubles, int threads);
 
 /// averagedOutputs(plant, discretisation, experimentInputs(training, plan), plan, seed), bit for
 /// bit, without the experiments' inputs of all rows at once:
 ///
 ///     for each block b of experiments (rows of O; the shifted design: one block), on the pool:
 ///         U_b = experimentInputs(training, plan, rows of b)
-///         for m = 0..count-1, min(count, threads) repetitions at a time, on the pool:
+///         for m = 0..count-1, repetitionsInFlight at a time, on the pool:
 ///             O^m_b = the rows b of O^m (per-basis: the block's readings; shifted: assembled)
 ///         O_b = O^0_b + O^1_b + ... + O^(count-1)_b    in this order, element by element
 ///     O = O / count                                    when count > 1 (count = M, or 1 without
@@ -183,8 +189,9 @@ int repetitionsInFlight(const ExperimentPlan& plan, int threads);
 ///
 /// Each experiment's numbers do not depend on the experiments that share its batch
 /// (simulateBatch), and every element of O is the same sum in the same order, so neither the
-/// threads nor the block size change a bit. Memory: one block's inputs, min(count, threads)
-/// blocks of O^m and the simulation buffers per block in flight (at most `threads` blocks), and O.
+/// threads nor the block size change a bit. Memory: one block's inputs and repetitionsInFlight
+/// blocks of O^m per block in flight (at most `threads` blocks), the simulation buffers of at most
+/// `threads` running simulations, and O.
 Eigen::MatrixXd simulatedOutputs(const Plant& plant, const Discretisation& discretisation, const Reference& training,
                                  const ExperimentPlan& plan, std::uint64_t seed,
                                  const ExperimentSchedule& schedule = {});

@@ -108,12 +108,21 @@ TEST(CaseSchedule, BlockRowsFollowMemoryAndThreads) {
   EXPECT_EQ(experimentBlockRows(plan, 1), 48);                 // one block
   EXPECT_EQ(experimentBlockRows(plan, 2), 24);                 // one block per thread
   EXPECT_EQ(experimentBlockRows(plan, 64), 8);
+  // With as many repetitions as threads, the repetitions keep the threads busy: one block.
+  const ExperimentPlan noisy = experimentPlan(noisyCase());  // M = 3
+  EXPECT_EQ(experimentBlockRows(noisy, 2), 48);
+  EXPECT_EQ(experimentBlockRows(noisy, 3), 48);
+  EXPECT_EQ(experimentBlockRows(noisy, 6), 24);
   plan.shape.N = 10000;  // 20,002 experiments: the inputs of a block stay near 8 MB
   EXPECT_EQ(experimentBlockRows(plan, 2), 104);
   plan.sampleSteps.back() = 100;  // short experiments: at most 256 together
   EXPECT_EQ(experimentBlockRows(plan, 2), 256);
-  for (const int threads : {1, 2, 3}) EXPECT_EQ(repetitionsInFlight(experimentPlan(noisyCase()), threads), threads);
-  EXPECT_EQ(repetitionsInFlight(experimentPlan(testing::paperCase()), 3), 1);  // no disturbance: one
+  // O^m of a block is small: all M = 3 repetitions at once, whatever the threads.
+  for (const int threads : {1, 2, 3}) EXPECT_EQ(repetitionsInFlight(experimentPlan(noisyCase()), 24, threads), 3);
+  EXPECT_EQ(repetitionsInFlight(experimentPlan(testing::paperCase()), 48, 3), 1);  // no disturbance: one
+  EXPECT_EQ(repetitionsInFlight(1000, 24 * 100, 2), 873);       // 16 MB of O^m
+  EXPECT_EQ(repetitionsInFlight(1000, 20002 * 1000, 2), 2);     // large O^m: one per thread
+  EXPECT_EQ(repetitionsInFlight(1000, 20002 * 1000, 1), 1);
 }
 
 /// The whole-matrix computation runCase did before it ran in blocks: all the experiments'
