@@ -134,7 +134,7 @@ CaseCost estimateCaseCost(const CaseSpec& spec, int threads) {
   const double trackingPeak = inFlight * (series + basis) + (koopman ? 2.0 * p : 0.0);
   terms.push_back(term(inFlight * series + Q * 6.0 * H,
                        {{H, kPaperGrid, "tracking.horizon"}, {Q, 1.0, "tracking.references"}},
-                       count(Q) + " test references x " + count(H) + " grid points"));
+                       count(Q) + (Q == 1.0 ? " test reference x " : " test references x ") + count(H) + " grid points"));
   if (koopman)
     terms.push_back(term(inFlight * basis, {{N, 20.0, "operator.N"}, {H, kPaperGrid, "tracking.horizon"}},
                          "Phi of " + count(p) + " basis functions, y_d on " + count(H + 2.0 * N * s) + " grid points"));

@@ -236,7 +236,7 @@ int runCommand(const QStringList& arguments) {
   if (shard.active()) chooseShard(requests, shard);
 
   // What every run costs, before any of it is computed.
-  const std::vector<RunCost> costs = estimateRunCosts(requests, threads);
+  const std::vector<RunCost> costs = estimateRunCosts(requests, threads, store);
   if (parser.isSet(QStringLiteral("check"))) {
     QJsonArray resolved;
     QString text;

@@ -93,7 +93,7 @@ QString suggestion(const QString& field) {
 
 }  // namespace
 
-std::vector<RunCost> estimateRunCosts(const std::vector<RunRequest>& requests, int threads) {
+std::vector<RunCost> estimateRunCosts(const std::vector<RunRequest>& requests, int threads, bool storing) {
   std::vector<RunCost> costs;
   for (const RunRequest& request : requests) {
     const LoadedStudy& loaded = *request.study;
@@ -118,7 +118,7 @@ std::vector<RunCost> estimateRunCosts(const std::vector<RunRequest>& requests, i
       const bool keeps = c < loaded.storeSeries.size() && loaded.storeSeries[c];
       const std::int64_t series = seriesBytes(spec);
       cost.storedBytes += keeps ? all.storedBytes : std::max<std::int64_t>(0, all.storedBytes - series);
-      if (keeps) cost.storedSeriesBytes += series;
+      if (keeps && storing) cost.storedSeriesBytes += series;
       const std::int64_t term = std::max(all.workingBytes, all.resultBytes);
       if (term > largestTerm) {
         largestTerm = term;
@@ -128,7 +128,8 @@ std::vector<RunCost> estimateRunCosts(const std::vector<RunRequest>& requests, i
       }
     }
     const std::int64_t concurrent = std::min<std::int64_t>(threads, static_cast<std::int64_t>(cases.size()));
-    cost.peakBytes = 2 * results + largestWorking + std::max<std::int64_t>(0, concurrent - 1) * largestSingle;
+    if (!storing) cost.storedBytes = 0;
+    cost.peakBytes = (storing ? 2 : 1) * results + largestWorking + std::max<std::int64_t>(0, concurrent - 1) * largestSingle;
     costs.push_back(cost);
   }
   return costs;

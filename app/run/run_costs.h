@@ -7,7 +7,7 @@
 /// --allow-large.
 ///
 /// The peak of a run: the results of all its cases (held until the run is stored), twice while
-/// it is stored (the stored form is a copy), plus the working memory of the cases computed at
+/// it is stored (the stored form is a copy; once with --no-store), plus the working memory of the cases computed at
 /// once: the largest case with every thread, and threads - 1 more cases of one thread each.
 
 #include <cstdint>
@@ -28,11 +28,12 @@ struct RunCost {
   /// The study-file field behind the largest term of the peak (or of the stored bytes, when
   /// those are the problem) and that term in words; the case it belongs to.
   QString field, driver, caseLabel;
-  std::int64_t storedSeriesBytes = 0;  ///< the stored series alone
+  std::int64_t storedSeriesBytes = 0;  ///< the stored series alone (0 when nothing is stored)
 };
 
-/// One estimate per request, for a pool of `threads`.
-std::vector<RunCost> estimateRunCosts(const std::vector<RunRequest>& requests, int threads);
+/// One estimate per request, for a pool of `threads`; `storing`: the runs are stored (copied
+/// once more while they are, and their series count against the 2 GiB).
+std::vector<RunCost> estimateRunCosts(const std::vector<RunRequest>& requests, int threads, bool storing);
 
 /// The memory koopinv may use: the smaller of the physical memory and the cgroup's limit
 /// (memory.max, v2, of this process's cgroup and its parents; memory.limit_in_bytes, v1), or

@@ -150,14 +150,16 @@ TEST_F(LargeStudiesCli, CheckPrintsTheCostOfEveryRun) {
 
 TEST_F(LargeStudiesCli, ARunThatDoesNotFitIsRefusedAtOnceNamingTheField) {
   // operator.N = 2,000,000: 4,000,002 basis functions, O and its SVD alone take about 15 GiB.
-  // tracking.horizon = 1e7: 10^9 grid points of tracking, 37 GiB of stored series.
+  // tracking.horizon = 1e7: 10^9 grid points of tracking, 142 GiB at the peak.
   struct Case {
     const char* section;
     const char* key;
     double value;
     const char* field;
   };
-  for (const Case& c : {Case{"operator", "N", 2e6, "operator.N: "}, Case{"tracking", "horizon", 1e7, "tracking.horizon: "}}) {
+  // tracking.horizon = 6e5: it fits in memory, but its stored series (2.2 GiB) exceed 2 GiB.
+  for (const Case& c : {Case{"operator", "N", 2e6, "operator.N: "}, Case{"tracking", "horizon", 1e7, "tracking.horizon: "},
+                        Case{"tracking", "horizon", 6e5, "tracking.horizon: the stored series of the run would take about"}}) {
     const QString study = studyFile(QStringLiteral("paper-nominal"), [&](QJsonObject& s) {
       QJsonObject part = s[QLatin1String(c.section)].toObject();
       part[QLatin1String(c.key)] = c.value;
