@@ -3,6 +3,7 @@
 // per study and seed on a pool of threads, storing and printing each run as it completes, and
 // render their report. SIGINT / SIGTERM stop the work: completed runs are kept, none is partial.
 
+#include <algorithm>
 #include <chrono>
 #include <memory>
 #include <optional>
@@ -265,6 +266,7 @@ int runCommand(const QStringList& arguments) {
   // --resume: the runs stored complete already, by the same code, are not computed again.
   // A shard run again into its own file skips the parts that file holds.
   std::vector<QString> skipped;
+  std::vector<std::int64_t> skippedIds;  // the runs --resume found, drawn in the report too
   if (resume || shard.active()) {
     std::vector<RunRequest> remaining;
     for (RunRequest& request : requests) {
@@ -272,6 +274,7 @@ int runCommand(const QStringList& arguments) {
           shard.active() ? database->findPart(request.study->resolved, request.seed, codeVersion(), shard.index, shard.count)
                          : database->findRun(request.study->resolved, request.seed, codeVersion());
       if (id) {
+        if (!shard.active()) skippedIds.push_back(*id);
         skipped.push_back(QStringLiteral("%1 seed %2: %3 %4")
                               .arg(QString::fromStdString(request.study->study.name))
                               .arg(request.seed)
@@ -388,8 +391,13 @@ int runCommand(const QStringList& arguments) {
     writeErr(message);
     return interruptedBy == SIGINT ? kInterrupted : kTerminated;
   }
-  if (report && !ids.empty()) {
-    const QString path = renderStoredReport(*database, ids, out, reports::FigureFormats::all);
+  if (report && !(ids.empty() && skippedIds.empty())) {
+    // The runs of the invocation, in the order of the studies and seeds: those found stored
+    // and those just computed.
+    std::vector<std::int64_t> shown = skippedIds;
+    shown.insert(shown.end(), ids.begin(), ids.end());
+    std::sort(shown.begin(), shown.end());
+    const QString path = renderStoredReport(*database, shown, out, reports::FigureFormats::all);
     writeErr(QStringLiteral("koopinv: report: %1\n").arg(path));
   }
   return kSuccess;

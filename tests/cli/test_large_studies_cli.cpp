@@ -96,7 +96,9 @@ TEST_F(LargeStudiesCli, SigintStopsWith130AndTheJsonDocumentSaysInterrupted) {
   ASSERT_TRUE(process->waitForStarted(10000));
   for (int i = 0; i < 600 && process->state() == QProcess::Running; ++i) {
     process->waitForFinished(50);
-    if (QFileInfo::exists(db()) && RawFile(db()).integer("SELECT count(*) FROM runs") > 0) break;
+    if (!QFileInfo::exists(db())) continue;
+    RawFile file(db());  // the schema is created in one transaction: once "runs" is there, it is whole
+    if (file.integer("SELECT count(*) FROM sqlite_master WHERE name = 'runs'") == 1 && file.integer("SELECT count(*) FROM runs") > 0) break;
   }
   ASSERT_EQ(process->state(), QProcess::Running);
   ::kill(static_cast<pid_t>(process->processId()), SIGINT);

@@ -102,7 +102,7 @@ TEST(CaseCost, NamesTheFieldThatDrivesTheLargestTerm) {
   longer.tracking.horizon = 100000.0;
   const CaseCost horizon = estimateCaseCost(longer, 2);
   EXPECT_EQ(horizon.field, "tracking.horizon");
-  EXPECT_EQ(horizon.driver, "1 test references x 10000001 grid points");
+  EXPECT_EQ(horizon.driver, "1 test reference x 10000001 grid points");
 
   CaseSpec dense = testing::paperCase();  // O of 42 x 100,000 samples and its SVD
   dense.op.N = 1000;
