@@ -15,11 +15,21 @@
 
 namespace {
 
-/// Whether the command draws (and so needs QApplication: QCustomPlot is a QWidget).
+/// Whether the command draws (and so needs QApplication: QCustomPlot is a QWidget). `run`
+/// draws its report unless told not to, or when it only checks, stores a shard's parts or
+/// prints its help; `report` draws unless it prints its help.
 bool draws(int argc, char** argv) {
   if (argc < 2) return false;
   const QByteArray command(argv[1]);
-  return command == "run" || command == "report";
+  if (command != "run" && command != "report") return false;
+  for (int i = 2; i < argc; ++i) {
+    const QByteArray option(argv[i]);
+    if (option == "-h" || option == "--help") return false;
+    if (command == "run" && (option == "--no-report" || option == "--no-store" || option == "--check" ||
+                             option == "--shard" || option.startsWith("--shard=")))
+      return false;
+  }
+  return true;
 }
 
 /// Headless by default, and deterministic: offscreen unless the user chose a platform, a

@@ -94,6 +94,28 @@ TEST(Cli, HelpAndVersion) {
   EXPECT_TRUE(version.out.contains("Qt 6.")) << version.out.toStdString();
 }
 
+// A command that draws nothing starts no GUI application: with a display platform that does
+// not exist (QApplication would abort on it), it still works; a run that renders its report
+// needs the platform, and so does start one.
+TEST(Cli, CommandsThatDrawNothingNeedNoDisplayPlatform) {
+  const auto withoutPlatform = [](const QStringList& arguments) {
+    QProcess process;
+    QProcessEnvironment environment = QProcessEnvironment::systemEnvironment();
+    environment.insert(QStringLiteral("KOOPINV_DB"), testDirectory().filePath(QStringLiteral("platform.sqlite")));
+    environment.insert(QStringLiteral("QT_QPA_PLATFORM"), QStringLiteral("no-such-platform"));
+    process.setProcessEnvironment(environment);
+    process.setWorkingDirectory(testDirectory().path());
+    process.start(QStringLiteral(KOOPINV_BINARY), arguments);
+    EXPECT_TRUE(process.waitForFinished(120000));
+    return process.exitStatus() == QProcess::NormalExit ? process.exitCode() : -1;
+  };
+  for (const QString& command : {QStringLiteral("run paper-nominal --no-store"), QStringLiteral("run paper-nominal --no-report"),
+                                 QStringLiteral("run paper-nominal --check"), QStringLiteral("run --help"),
+                                 QStringLiteral("runs list"), QStringLiteral("studies")})
+    EXPECT_EQ(withoutPlatform(command.split(QLatin1Char(' '))), 0) << command.toStdString();
+  EXPECT_NE(withoutPlatform({QStringLiteral("run"), QStringLiteral("paper-nominal")}), 0);  // it draws: the platform is needed
+}
+
 TEST(Cli, StudiesListsTheBuiltInStudiesAndShowPrintsTheFile) {
   const Outcome list = koopinv({QStringLiteral("studies"), QStringLiteral("--json")});
   ASSERT_EQ(list.exitCode, 0);
