@@ -4,6 +4,7 @@
 // study (exit 143 / 130, completed runs kept, no partial run), and --resume, which finishes an
 // interrupted study with the numbers of one uninterrupted process, bit for bit.
 
+#include <algorithm>
 #include <csignal>
 #include <iostream>
 #include <cstdint>
@@ -109,7 +110,11 @@ TEST_F(LargeStudiesCli, SigintStopsWith130AndTheJsonDocumentSaysInterrupted) {
   const QJsonArray runs = document[QStringLiteral("runs")].toArray();
   EXPECT_GE(runs.size(), 1);
   EXPECT_LT(runs.size(), 40);
-  EXPECT_EQ(runIds(runs), runIds(listJson()));
+  // The document lists the stored runs in the order they were stored; runs list, newest first.
+  std::vector<std::int64_t> printed = runIds(runs), listed = runIds(listJson());
+  std::sort(printed.begin(), printed.end());
+  std::sort(listed.begin(), listed.end());
+  EXPECT_EQ(printed, listed);
   EXPECT_TRUE(outcome.err.contains("interrupted by SIGINT")) << outcome.err.toStdString();
 }
 
