@@ -147,6 +147,7 @@ CaseCost estimateCaseCost(const CaseSpec& spec, int threads) {
   // The database: the series blobs, K and the singular values as float64 blobs, five metric rows,
   // five series rows and the case row, with SQLite's record overhead.
   cost.storedBytes = bytes(Q * (5.0 * H + (koopman ? p + q : 0.0))) + static_cast<std::int64_t>(Q) * (5 * 48 + 5 * 48 + 512);
+  cost.storedSeriesBytes = bytes(Q * 5.0 * H);
   cost.experimentSteps = static_cast<std::int64_t>((koopman ? c * E * L : 0.0) + Q * H);
 
   const Term& largest = *std::max_element(terms.begin(), terms.end(),

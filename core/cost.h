@@ -50,6 +50,7 @@ struct CaseCost {
   std::int64_t workingBytes = 0;     ///< peak transient memory while the case is computed with `threads` threads
   std::int64_t resultBytes = 0;      ///< memory held by its CaseResults after it finished
   std::int64_t storedBytes = 0;      ///< bytes the database stores for its entries with series (approx.)
+  std::int64_t storedSeriesBytes = 0;  ///< of those, the five tracking series of every test reference
   std::string field;                 ///< the study-file field that drives the largest term
   std::string driver;                ///< that term in words, e.g. "200001 experiments x 10001 steps"
 };

@@ -140,12 +140,22 @@ QString shellWord(const QString& word) {
   return QLatin1Char('\'') + quoted + QLatin1Char('\'');
 }
 
-/// The command that continues an interrupted `koopinv run`: the same one with --resume.
-QString continueCommand(const QStringList& arguments) {
+/// The command that continues an interrupted `koopinv run`: the same one, with --resume when
+/// `resume` (a shard run again skips its stored parts without it).
+QString continueCommand(const QStringList& arguments, bool resume) {
   QStringList words{QStringLiteral("koopinv"), QStringLiteral("run")};
   for (const QString& a : arguments.mid(1)) words << shellWord(a);
-  if (!arguments.contains(QStringLiteral("--resume"))) words << QStringLiteral("--resume");
+  if (resume && !arguments.contains(QStringLiteral("--resume"))) words << QStringLiteral("--resume");
   return words.join(QLatin1Char(' '));
+}
+
+/// "paper-nominal seed 1: run 4" (or "part 4"), a line of the lists of what was kept.
+QString storedLine(const LoadedStudy& study, std::uint64_t seed, bool part, std::int64_t id) {
+  return QStringLiteral("%1 seed %2: %3 %4")
+      .arg(QString::fromStdString(study.study.name))
+      .arg(seed)
+      .arg(part ? QStringLiteral("part") : QStringLiteral("run"))
+      .arg(id);
 }
 
 /// One line per stored run (or part): "  paper-nominal seed 1: run 4".
@@ -275,11 +285,7 @@ int runCommand(const QStringList& arguments) {
                          : database->findRun(request.study->resolved, request.seed, codeVersion());
       if (id) {
         if (!shard.active()) skippedIds.push_back(*id);
-        skipped.push_back(QStringLiteral("%1 seed %2: %3 %4")
-                              .arg(QString::fromStdString(request.study->study.name))
-                              .arg(request.seed)
-                              .arg(shard.active() ? QStringLiteral("part") : QStringLiteral("run"))
-                              .arg(*id));
+        skipped.push_back(storedLine(*request.study, request.seed, shard.active(), *id));
       } else {
         remaining.push_back(std::move(request));
       }
@@ -307,11 +313,7 @@ int runCommand(const QStringList& arguments) {
       id = shard.active() ? database->storePart(storedPart(run, environment, shard.index, shard.count))
                           : database->storeRun(storedRun(run, environment));
       ids.push_back(*id);
-      stored.push_back(QStringLiteral("%1 seed %2: %3 %4")
-                           .arg(QString::fromStdString(run.study->study.name))
-                           .arg(run.seed)
-                           .arg(shard.active() ? QStringLiteral("part") : QStringLiteral("run"))
-                           .arg(*id));
+      stored.push_back(storedLine(*run.study, run.seed, shard.active(), *id));
     }
     ++done;
     seconds += run.computeSeconds;
@@ -384,9 +386,9 @@ int runCommand(const QStringList& arguments) {
       message += QStringLiteral("nothing was stored (--no-store)\n");
     } else if (shard.active()) {
       message += QStringLiteral("continue with the same command; it skips the parts stored already:\n  %1\n")
-                     .arg(QStringList(QStringList{QStringLiteral("koopinv"), QStringLiteral("run")} + arguments.mid(1)).join(QLatin1Char(' ')));
+                     .arg(continueCommand(arguments, false));
     } else {
-      message += QStringLiteral("continue with:\n  %1\n").arg(continueCommand(arguments));
+      message += QStringLiteral("continue with:\n  %1\n").arg(continueCommand(arguments, true));
     }
     writeErr(message);
     return interruptedBy == SIGINT ? kInterrupted : kTerminated;

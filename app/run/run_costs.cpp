@@ -79,14 +79,6 @@ std::int64_t environmentLimit() {
 
 QString countText(std::int64_t n) { return QString::number(n); }
 
-/// The tracking series a case stores: five series (t, y_d, u, y, y_clean) over the horizon per
-/// test reference.
-std::int64_t seriesBytes(const CaseSpec& spec) {
-  const std::int64_t points = std::max<std::int64_t>(0, wholeSteps(spec.tracking.horizon, spec.simulation.step)) + 1;
-  return static_cast<std::int64_t>(testReferences(spec).size()) * static_cast<std::int64_t>(kTrackingSeries.size()) * points *
-         static_cast<std::int64_t>(sizeof(double));
-}
-
 QString suggestion(const QString& field) {
   return QStringLiteral("lower %1 or pass --allow-large").arg(field);
 }
@@ -100,11 +92,7 @@ std::vector<RunCost> estimateRunCosts(const std::vector<RunRequest>& requests, i
     RunCost cost;
     cost.study = QString::fromStdString(loaded.study.name);
     cost.seed = request.seed;
-    std::vector<std::size_t> cases = request.cases;
-    if (request.allCases) {
-      cases.clear();
-      for (std::size_t c = 0; c < loaded.study.cases.size(); ++c) cases.push_back(c);
-    }
+    const std::vector<std::size_t> cases = caseIndices(request);
     std::int64_t results = 0, largestWorking = 0, largestSingle = 0, largestTerm = -1;
     for (const std::size_t c : cases) {
       const CaseSpec& spec = loaded.study.cases[c];
@@ -116,9 +104,8 @@ std::vector<RunCost> estimateRunCosts(const std::vector<RunRequest>& requests, i
       largestWorking = std::max(largestWorking, all.workingBytes);
       largestSingle = std::max(largestSingle, one.workingBytes);
       const bool keeps = c < loaded.storeSeries.size() && loaded.storeSeries[c];
-      const std::int64_t series = seriesBytes(spec);
-      cost.storedBytes += keeps ? all.storedBytes : std::max<std::int64_t>(0, all.storedBytes - series);
-      if (keeps && storing) cost.storedSeriesBytes += series;
+      cost.storedBytes += keeps ? all.storedBytes : all.storedBytes - all.storedSeriesBytes;
+      if (keeps && storing) cost.storedSeriesBytes += all.storedSeriesBytes;
       const std::int64_t term = std::max(all.workingBytes, all.resultBytes);
       if (term > largestTerm) {
         largestTerm = term;

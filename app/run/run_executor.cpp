@@ -97,16 +97,19 @@ class Collector {
 
 }  // namespace
 
+std::vector<std::size_t> caseIndices(const RunRequest& request) {
+  if (!request.allCases) return request.cases;
+  std::vector<std::size_t> all(request.study->study.cases.size());
+  for (std::size_t c = 0; c < all.size(); ++c) all[c] = c;
+  return all;
+}
+
 void executeRuns(const std::vector<RunRequest>& requests, WorkPool& pool, const CompletedCallback& completed,
                  const ProgressCallback& progress) {
   std::vector<std::vector<std::size_t>> cases(requests.size());
   std::vector<Unit> units;
   for (std::size_t r = 0; r < requests.size(); ++r) {
-    if (requests[r].allCases) {
-      for (std::size_t c = 0; c < requests[r].study->study.cases.size(); ++c) cases[r].push_back(c);
-    } else {
-      cases[r] = requests[r].cases;
-    }
+    cases[r] = caseIndices(requests[r]);
     for (std::size_t slot = 0; slot < cases[r].size(); ++slot) units.push_back({r, slot, cases[r][slot]});
   }
   Collector collector(requests, cases, completed);

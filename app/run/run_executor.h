@@ -31,6 +31,9 @@ struct RunRequest {
   std::vector<std::size_t> cases;
 };
 
+/// The indices of the cases `request` computes: `cases`, or every case of its study.
+std::vector<std::size_t> caseIndices(const RunRequest& request);
+
 struct RunResult {
   const LoadedStudy* study = nullptr;
   std::uint64_t seed = 1;
