@@ -41,6 +41,11 @@ add_subdirectory(common)
 add_subdirectory(reports)
 add_subdirectory(app)
 
+# An installed tree keeps the build tree's shape: bin/koopinv finds lib/koopinv/libkoopinv-render.so
+# through its RUNPATH, $ORIGIN/../lib/koopinv.
+install(TARGETS koopinv RUNTIME DESTINATION bin)
+install(TARGETS koopinv_render LIBRARY DESTINATION lib/koopinv)
+
 if(KOOPINV_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
+#include <cstdio>
 #include <cstdlib>
 #include <ctime>
 #include <memory>
 
-#include <QApplication>
 #include <QCoreApplication>
 #include <QDir>
 #include <QFile>
@@ -12,10 +12,14 @@
 #include <unistd.h>
 
 #include "app/cli/cli.h"
+#include "app/cli/exit_codes.h"
+#include "app/report/render_module_loader.h"
+#include "common/errors.h"
 
 namespace {
 
-/// Whether the command draws (and so needs QApplication: QCustomPlot is a QWidget). `run`
+/// Whether the command draws (and so needs the drawing module's QApplication: QCustomPlot is a
+/// QWidget). `run`
 /// draws its report unless told not to, or when it only checks, stores a shard's parts or
 /// prints its help; `report` draws unless it prints its help.
 bool draws(int argc, char** argv) {
@@ -51,9 +55,16 @@ void prepareEnvironment() {
 
 int main(int argc, char** argv) {
   prepareEnvironment();
+  // The commands that draw nothing start with Qt Core alone; the others load the drawing
+  // module first (app/report/render_module_loader.h), which makes their QApplication.
   std::unique_ptr<QCoreApplication> application;
   if (draws(argc, argv)) {
-    application = std::make_unique<QApplication>(argc, argv);
+    try {
+      application.reset(koopinv::app::renderModule().createApplication(argc, argv));
+    } catch (const koopinv::InputError& error) {
+      std::fprintf(stderr, "koopinv: error: %s\n", error.what());
+      return koopinv::app::kInvalidInput;
+    }
   } else {
     application = std::make_unique<QCoreApplication>(argc, argv);
   }

@@ -20,3 +20,6 @@ target_include_directories(koopinv_core PUBLIC ${CMAKE_SOURCE_DIR})
 # The work pool uses std::thread: Threads::Threads is the standard library's own.
 find_package(Threads REQUIRED)
 target_link_libraries(koopinv_core PUBLIC Eigen3::Eigen Threads::Threads)
+# Linked into the drawing module too (reports/render_module.h). The libraries that link Qt are
+# position-independent through Qt's own targets.
+set_target_properties(koopinv_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -9,8 +9,9 @@
 
 #include "app/cli/command_line.h"
 #include "app/cli/exit_codes.h"
+#include "app/report/render_module_loader.h"
 #include "common/shortest_text.h"
-#include "reports/compare/figure_compare.h"
+#include "reports/compare/default_tolerance.h"
 
 namespace koopinv::app {
 namespace {
@@ -58,10 +59,10 @@ int compareCommand(const QStringList& arguments) {
   parser.addOption({QStringLiteral("json"), QStringLiteral("machine-readable output")});
   parser.addOption({QStringLiteral("update"), QStringLiteral("replace the references that differ")});
   if (parseOrHelp(parser, arguments, kCompareUsage.arg(shortestText(reports::kDefaultTolerance)))) return kSuccess;
-  reports::CompareOptions options;
-  options.tolerance = nonNegativeOption(parser, QStringLiteral("tolerance"), reports::kDefaultTolerance,
+  reports::CompareRequest request;
+  request.tolerance = nonNegativeOption(parser, QStringLiteral("tolerance"), reports::kDefaultTolerance,
                                         QStringLiteral("an RMS on 0-255 pixel values"));
-  options.dataTolerance = nonNegativeOption(parser, QStringLiteral("data-tolerance"), 0.0,
+  request.dataTolerance = nonNegativeOption(parser, QStringLiteral("data-tolerance"), 0.0,
                                             QStringLiteral("the largest |a - b| allowed in the sidecars' series"));
   const bool update = parser.isSet(QStringLiteral("update"));
   const bool json = parser.isSet(QStringLiteral("json"));
@@ -79,31 +80,15 @@ int compareCommand(const QStringList& arguments) {
   const QString outAbsolute = absolute(out);
   if (!update && (outAbsolute == absolute(reference) || outAbsolute == absolute(candidate)))
     throw UsageError{QStringLiteral("--out: expected a folder other than REF and NEW, got '%1'").arg(out)};
-  options.keepImages = !update;
-
-  // Everything is read and checked before anything is written. With --update a reference that
-  // does not exist yet is created, and the output folder is not skipped (none is written).
-  const reports::ComparisonSummary summary =
-      reports::compareInputs(reference, candidate, options, update ? QString() : outAbsolute, update);
-  if (update) {
-    const reports::UpdatePlan plan = reports::planUpdate(summary);
-    // What is replaced is printed before it is.
-    if (!json) writeOut(plan.text);
-    reports::applyUpdate(plan);
-    if (json) {
-      writeJson(reports::updateJson(summary, plan));
-    } else if (!plan.copies.empty()) {
-      writeOut(plan.done);
-    }
-    return kSuccess;
-  }
-  const QString index = reports::writeComparisonFolder(summary, out);
-  if (json) {
-    writeJson(reports::comparisonJson(summary, out, index));
-  } else {
-    writeOut(reports::comparisonText(summary, out, index));
-  }
-  return reports::anyDifference(summary) ? kDifferences : kSuccess;
+  request.update = update;
+  request.json = json;
+  request.reference = reference;
+  request.candidate = candidate;
+  request.out = out;
+  request.outAbsolute = outAbsolute;
+  const reports::ComparePrinter print{[](const QString& text) { writeOut(text); },
+                                      [](const QJsonObject& object) { writeJson(object); }};
+  return renderModule().compare(request, print) ? kDifferences : kSuccess;
 }
 
 }  // namespace koopinv::app

@@ -8,6 +8,7 @@
 #include <QJsonDocument>
 #include <QRegularExpression>
 
+#include "app/report/render_module_loader.h"
 #include "app/study/builtin_studies.h"
 #include "common/json_text.h"
 #include "app/study/study_file.h"
@@ -137,7 +138,7 @@ QString renderStoredReport(RunDatabase& database, const std::vector<std::int64_t
                            reports::FigureFormats formats) {
   const reports::Report report = reportFromDatabase(database, ids);
   const QString directory = reportDirectory(out, report);
-  const QStringList files = reports::renderReport(report, directory, formats);
+  const QStringList files = renderModule().renderReport(report, directory, formats);
   return formats == reports::FigureFormats::png ? directory : files.front();
 }
 

@@ -10,7 +10,7 @@
 #include <QString>
 
 #include "app/store/run_database.h"
-#include "reports/report.h"
+#include "reports/base/report_model.h"
 
 namespace koopinv::app {
 

@@ -11,7 +11,8 @@
 #include <vector>
 
 #include <Eigen/Geometry>
-#include <GL/osmesa.h>  // also declares the gl* prototypes: used only through decltype below
+#include <GL/osmesa.h>  // also declares the OSMesa and gl* prototypes: used only through decltype below
+#include <dlfcn.h>
 
 #include <QColor>
 #include <QPointF>
@@ -22,6 +23,41 @@
 
 namespace koopinv::reports::surface {
 namespace {
+
+// ---------------------------------------------------------------------------------------------
+// OSMesa, loaded the first time a surface is drawn. libOSMesa maps LLVM and z3: linked, it
+// would cost every report, and every other command of the drawing module, tens of milliseconds
+// of start-up for a figure few reports have. KOOPINV_OSMESA_LIBRARY is its soname (CMake).
+struct OsmesaLibrary {
+  decltype(&::OSMesaGetProcAddress) GetProcAddress = nullptr;
+  decltype(&::OSMesaCreateContextAttribs) CreateContextAttribs = nullptr;
+  decltype(&::OSMesaMakeCurrent) MakeCurrent = nullptr;
+  decltype(&::OSMesaDestroyContext) DestroyContext = nullptr;
+  decltype(&::OSMesaPixelStore) PixelStore = nullptr;
+};
+
+OsmesaLibrary loadOsmesa() {
+  // Kept loaded for the life of the process, as a linked library would be.
+  void* handle = dlopen(KOOPINV_OSMESA_LIBRARY, RTLD_NOW | RTLD_LOCAL);
+  if (handle == nullptr) throw RenderError(std::string("cannot load OSMesa (" KOOPINV_OSMESA_LIBRARY "): ") + dlerror());
+  OsmesaLibrary library;
+  const auto symbol = [handle](const char* name) {
+    void* address = dlsym(handle, name);
+    if (address == nullptr) throw RenderError(std::string(KOOPINV_OSMESA_LIBRARY " has no ") + name);
+    return address;
+  };
+  library.GetProcAddress = reinterpret_cast<decltype(library.GetProcAddress)>(symbol("OSMesaGetProcAddress"));
+  library.CreateContextAttribs = reinterpret_cast<decltype(library.CreateContextAttribs)>(symbol("OSMesaCreateContextAttribs"));
+  library.MakeCurrent = reinterpret_cast<decltype(library.MakeCurrent)>(symbol("OSMesaMakeCurrent"));
+  library.DestroyContext = reinterpret_cast<decltype(library.DestroyContext)>(symbol("OSMesaDestroyContext"));
+  library.PixelStore = reinterpret_cast<decltype(library.PixelStore)>(symbol("OSMesaPixelStore"));
+  return library;
+}
+
+const OsmesaLibrary& osmesa() {
+  static const OsmesaLibrary library = loadOsmesa();
+  return library;
+}
 
 // ---------------------------------------------------------------------------------------------
 // GL through OSMesaGetProcAddress only (see the link-order note in surface_renderer.h).
@@ -43,7 +79,7 @@ struct Gl {
 Gl loadGl() {
   Gl gl;
 #define KOOPINV_GL_LOAD(name)                                                                   \
-  gl.name = reinterpret_cast<decltype(gl.name)>(OSMesaGetProcAddress("gl" #name));             \
+  gl.name = reinterpret_cast<decltype(gl.name)>(osmesa().GetProcAddress("gl" #name));             \
   if (!gl.name) throw RenderError("OSMesaGetProcAddress found no gl" #name);
   KOOPINV_GL_FUNCTIONS(KOOPINV_GL_LOAD)
 #undef KOOPINV_GL_LOAD
@@ -69,12 +105,12 @@ struct OsmesaContext {
   OsmesaContext() {
     const int attributes[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_STENCIL_BITS, 0,
                               OSMESA_ACCUM_BITS, 0, OSMESA_PROFILE, OSMESA_COMPAT_PROFILE, 0};
-    context = OSMesaCreateContextAttribs(attributes, nullptr);
+    context = osmesa().CreateContextAttribs(attributes, nullptr);
     if (!context) throw RenderError("OSMesaCreateContextAttribs failed: OSMesa cannot make an RGBA context with a depth buffer");
   }
   ~OsmesaContext() {
-    OSMesaMakeCurrent(nullptr, nullptr, GL_UNSIGNED_BYTE, 0, 0);
-    OSMesaDestroyContext(context);
+    osmesa().MakeCurrent(nullptr, nullptr, GL_UNSIGNED_BYTE, 0, 0);
+    osmesa().DestroyContext(context);
   }
 };
 
@@ -227,9 +263,9 @@ QImage renderGeometry(const Mesh& mesh, const Layout& L, QSize size) {
   const int wGl = s * size.width(), hGl = s * size.height();
   std::vector<std::uint8_t> buffer(static_cast<std::size_t>(wGl) * hGl * 4);
   const OsmesaContext context;  // after the buffer: released before it
-  if (!OSMesaMakeCurrent(context.context, buffer.data(), GL_UNSIGNED_BYTE, wGl, hGl))
+  if (!osmesa().MakeCurrent(context.context, buffer.data(), GL_UNSIGNED_BYTE, wGl, hGl))
     throw RenderError("OSMesaMakeCurrent failed for a " + std::to_string(wGl) + " x " + std::to_string(hGl) + " buffer");
-  OSMesaPixelStore(OSMESA_Y_UP, 0);  // row 0 of the buffer is the top of the image
+  osmesa().PixelStore(OSMESA_Y_UP, 0);  // row 0 of the buffer is the top of the image
   const Gl gl = loadGl();
   if (!gl.GetString(GL_VERSION))
     throw RenderError("glGetString(GL_VERSION) is null after OSMesaMakeCurrent: GL calls do not reach OSMesa");

@@ -29,9 +29,11 @@
 ///
 /// Link order: Qt6::Gui brings GLVND's libOpenGL, which exports the same gl* symbols as
 /// libOSMesa; whichever comes first on the link line wins, and GL calls that reach libOpenGL
-/// do nothing without a GLX/EGL context (a blank image, no error). The renderer therefore
-/// calls every GL function through pointers from OSMesaGetProcAddress (it has no direct gl*
-/// call, which tests/reports/surface checks on its object files), checks glGetString(GL_VERSION)
+/// do nothing without a GLX/EGL context (a blank image, no error). libOSMesa is therefore not
+/// linked at all: it is loaded (dlopen) the first time a surface is drawn, and the renderer
+/// calls OSMesa through dlsym and every GL function through pointers from OSMesaGetProcAddress
+/// (no object file of reports/surface references an OSMesa or gl* symbol, which
+/// tests/reports/surface checks), checks glGetString(GL_VERSION)
 /// after OSMesaMakeCurrent, and checks that the mesh region of the image really holds coloured
 /// pixels.
 ///

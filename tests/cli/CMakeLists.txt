@@ -39,3 +39,9 @@ set_tests_properties(Golden.PaperFigures PROPERTIES TIMEOUT 300)
 # children's peak memory measured with wait4.
 koopinv_cli_test(koopinv_large_studies_cli_tests SOURCES test_large_studies_cli.cpp
                  LIBRARIES Qt6::Core SQLite::SQLite3 TIMEOUT 240)
+
+# Start-up: what each command loads (LD_DEBUG), the drawing module missing, an installed tree.
+koopinv_cli_test(koopinv_startup_cli_tests SOURCES test_startup_cli.cpp LIBRARIES Qt6::Core TIMEOUT 180)
+target_compile_definitions(koopinv_startup_cli_tests PRIVATE
+  KOOPINV_CMAKE_COMMAND="${CMAKE_COMMAND}"
+  KOOPINV_BUILD_DIR="${CMAKE_BINARY_DIR}")

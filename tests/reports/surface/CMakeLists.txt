@@ -17,11 +17,10 @@ add_executable(koopinv_surface_geometry_tests
 target_link_libraries(koopinv_surface_geometry_tests PRIVATE koopinv_reports GTest::gtest)
 gtest_discover_tests(koopinv_surface_geometry_tests DISCOVERY_TIMEOUT 60)
 
-# Only reports/surface/surface_osmesa.cpp may call GL, and only through OSMesaGetProcAddress
-# (Qt's libOpenGL exports the same gl* symbols; see reports/surface/surface_renderer.h): no
-# object file of reports/surface may reference a gl* symbol directly, none but surface_osmesa's
-# may reference OSMesa, and surface_osmesa's must take its GL functions from
-# OSMesaGetProcAddress.
+# Only reports/surface/surface_osmesa.cpp may call GL, and only through OSMesaGetProcAddress of
+# a libOSMesa it loads itself (Qt's libOpenGL exports the same gl* symbols; see
+# reports/surface/surface_renderer.h): no object file of reports/surface may reference a gl* or
+# an OSMesa symbol, and surface_osmesa's must take OSMesa from dlopen and dlsym.
 set(_gl_symbol_check ${CMAKE_CURRENT_BINARY_DIR}/check_no_direct_gl_calls.cmake)
 file(WRITE ${_gl_symbol_check} [=[
 string(REPLACE "|" ";" objects "${OBJECTS}")
@@ -34,14 +33,13 @@ foreach(object IN LISTS objects)
   get_filename_component(name "${object}" NAME)
   if(name MATCHES "^${GL_SOURCE}\\.")
     math(EXPR gl_objects "${gl_objects} + 1")
-    if(NOT undefined MATCHES "OSMesaGetProcAddress")
-      message(FATAL_ERROR "${object} does not use OSMesaGetProcAddress: is it the surface renderer's GL?")
+    if(NOT undefined MATCHES "dlsym")
+      message(FATAL_ERROR "${object} does not load OSMesa with dlsym: is it the surface renderer's GL?")
     endif()
-  else()
-    string(REGEX MATCHALL "[ \t]OSMesa[A-Za-z0-9_]*" osmesa "${undefined}")
-    if(osmesa)
-      message(FATAL_ERROR "OSMesa calls in ${object}: ${osmesa}; only ${GL_SOURCE} may use OSMesa and GL")
-    endif()
+  endif()
+  string(REGEX MATCHALL "[ \t]OSMesa[A-Za-z0-9_]*" osmesa "${undefined}")
+  if(osmesa)
+    message(FATAL_ERROR "OSMesa linked in ${object}: ${osmesa}; ${GL_SOURCE} loads OSMesa on first use (dlopen)")
   endif()
   string(REGEX MATCHALL "[ \t]gl[A-Z][A-Za-z0-9_]*" direct "${undefined}")
   if(direct)
