@@ -4,6 +4,9 @@
 #   make test     the same set-up with the tests' and benchmarks' packages, then the whole test
 #                 suite through CTest
 #   make bench    build and run the benchmarks
+#   make bench-peers  install the peers' Debian packages, build koopinv, and time it against scipy's
+#                 lsim, a batched numpy recursion and Octave's lsim on the paper's study, as whole
+#                 processes (bench/peers/run.py; PEERS_FLAGS="--rounds 11 --doc docs/performance.md")
 # SPDX-License-Identifier: GPL-3.0-or-later
 
 BUILD_DIR ?= build
@@ -24,6 +27,10 @@ BUILD_TEST_PACKAGES := libgtest-dev libgmock-dev libbenchmark-dev poppler-utils
 # test (tests/slurm), and python3 to compare its databases. make test installs them as root;
 # make report does not.
 TEST_PACKAGES := slurm-wlm munge python3
+
+# The peers of make bench-peers, installed by it alone: Debian's Python with numpy and scipy, and
+# GNU Octave with its control package.
+PEERS_PACKAGES := python3 python3-numpy python3-scipy octave octave-control
 
 .PHONY: all deps build-test-deps test-deps configure configure-report build report test bench clean
 
@@ -99,6 +106,15 @@ test: build test-deps
 
 bench: build
 	$(BUILD_DIR)/bin/koopinv-bench
+
+# Debian's own python3 (/usr/bin), whose numpy and scipy the packages install, whatever python3
+# comes first on PATH. The peers' figures are reported, not gated; a peer whose K disagrees with
+# koopinv's fails the target.
+.PHONY: bench-peers
+bench-peers: configure
+	$(call install_missing,$(PEERS_PACKAGES),bench-peers)
+	cmake --build $(BUILD_DIR) --target koopinv
+	/usr/bin/python3 bench/peers/run.py --koopinv $(KOOPINV) $(PEERS_FLAGS)
 
 clean:
 	rm -rf $(BUILD_DIR)
