@@ -18,10 +18,12 @@ K by Eq. (29), and 5 tracking runs of 10,001 steps):
 First a check round: koopinv's K comes from `koopinv run paper --no-store --no-report --json`
 and every peer's K of each noise-free case must agree with it within 1e-9 relative (max |dK| /
 max |K|); a peer that disagrees stops the benchmark with exit code 1. The check is repeated on
-every timed run. Then `--rounds` rounds, each running the five commands once in an order
-rotated by one per round, so that a slow spell of the machine is spread over all of them.
-Times are wall-clock of the whole process (start-up, reading the study, computing, printing)
-and its CPU time (user + system, from the kernel's accounting of the child).
+every timed run. Then `--rounds` rounds, each running the five commands, and the start-up
+alone of each runtime (python3 importing numpy and scipy, octave-cli loading the control
+package, koopinv --version), once in an order rotated by one per round, so that a slow spell of
+the machine is spread over all of them. Times are wall-clock of the whole process (start-up,
+reading the study, computing, printing) and its CPU time (user + system, from the kernel's
+accounting of the child).
 """
 
 import argparse
@@ -31,6 +33,7 @@ import os
 import platform
 import resource
 import shlex
+import signal
 import statistics
 import subprocess
 import sys
@@ -229,6 +232,19 @@ def main():
         if unknown or not peers:
             raise Failure(f"--peers: expected some of scipy-lsim, numpy-batched, octave-lsim, got '{args.peers}'")
         names = [n for n in commands if n in peers or n.startswith("koopinv")]
+        # The start-up of each runtime alone, timed in the same rounds: what a run pays before it
+        # computes anything.
+        startups = {
+            "python3, import numpy, scipy": [args.python, "-c", "import numpy, scipy.linalg, scipy.signal"],
+            "octave-cli, pkg load control": [args.octave, "--norc", "-q", "--eval", "pkg load control"],
+            "koopinv --version": [koopinv, "--version"],
+        }
+        if "octave-lsim" not in peers:
+            del startups["octave-cli, pkg load control"]
+        if not {"scipy-lsim", "numpy-batched"} & set(peers):
+            del startups["python3, import numpy, scipy"]
+        commands.update(startups)
+        timed = names + list(startups)
         reference = results_of(run_process(commands["koopinv"] + ["--json"])[0], "koopinv")
 
         print("check round (not timed): every peer's noise-free K against koopinv's", flush=True)
@@ -239,12 +255,12 @@ def main():
             print(f"  {n}: K agrees within {checks[n]:.1e} relative ({wall:.2f} s)", flush=True)
 
         outputs = {}
-        walls = {n: [] for n in names}
-        cpus = {n: [] for n in names}
+        walls = {n: [] for n in timed}
+        cpus = {n: [] for n in timed}
         load_before = os.getloadavg()
         started = datetime.datetime.now().astimezone()
         for r in range(args.rounds):
-            order = names[r % len(names):] + names[:r % len(names)]
+            order = timed[r % len(timed):] + timed[:r % len(timed)]
             shown = []
             for n in order:
                 out, wall, cpu = run_process(commands[n])
@@ -265,6 +281,10 @@ def main():
         "with `--koopinv build/bin/koopinv`).",
     ]
     lines = table(names, walls, cpus, checks, args.rounds, header)
+    lines += ["", "Start-up alone, timed in the same rounds (what each process above pays before it computes):", "",
+              "| start-up | median wall | min wall | median CPU |", "|---|---|---|---|"]
+    lines += [f"| {n} | {statistics.median(walls[n]):.3f} s | {min(walls[n]):.3f} s | {statistics.median(cpus[n]):.3f} s |"
+              for n in startups]
     lines += ["", "The disturbed cases side by side, each peer with its own variates (its last timed run):", ""]
     lines += disturbed_table(names, outputs, reference, noise_free)
     print()
@@ -275,6 +295,7 @@ def main():
 
 
 if __name__ == "__main__":
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit(143))  # the temporary directory is removed
     try:
         main()
     except Failure as failure:
