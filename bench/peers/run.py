@@ -19,7 +19,7 @@ First a check round: koopinv's K comes from `koopinv run paper --no-store --no-r
 and every peer's K of each noise-free case must agree with it within 1e-9 relative (max |dK| /
 max |K|); a peer that disagrees stops the benchmark with exit code 1. The check is repeated on
 every timed run. Then `--rounds` rounds, each running the five commands, and the start-up
-alone of each runtime (python3 importing numpy and scipy, octave-cli loading the control
+alone of each runtime (python3 with each Python peer's imports, octave-cli loading the control
 package, koopinv --version), once in an order rotated by one per round, so that a slow spell of
 the machine is spread over all of them. Times are wall-clock of the whole process (start-up,
 reading the study, computing, printing) and its CPU time (user + system, from the kernel's
@@ -235,14 +235,16 @@ def main():
         # The start-up of each runtime alone, timed in the same rounds: what a run pays before it
         # computes anything.
         startups = {
-            "python3, import numpy, scipy": [args.python, "-c", "import numpy, scipy.linalg, scipy.signal"],
+            "python3, the imports of scipy-lsim": [args.python, "-c", "import numpy, scipy.signal"],
+            "python3, the imports of numpy-batched": [args.python, "-c", "import numpy, scipy.linalg"],
             "octave-cli, pkg load control": [args.octave, "--norc", "-q", "--eval", "pkg load control"],
             "koopinv --version": [koopinv, "--version"],
         }
-        if "octave-lsim" not in peers:
-            del startups["octave-cli, pkg load control"]
-        if not {"scipy-lsim", "numpy-batched"} & set(peers):
-            del startups["python3, import numpy, scipy"]
+        for peer, startup in (("scipy-lsim", "python3, the imports of scipy-lsim"),
+                              ("numpy-batched", "python3, the imports of numpy-batched"),
+                              ("octave-lsim", "octave-cli, pkg load control")):
+            if peer not in peers:
+                del startups[startup]
         commands.update(startups)
         timed = names + list(startups)
         reference = results_of(run_process(commands["koopinv"] + ["--json"])[0], "koopinv")
