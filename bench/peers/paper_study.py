@@ -16,7 +16,7 @@ Octave peer; the Python peers import this module.
 
 Disturbances (core/simulation.h): w_k = a_w |u_k| xi_w enters through G, held over the step;
 h_k = a_h |C x_k| xi_h is added to the output; xi uniform on [-1, 1), drawn anew every `hold`.
-The peers cannot replay koopinv's streams; they draw their own variates of the same
+The peers do not replay koopinv's streams; they draw their own variates of the same
 distribution and count (numpy's default generator, seeded with the study's seed).
 """
 

@@ -174,9 +174,10 @@ def table(names, walls, cpus, checks, rounds, header):
         "times are the steadier figure, wall times wait for a core. The noise-free K (paper-nominal) "
         "of every timed run agreed with koopinv's within 1e-9 relative (max |dK| / max |K|; the column "
         "gives the largest difference seen). The disturbed cases (paper-disturbed, paper-monte-carlo) "
-        "cannot be compared number for number: the peers cannot replay koopinv's random streams, so "
-        "each draws its own variates, uniform on [-1, 1) as koopinv's, one per experiment and step for "
-        "w and one per reading for h, the same sizes and count: the same work, other numbers.",
+        "are not compared number for number: the peers do not replay koopinv's random streams (and the "
+        "lsim peers interpolate w linearly where koopinv holds it over each step); each draws its own "
+        "variates, uniform on [-1, 1) as koopinv's, one per experiment and step for w and one per "
+        "reading for h, the same sizes and count: the same work, other numbers.",
         "",
     ] + [f"- {n}: {DESCRIPTIONS[n]}." for n in names]
     return lines
