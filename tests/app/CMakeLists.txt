@@ -12,6 +12,7 @@ add_executable(koopinv_app_tests
   rig/test_csv_table.cpp
   rig/test_measurements.cpp
   test_beyond_paper.cpp
+  test_pinned_numbers.cpp
 )
 target_link_libraries(koopinv_app_tests PRIVATE koopinv_app GTest::gtest_main)
 gtest_discover_tests(koopinv_app_tests DISCOVERY_TIMEOUT 60)
