@@ -15,7 +15,13 @@
 /// not consumed, a variate that is not needed (the output noise between sample times) costs
 /// nothing, and the stream of repetition m is the same whichever M a case asks for: the Monte
 /// Carlo cases are nested.
+///
+/// The mapping is computed without converting an integer to a double (uniformFromBits), so a
+/// loop drawing for many streams at once (uniformVariates) runs in vector registers; the numbers
+/// are those of the formula above, bit for bit.
 
+#include <bit>
+#include <cstddef>
 #include <cstdint>
 
 namespace koopinv {
@@ -29,7 +35,7 @@ namespace detail {
 inline constexpr std::uint64_t kGamma = 0x9E3779B97F4A7C15ULL;  // SplitMix64's increment
 
 /// SplitMix64's output function (Steele, Lea and Flood 2014).
-constexpr std::uint64_t mix(std::uint64_t z) {
+[[gnu::always_inline]] constexpr std::uint64_t mix(std::uint64_t z) {
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
   return z ^ (z >> 31);
@@ -40,12 +46,32 @@ constexpr std::uint64_t mix(std::uint64_t z) {
 std::uint64_t streamKey(std::uint64_t seed, Phase phase, std::uint64_t repetition,
                         std::uint64_t experiment);
 
+/// xi = 2 (bits >> 11) 2^-53 - 1, in [-1, 1), from 64 random bits. With t = bits >> 11 =
+/// s 2^52 + f (s the top bit of t, f its low 52 bits), xi = f 2^-52 - (1 - s). The double whose
+/// exponent is that of 1 and whose fraction is f is 1 + f 2^-52, and 2 - s is 1 or 2, both
+/// exact; their difference f 2^-52 - (1 - s) is a multiple of 2^-52 in [-1, 1) and so exact
+/// too: the same number, bit for bit (+0 for t = 2^52, as the formula gives), with integer
+/// masks and one subtraction instead of a conversion, which baseline x86-64 cannot vectorise.
+[[gnu::always_inline]] inline double uniformFromBits(std::uint64_t bits) {
+  const std::uint64_t t = bits >> 11;
+  const double onePlusF = std::bit_cast<double>(0x3FF0000000000000ULL | (t & 0x000FFFFFFFFFFFFFULL));
+  const double twoMinusS = std::bit_cast<double>(0x4000000000000000ULL - (t & 0x0010000000000000ULL));
+  return onePlusF - twoMinusS;
+}
+
 /// Draw `draw` of `channel` of the stream `key`, uniform on [-1, 1). Inline: it runs once per
 /// experiment and step.
-inline double uniformVariate(std::uint64_t key, Channel channel, std::uint64_t draw) {
+[[gnu::always_inline]] inline double uniformVariate(std::uint64_t key, Channel channel, std::uint64_t draw) {
   const std::uint64_t n = 2 * draw + static_cast<std::uint64_t>(channel) + 1;
-  const std::uint64_t bits = detail::mix(key + n * detail::kGamma);
-  return 2.0 * static_cast<double>(bits >> 11) * 0x1.0p-53 - 1.0;
+  return uniformFromBits(detail::mix(key + n * detail::kGamma));
+}
+
+/// out[i] = uniformVariate(keys[i], channel, draw) for i < count: the draws of many streams at
+/// once, in a loop the compiler vectorises (the increment n kGamma is the same for all).
+[[gnu::always_inline]] inline void uniformVariates(const std::uint64_t* keys, std::size_t count, Channel channel,
+                                                   std::uint64_t draw, double* out) {
+  const std::uint64_t increment = (2 * draw + static_cast<std::uint64_t>(channel) + 1) * detail::kGamma;
+  for (std::size_t i = 0; i < count; ++i) out[i] = uniformFromBits(detail::mix(keys[i] + increment));
 }
 
 }  // namespace koopinv

@@ -2,6 +2,7 @@
 // Reproducible addressed variates (random_stream.h).
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <set>
 #include <vector>
 
@@ -97,6 +98,36 @@ TEST(RandomStream, VariatesLieInHalfOpenUnitInterval) {
     EXPECT_EQ(seen.size(), draws) << "key " << k;
     EXPECT_NE(uniformVariate(k, Channel::process, 7), uniformVariate(k, Channel::measurement, 7));
     EXPECT_NE(uniformVariate(k, Channel::measurement, 7), uniformVariate(k, Channel::process, 8));
+  }
+}
+
+TEST(RandomStream, MappingWithoutConversionIsTheFormulaBitForBit) {
+  // uniformFromBits against the formula as a double computation, 2 (bits >> 11) 2^-53 - 1, by
+  // bytes (so also the sign of the zero at bits >> 11 = 2^52): at the edges of both halves of
+  // [-1, 1) and for a million SplitMix64 outputs.
+  const auto formula = [](std::uint64_t bits) { return 2.0 * static_cast<double>(bits >> 11) * 0x1.0p-53 - 1.0; };
+  const auto sameBytes = [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+  std::vector<std::uint64_t> bits{0ULL, 0x7ffULL, 1ULL << 11, 1ULL << 63, (1ULL << 63) | 0x7ffULL, (1ULL << 63) - 1,
+                                  (1ULL << 63) + (1ULL << 11), ~0ULL, ~0x7ffULL, 0x5555555555555555ULL};
+  for (std::uint64_t i = 0; i < 1000000; ++i) bits.push_back(detail::mix(i * detail::kGamma));
+  for (const std::uint64_t b : bits) ASSERT_TRUE(sameBytes(uniformFromBits(b), formula(b))) << std::hex << b;
+  EXPECT_TRUE(sameBytes(uniformFromBits(1ULL << 63), 0.0));
+}
+
+TEST(RandomStream, VariatesOfManyStreamsAreThoseOfEach) {
+  // uniformVariates for every count up to 37 (the vector loops and their remainders): the
+  // numbers of uniformVariate, key by key.
+  std::vector<std::uint64_t> keys;
+  for (std::uint64_t e = 0; e < 37; ++e) keys.push_back(streamKey(5, Phase::identification, 1, e));
+  for (std::size_t count = 0; count <= keys.size(); ++count) {
+    for (const Channel c : {Channel::process, Channel::measurement}) {
+      for (const std::uint64_t draw : {0ULL, 1ULL, 10000ULL, 1ULL << 50}) {
+        std::vector<double> out(count + 1, 7.0);
+        uniformVariates(keys.data(), count, c, draw, out.data());
+        for (std::size_t i = 0; i < count; ++i) ASSERT_EQ(out[i], uniformVariate(keys[i], c, draw)) << count << ", " << i;
+        EXPECT_EQ(out[count], 7.0);  // nothing past count is written
+      }
+    }
   }
 }
 
