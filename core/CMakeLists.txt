@@ -23,3 +23,7 @@ target_link_libraries(koopinv_core PUBLIC Eigen3::Eigen Threads::Threads)
 # Linked into the drawing module too (reports/render_module.h). The libraries that link Qt are
 # position-independent through Qt's own targets.
 set_target_properties(koopinv_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# The numbers must be the same bytes on every x86-64 machine and on every instruction-set path
+# of the simulation's step loop (simulation.h): a multiplication and an addition are never fused
+# into one rounding, whatever instructions the compiler may use.
+target_compile_options(koopinv_core PRIVATE -ffp-contract=off)

@@ -1,15 +1,25 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "core/simulation.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
-#include <type_traits>
+#include <utility>
 
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "core/random_stream.h"
+
+// The wider step loops (AVX2, AVX-512) are compiled from the same source with GCC's target
+// attributes and chosen at run time; other compilers and processors use the baseline one.
+#if defined(__x86_64__) && defined(__GNUC__)
+#define KOOPINV_X86_PATHS 1
+#else
+#define KOOPINV_X86_PATHS 0
+#endif
 
 namespace koopinv {
 
@@ -68,39 +78,234 @@ Discretisation discretise(const Plant& plant, double step, Hold hold) {
   return d;
 }
 
+const char* instructionSetName(InstructionSet set) {
+  switch (set) {
+    case InstructionSet::sse2: return "sse2";
+    case InstructionSet::avx2: return "avx2";
+    case InstructionSet::avx512: return "avx512";
+  }
+  return "unknown";
+}
+
+std::vector<InstructionSet> supportedInstructionSets() {
+  std::vector<InstructionSet> sets{InstructionSet::sse2};
+#if KOOPINV_X86_PATHS
+  __builtin_cpu_init();  // checks the processor and that the operating system saves the registers
+  if (__builtin_cpu_supports("avx2")) sets.push_back(InstructionSet::avx2);
+  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq")) sets.push_back(InstructionSet::avx512);
+#endif
+  return sets;
+}
+
 namespace {
 
-/// One step of the batch, Xn = X Phi^T + u drive^T (+ w Gw^T), fused over blocks of
-/// experiments so the accumulators stay in registers. Blocks of fixed width vectorise; the
-/// arithmetic per experiment is the same in a full block and in the remainder.
-void advance(const Eigen::MatrixXd& Phi, const Eigen::VectorXd& drive,
-             const Eigen::VectorXd& disturbance, bool withW, const double* u, const double* w,
-             const Eigen::MatrixXd& X, Eigen::MatrixXd& Xn) {
-  constexpr Eigen::Index width = 8;
-  const Eigen::Index m = X.rows();
-  const Eigen::Index n = X.cols();
-  const auto block = [&](Eigen::Index j0, auto count) {
-    for (Eigen::Index i = 0; i < n; ++i) {
-      double acc[width];
-      const double b = drive(i);
-      for (Eigen::Index jj = 0; jj < count; ++jj) acc[jj] = b * u[j0 + jj];
-      if (withW) {
-        const double g = disturbance(i);
-        for (Eigen::Index jj = 0; jj < count; ++jj) acc[jj] += g * w[j0 + jj];
-      }
-      for (Eigen::Index l = 0; l < n; ++l) {
-        const double p = Phi(i, l);
-        const double* x = X.col(l).data() + j0;
-        for (Eigen::Index jj = 0; jj < count; ++jj) acc[jj] += p * x[jj];
-      }
-      double* out = Xn.col(i).data() + j0;
-      for (Eigen::Index jj = 0; jj < count; ++jj) out[jj] = acc[jj];
+/// What the step loop reads and writes; simulateBatch owns every buffer. The state is stored one
+/// column per component, X(j, l) at l m + j (the m experiments of a component contiguous), in
+/// two buffers: a step reads `cur` and writes `next`, so a block of experiments may be advanced
+/// twice in one step (the overlapping last block) with the same result.
+struct StepLoop {
+  Eigen::Index n = 0, m = 0;
+  const double* phi = nullptr;    ///< Phi, n x n, row by row: Phi(i, l) at i n + l
+  const double* drive = nullptr;  ///< d, n
+  const double* gw = nullptr;     ///< Gw, n
+  double aw = 0.0;                ///< a_w
+  const double* U = nullptr;      ///< u_k of experiment j at k m + j
+  double* cur = nullptr;          ///< xi_k
+  double* next = nullptr;         ///< xi_(k+1)
+  // The process variates (a_w != 0 only).
+  const std::uint64_t* keys = nullptr;  ///< m stream keys
+  Eigen::Index holdSteps = 1;
+  double* xi = nullptr;           ///< the variates of a range of steps, row s (step k0 + s) at s m
+  double* held = nullptr;         ///< m, the variates of the last draw
+};
+
+/// V doubles in one vector register, as GCC's vector extension (V = 1: a plain double), and the
+/// integers of the same width. Arithmetic on them is lane by lane, the IEEE operations of the
+/// scalar code.
+template <int V>
+struct Lanes {
+  typedef double D __attribute__((vector_size(8 * V)));
+  typedef std::uint64_t I __attribute__((vector_size(8 * V)));
+};
+template <>
+struct Lanes<1> {
+  using D = double;
+  using I = std::uint64_t;
+};
+
+template <class T>
+[[gnu::always_inline]] inline void load(T& v, const double* p) { std::memcpy(&v, p, sizeof v); }
+template <class T>
+[[gnu::always_inline]] inline void store(double* p, const T& v) { std::memcpy(p, &v, sizeof v); }
+
+/// |v| lane by lane, as std::abs: the sign bit cleared.
+template <int V>
+[[gnu::always_inline]] inline void absolute(typename Lanes<V>::D& v) {
+  typename Lanes<V>::I bits;
+  std::memcpy(&bits, &v, sizeof v);
+  bits &= 0x7FFFFFFFFFFFFFFFULL;
+  std::memcpy(&v, &bits, sizeof v);
+}
+
+/// Phi, d and Gw as the step loop reads them: copied into the loop's own arrays when the order N
+/// is known when compiling (so the compiler sees that storing the state leaves them alone and
+/// keeps them in registers), else read where StepLoop points.
+template <int N>
+struct Coefficients {
+  double phi[N * N], drive[N], gw[N];
+  explicit Coefficients(const StepLoop& s) {
+    std::copy(s.phi, s.phi + N * N, phi);
+    std::copy(s.drive, s.drive + N, drive);
+    std::copy(s.gw, s.gw + N, gw);
+  }
+};
+template <>
+struct Coefficients<0> {
+  const double *phi, *drive, *gw;
+  explicit Coefficients(const StepLoop& s) : phi(s.phi), drive(s.drive), gw(s.gw) {}
+};
+
+/// xi_(k+1) of V experiments, the lanes of one vector (simulation.h, the order of the sums): u,
+/// xiW (the variates), cur, next point to the first of them, m apart from one state component
+/// to the next. N > 0 is the plant's order known when compiling (the loops unrolled), N = 0 one
+/// known at run time (n).
+template <int V, int N, bool withW>
+[[gnu::always_inline]] inline void advanceLanes(const Coefficients<N>& c, Eigen::Index n, Eigen::Index m, double aw,
+                                                const double* __restrict u, const double* __restrict xiW,
+                                                const double* __restrict cur, double* __restrict next) {
+  using D = typename Lanes<V>::D;
+  if constexpr (N > 0) n = N;
+  D uv, w;
+  load(uv, u);
+  if constexpr (withW) {
+    D a = uv, xi;
+    absolute<V>(a);
+    load(xi, xiW);
+    w = aw * (a * xi);
+  }
+  for (Eigen::Index i = 0; i < n; ++i) {
+    D acc = c.drive[i] * uv;
+    if constexpr (withW) acc = acc + c.gw[i] * w;
+    for (Eigen::Index l = 0; l < n; ++l) {
+      D x;
+      load(x, cur + l * m);
+      acc = acc + c.phi[i * n + l] * x;
+    }
+    store(next + i * m, acc);
+  }
+}
+
+/// One step of all m experiments, V at a time (m >= V); the last block ends at experiment m.
+template <int V, int N, bool withW>
+[[gnu::always_inline]] inline void advanceBlocks(const Coefficients<N>& c, Eigen::Index n, Eigen::Index m, double aw,
+                                                 const double* u, const double* xiW, const double* cur, double* next) {
+  const auto lanes = [&](Eigen::Index j) {
+    advanceLanes<V, N, withW>(c, n, m, aw, u + j, withW ? xiW + j : nullptr, cur + j, next + j);
+  };
+  Eigen::Index j = 0;
+  for (; j + V <= m; j += V) lanes(j);
+  if (j < m) lanes(m - V);
+}
+
+/// The process variates of steps k0..k1-1 into s.xi: drawn where k is a multiple of holdSteps,
+/// else those of the last draw (held).
+[[gnu::always_inline]] inline void drawProcessVariates(StepLoop& s, Eigen::Index k0, Eigen::Index k1) {
+  const std::size_t m = static_cast<std::size_t>(s.m);
+  for (Eigen::Index k = k0; k < k1; ++k) {
+    double* row = s.xi + static_cast<std::size_t>(k - k0) * m;
+    if (k % s.holdSteps == 0) {
+      uniformVariates(s.keys, m, Channel::process, static_cast<std::uint64_t>(k / s.holdSteps), row);
+      if (s.holdSteps > 1) std::copy(row, row + m, s.held);
+    } else {
+      std::copy(s.held, s.held + m, row);
+    }
+  }
+}
+
+/// Steps k0..k1-1: xi_(k0) in s.cur to xi_(k1) in s.cur, in blocks of one vector of V lanes
+/// (measured as fast as, or faster than, blocks of two to four vectors).
+template <int V, int N, bool withW>
+[[gnu::always_inline]] inline void advanceRange(StepLoop& s, Eigen::Index k0, Eigen::Index k1) {
+  if constexpr (withW) drawProcessVariates(s, k0, k1);
+  const Eigen::Index n = s.n, m = s.m;
+  const double aw = s.aw;
+  double* cur = s.cur;
+  double* next = s.next;
+  const auto steps = [&](const auto& c, auto advance) {
+    for (Eigen::Index k = k0; k < k1; ++k) {
+      advance(c, s.U + k * m, withW ? s.xi + (k - k0) * m : nullptr, cur, next);
+      std::swap(cur, next);
     }
   };
-  Eigen::Index j0 = 0;
-  for (; j0 + width <= m; j0 += width) block(j0, std::integral_constant<Eigen::Index, width>{});
-  if (j0 < m) block(j0, m - j0);
+  if (m >= V) {
+    steps(Coefficients<N>(s), [&](const Coefficients<N>& c, const double* u, const double* xiW, const double* x, double* xn) {
+      advanceBlocks<V, N, withW>(c, n, m, aw, u, xiW, x, xn);
+    });
+  } else {  // fewer experiments than lanes (the shifted design's 1 + r): two at a time
+    steps(Coefficients<0>(s), [&](const Coefficients<0>& c, const double* u, const double* xiW, const double* x, double* xn) {
+      advanceBlocks<2, 0, withW>(c, n, m, aw, u, xiW, x, xn);
+    });
+  }
+  s.cur = cur;
+  s.next = next;
 }
+
+/// advanceRange with the plant's order fixed when compiling, for the small orders.
+template <int V, bool withW>
+[[gnu::always_inline]] inline void advanceRangeOfOrder(StepLoop& s, Eigen::Index k0, Eigen::Index k1) {
+  switch (s.n) {
+    case 1: return advanceRange<V, 1, withW>(s, k0, k1);
+    case 2: return advanceRange<V, 2, withW>(s, k0, k1);
+    case 3: return advanceRange<V, 3, withW>(s, k0, k1);
+    case 4: return advanceRange<V, 4, withW>(s, k0, k1);
+    case 5: return advanceRange<V, 5, withW>(s, k0, k1);
+    case 6: return advanceRange<V, 6, withW>(s, k0, k1);
+    case 7: return advanceRange<V, 7, withW>(s, k0, k1);
+    case 8: return advanceRange<V, 8, withW>(s, k0, k1);
+    default: return advanceRange<V, 0, withW>(s, k0, k1);
+  }
+}
+
+using RangeFunction = void (*)(StepLoop&, Eigen::Index, Eigen::Index);
+
+// One function per instruction set and disturbance: the same source, compiled for each set.
+template <bool withW>
+void rangeSse2(StepLoop& s, Eigen::Index k0, Eigen::Index k1) { advanceRangeOfOrder<2, withW>(s, k0, k1); }
+#if KOOPINV_X86_PATHS
+template <bool withW>
+[[gnu::target("avx2")]] void rangeAvx2(StepLoop& s, Eigen::Index k0, Eigen::Index k1) {
+  advanceRangeOfOrder<4, withW>(s, k0, k1);
+}
+template <bool withW>
+[[gnu::target("avx512f,avx512dq")]] void rangeAvx512(StepLoop& s, Eigen::Index k0, Eigen::Index k1) {
+  advanceRangeOfOrder<8, withW>(s, k0, k1);
+}
+#endif
+
+RangeFunction rangeFunction(InstructionSet set, bool withW) {
+  switch (set) {
+#if KOOPINV_X86_PATHS
+    case InstructionSet::avx512: return withW ? rangeAvx512<true> : rangeAvx512<false>;
+    case InstructionSet::avx2: return withW ? rangeAvx2<true> : rangeAvx2<false>;
+#else
+    case InstructionSet::avx512:
+    case InstructionSet::avx2: break;
+#endif
+    case InstructionSet::sse2: return withW ? rangeSse2<true> : rangeSse2<false>;
+  }
+  return withW ? rangeSse2<true> : rangeSse2<false>;
+}
+
+InstructionSet chosenInstructionSet(const std::optional<InstructionSet>& asked) {
+  static const std::vector<InstructionSet> supported = supportedInstructionSets();
+  if (!asked) return supported.back();
+  if (std::find(supported.begin(), supported.end(), *asked) == supported.end())
+    throw std::invalid_argument(std::string("simulateBatch: this machine does not run ") + instructionSetName(*asked));
+  return *asked;
+}
+
+/// The variates of a range of steps take about 16 KB.
+constexpr Eigen::Index kVariateDoubles = 2048;
 
 }  // namespace
 
@@ -128,75 +333,96 @@ BatchResult simulateBatch(const Plant& plant, const Discretisation& disc,
     if (static_cast<Eigen::Index>(request.streams.size()) != m)
       throw std::invalid_argument("simulateBatch: one stream per experiment is needed");
   }
+  const bool withW = dist.w != 0.0;
+  const RangeFunction advance = rangeFunction(chosenInstructionSet(request.instructionSet), withW);
   const double bound = request.divergenceBound;
   const bool checkDivergence = std::isfinite(bound);
 
   BatchResult result;
   result.measured.resize(m, R);
   result.clean.resize(m, R);
+  if (m == 0) return result;
 
-  // The loop runs on xi_k = x_k - Gr u_k (Gr = inputNext), which folds the first-order hold's
-  // two input terms into one:
-  //     xi_(k+1) = Phi xi_k + (Phi Gr + inputNow) u_k + Gw w_k,     C x_k = C xi_k + (C Gr) u_k
+  // The loop runs on xi_k = x_k - Gr u_k (simulation.h). Everything it touches is allocated here.
   const Eigen::VectorXd drive = disc.Phi * disc.inputNext + disc.inputNow;
   const double feedthrough = plant.C.dot(disc.inputNext);
-  const Eigen::MatrixXd PhiRows = disc.Phi;  // read row by row below
-  const bool withW = dist.w != 0.0;
-
-  // Everything the loop touches is allocated here. The state of the batch is stored one
-  // column per state component (m x n), so each update is a fused pass over the m
-  // experiments. The order of every sum is fixed, so an experiment's numbers do not depend on
-  // how many others share its batch.
-  Eigen::MatrixXd X(m, n);
+  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> phi = disc.Phi;
+  Eigen::MatrixXd X(m, n);  // X(j, l) at l m + j
   for (Eigen::Index j = 0; j < m; ++j)
     X.row(j) = (plant.x0 - disc.inputNext * U(j, 0)).transpose();
   Eigen::MatrixXd Xn(m, n);
-  Eigen::VectorXd y(m);
-  Eigen::VectorXd xiW = Eigen::VectorXd::Zero(m);
-  Eigen::VectorXd w = Eigen::VectorXd::Zero(m);
+  const Eigen::Index rangeSteps = std::max<Eigen::Index>(1, kVariateDoubles / m);
+  std::vector<double> variates(withW ? static_cast<std::size_t>(rangeSteps * m) : 0);
+  std::vector<double> held(withW && holdSteps > 1 ? static_cast<std::size_t>(m) : 0);
+
+  StepLoop s;
+  s.n = n;
+  s.m = m;
+  s.phi = phi.data();
+  s.drive = drive.data();
+  s.gw = disc.disturbance.data();
+  s.aw = dist.w;
+  s.U = U.data();
+  s.cur = X.data();
+  s.next = Xn.data();
+  s.keys = request.streams.data();
+  s.holdSteps = holdSteps;
+  s.xi = variates.data();
+  s.held = held.data();
+
+  // The output y = C x + h at grid index k, recorded and checked; false when it diverged.
   Eigen::Index next = 0;  // next recorded index
-
-  for (Eigen::Index k = 0; k <= last; ++k) {
+  const auto output = [&](Eigen::Index k) {
     const bool record = next < R && request.recordAt[static_cast<std::size_t>(next)] == k;
-    if (record || checkDivergence) {
-      y = feedthrough * U.col(k);
-      for (Eigen::Index l = 0; l < n; ++l) y += plant.C(l) * X.col(l);
-      const std::uint64_t draw = static_cast<std::uint64_t>(k / holdSteps);
-      for (Eigen::Index j = 0; j < m; ++j) {
-        double measured = y(j);
-        if (dist.h != 0.0) {
-          const double xi = uniformVariate(request.streams[static_cast<std::size_t>(j)],
-                                           Channel::measurement, draw);
-          measured += dist.h * std::abs(y(j)) * xi;
-        }
-        if (checkDivergence) {
-          const double u = U(j, k);
-          if (!std::isfinite(measured) || !std::isfinite(u) || std::abs(u) > bound ||
-              std::abs(measured) > bound) {
-            result.diverged = true;
-            result.divergedAt = k;
-            return result;
-          }
-        }
-        if (record) {
-          result.measured(j, next) = measured;
-          result.clean(j, next) = y(j);
-        }
+    if (!record && !checkDivergence) return true;
+    const std::uint64_t draw = static_cast<std::uint64_t>(k / holdSteps);
+    for (Eigen::Index j = 0; j < m; ++j) {
+      const double u = U(j, k);
+      double y = feedthrough * u;
+      for (Eigen::Index l = 0; l < n; ++l) y += plant.C(l) * s.cur[l * m + j];
+      double measured = y;
+      if (dist.h != 0.0) {
+        const double xi = uniformVariate(request.streams[static_cast<std::size_t>(j)], Channel::measurement, draw);
+        measured += dist.h * std::abs(y) * xi;
       }
-      if (record) ++next;
+      if (checkDivergence &&
+          (!std::isfinite(measured) || !std::isfinite(u) || std::abs(u) > bound || std::abs(measured) > bound)) {
+        result.diverged = true;
+        result.divergedAt = k;
+        return false;
+      }
+      if (record) {
+        result.measured(j, next) = measured;
+        result.clean(j, next) = y;
+      }
     }
-    if (k == last) break;
+    if (record) ++next;
+    return true;
+  };
 
-    if (withW) {
-      if (k % holdSteps == 0) {
-        const std::uint64_t draw = static_cast<std::uint64_t>(k / holdSteps);
-        for (Eigen::Index j = 0; j < m; ++j)
-          xiW(j) = uniformVariate(request.streams[static_cast<std::size_t>(j)], Channel::process, draw);
+  if (m == 1) {  // one experiment (tracking, the rig): no lanes to fill, one step at a time
+    const Coefficients<0> c(s);
+    for (Eigen::Index k = 0; output(k) && k < last; ++k) {
+      const double xiW = withW ? uniformVariate(s.keys[0], Channel::process, static_cast<std::uint64_t>(k / holdSteps)) : 0.0;
+      if (withW) {
+        advanceLanes<1, 0, true>(c, n, 1, s.aw, s.U + k, &xiW, s.cur, s.next);
+      } else {
+        advanceLanes<1, 0, false>(c, n, 1, s.aw, s.U + k, nullptr, s.cur, s.next);
       }
-      w = dist.w * U.col(k).cwiseAbs().cwiseProduct(xiW);
+      std::swap(s.cur, s.next);
     }
-    advance(PhiRows, drive, disc.disturbance, withW, U.col(k).data(), w.data(), X, Xn);
-    X.swap(Xn);
+    return result;
+  }
+
+  // Ranges of steps end where an output is needed (every step when divergence is checked) and
+  // when the variates of a range would outgrow their buffer.
+  Eigen::Index k = 0;
+  while (output(k) && k < last) {
+    Eigen::Index end = std::min(last, k + rangeSteps);
+    if (checkDivergence) end = k + 1;
+    if (next < R) end = std::min(end, request.recordAt[static_cast<std::size_t>(next)]);
+    advance(s, k, end);
+    k = end;
   }
   return result;
 }

@@ -33,8 +33,28 @@
 /// with the variates drawn anew every `hold` seconds (a whole number of steps) and held in
 /// between: at grid point k the draw index is floor(k / holdSteps). Each experiment has its
 /// own stream (random_stream.h).
+///
+/// The step loop (simulateBatch) runs on xi_k = x_k - Gr u_k, which folds the first-order hold's
+/// two input terms into one, with d = Phi Gr + (Gz - Gr) (the drive) and f = C Gr:
+///
+///     xi_(k+1) = Phi xi_k + d u_k + Gw w_k,      C x_k = C xi_k + f u_k,
+///
+/// every component summed in one fixed order, for experiment j:
+///
+///     w_j    = a_w (|u_j| xi_w,j)
+///     xi'_i  = ((d_i u_j + Gw_i w_j) + Phi_i1 xi_1) + ... + Phi_in xi_n      (no Gw term when a_w = 0)
+///     y_j    = ((f u_j + C_1 xi_1) + ... + C_n xi_n),   measured y_j + (a_h |y_j|) xi_h,j
+///
+/// The experiments are the lanes of vector registers (a block of them advanced by one pass of
+/// the same operations; the last block overlaps the one before it when the experiments do not
+/// fill it, computing some experiments twice, identically). The widest instruction set the
+/// machine runs is used (baseline x86-64 SSE2, AVX2, AVX-512); all perform these IEEE
+/// multiplications and additions in this order, never fused (core is built with
+/// -ffp-contract=off), so an experiment's numbers are the same bytes on every path, on every
+/// x86-64 machine, whatever experiments share its batch.
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -69,6 +89,16 @@ struct Disturbance {
   bool active() const { return w != 0.0 || h != 0.0; }
 };
 
+/// The vector instructions of the step loop. The numbers do not depend on them.
+enum class InstructionSet { sse2, avx2, avx512 };
+
+/// "sse2", "avx2", "avx512".
+const char* instructionSetName(InstructionSet set);
+
+/// The instruction sets this machine (processor and operating system) runs, widest last;
+/// sse2 always.
+std::vector<InstructionSet> supportedInstructionSets();
+
 /// What to simulate: m experiments from x0 on the grid 0..L.
 struct BatchRequest {
   /// m x (at least L + 1) input samples u_k (one row per experiment).
@@ -82,6 +112,9 @@ struct BatchRequest {
   std::vector<std::uint64_t> streams;
   /// Stop when |u| or |y| exceeds this bound or a value is not finite (infinity: never).
   double divergenceBound = 0.0;
+  /// The instruction set of the step loop; empty: the widest supportedInstructionSets() holds.
+  /// One that the machine does not run is refused (std::invalid_argument).
+  std::optional<InstructionSet> instructionSet;
 };
 
 struct BatchResult {
@@ -92,7 +125,8 @@ struct BatchResult {
 };
 
 /// Simulates the batch. The step loop does not allocate. Throws std::invalid_argument for an
-/// inconsistent request (sizes, hold not a multiple of the step).
+/// inconsistent request (sizes, hold not a multiple of the step, an instruction set the machine
+/// does not run).
 BatchResult simulateBatch(const Plant& plant, const Discretisation& discretisation,
                           const BatchRequest& request);
 

@@ -4,6 +4,7 @@ add_executable(koopinv_core_tests
   test_reference.cpp
   test_random_stream.cpp
   test_simulation.cpp
+  test_simulation_paths.cpp
   test_koopman_operator.cpp
   test_operator_fit.cpp
   test_identification.cpp
