@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 #include <Eigen/SVD>
 
@@ -247,10 +248,24 @@ int repetitionsInFlight(int repetitions, Eigen::Index outputDoubles, int threads
 
 Eigen::MatrixXd simulatedOutputs(const Plant& plant, const Discretisation& disc, const Reference& training,
                                  const ExperimentPlan& plan, std::uint64_t seed, const ExperimentSchedule& schedule) {
+  return std::move(nestedOutputs(plant, disc, training, plan, seed, {plan.repetitions}, schedule).front());
+}
+
+std::vector<Eigen::MatrixXd> nestedOutputs(const Plant& plant, const Discretisation& disc, const Reference& training,
+                                           const ExperimentPlan& nestPlan, std::uint64_t seed,
+                                           const std::vector<int>& repetitions, const ExperimentSchedule& schedule) {
+  if (repetitions.empty() || *std::min_element(repetitions.begin(), repetitions.end()) < 1)
+    throw std::invalid_argument("nestedOutputs: expected at least one count of repetitions, each at least 1");
+  // The nest's experiments are those of its largest M; member k's O is the mean of the first
+  // counts[k] of them (repetitions[k], or 1 for every member without a disturbance).
+  ExperimentPlan plan = nestPlan;
+  plan.repetitions = *std::max_element(repetitions.begin(), repetitions.end());
   checkDiscretisation(disc, plan);
   const std::vector<Eigen::Index> read = readingSteps(plan);
   const std::vector<std::uint64_t> rows = streamRows(plan);
   const int count = simulatedRepetitions(plan);
+  std::vector<int> counts;
+  for (const int M : repetitions) counts.push_back(plan.disturbance.active() ? M : 1);
   const int threads = schedule.pool != nullptr ? schedule.pool->threads() : 1;
   const bool perBasis = plan.design == Design::per_basis;
   const Eigen::Index experiments = plan.experiments();
@@ -261,13 +276,20 @@ Eigen::MatrixXd simulatedOutputs(const Plant& plant, const Discretisation& disc,
   const Eigen::Index blocks = (experiments + blockRows - 1) / blockRows;
   const int inFlight = repetitionsInFlight(plan, blockRows, threads);
 
-  Eigen::MatrixXd O(plan.shape.size(), static_cast<Eigen::Index>(plan.sampleSteps.size()));
+  const Eigen::Index p = plan.shape.size(), J = static_cast<Eigen::Index>(plan.sampleSteps.size());
+  // The running sum O^0 + ... + O^m, which ends as the sum of the largest M; a member of a
+  // smaller M keeps a copy of it at its M.
+  Eigen::MatrixXd O(p, J);
+  std::vector<Eigen::MatrixXd> means(counts.size());
+  for (std::size_t k = 0; k < counts.size(); ++k)
+    if (counts[k] < count) means[k].resize(p, J);
   forEach(schedule.pool, static_cast<std::size_t>(blocks), [&](std::size_t b) {
     const Eigen::Index first = static_cast<Eigen::Index>(b) * blockRows;
     const Eigen::Index rowCount = std::min(blockRows, experiments - first);
     const Eigen::MatrixXd inputs = experimentInputs(training, plan, first, rowCount);
     // The rows of O this block gives: its own (per-basis), or all of them (shifted).
-    Eigen::Block<Eigen::MatrixXd> target = perBasis ? O.middleRows(first, rowCount) : O.middleRows(0, O.rows());
+    const Eigen::Index firstRow = perBasis ? first : 0, targetRows = perBasis ? rowCount : p;
+    Eigen::Block<Eigen::MatrixXd> target = O.middleRows(firstRow, targetRows);
     std::vector<Eigen::MatrixXd> outputs(static_cast<std::size_t>(inFlight));
     for (int m0 = 0; m0 < count; m0 += inFlight) {
       const int n = std::min(inFlight, count - m0);
@@ -276,18 +298,28 @@ Eigen::MatrixXd simulatedOutputs(const Plant& plant, const Discretisation& disc,
         Eigen::MatrixXd readings = simulateRows(plant, disc, inputs, plan, rows.data() + first, seed, m, read);
         outputs[i] = perBasis ? std::move(readings) : assembleOutputs(plan, readings);  // O^m of the block
       });
-      // Eq. (32): the O^m added in the order m = 0, 1, ..., as averagedOutputs adds them.
+      // Eq. (32): the O^m added in the order m = 0, 1, ..., as averagedOutputs adds them; the sum
+      // of the first M of them is member M's.
       for (int i = 0; i < n; ++i) {
         if (m0 + i == 0) {
           target = outputs[static_cast<std::size_t>(i)];
         } else {
           target += outputs[static_cast<std::size_t>(i)];
         }
+        for (std::size_t k = 0; k < counts.size(); ++k)
+          if (counts[k] == m0 + i + 1 && counts[k] < count) means[k].middleRows(firstRow, targetRows) = target;
       }
     }
   });
-  if (count > 1) O /= static_cast<double>(count);  // Theorem 2: the Monte Carlo mean
-  return O;
+  std::size_t largest = counts.size();
+  for (std::size_t k = 0; k < counts.size(); ++k)
+    if (counts[k] == count && largest == counts.size()) largest = k;
+  for (std::size_t k = 0; k < counts.size(); ++k)
+    if (counts[k] == count && k != largest) means[k] = O;
+  means[largest] = std::move(O);
+  for (std::size_t k = 0; k < counts.size(); ++k)
+    if (counts[k] > 1) means[k] /= static_cast<double>(counts[k]);  // Theorem 2: the Monte Carlo mean
+  return means;
 }
 
 Eigen::RowVectorXd desiredOutputs(const Reference& training, const ExperimentPlan& plan) {

@@ -25,7 +25,8 @@
 ///     K   = fitOperator(O, O_d, tau)                 // Eq. (29), operator_fit.h
 ///
 /// Simulated and measured outputs go through the same assembly and the same average, so the same
-/// numbers give the same O and the same K.
+/// numbers give the same O and the same K. Cases that differ only in M form a nest: the largest M
+/// is simulated once and every member's O is the running mean at its M (nestedOutputs).
 
 #include <cstdint>
 #include <functional>
@@ -191,10 +192,30 @@ int repetitionsInFlight(int repetitions, Eigen::Index outputDoubles, int threads
 /// (simulateBatch), and every element of O is the same sum in the same order, so neither the
 /// threads nor the block size change a bit. Memory: one block's inputs and repetitionsInFlight
 /// blocks of O^m per block in flight (at most `threads` blocks), the simulation buffers of at most
-/// `threads` running simulations, and O.
+/// `threads` running simulations, and O (the running sum and the mean). It is nestedOutputs with
+/// the one count M.
 Eigen::MatrixXd simulatedOutputs(const Plant& plant, const Discretisation& discretisation, const Reference& training,
                                  const ExperimentPlan& plan, std::uint64_t seed,
                                  const ExperimentSchedule& schedule = {});
+
+/// The averaged outputs of a nest: plans that differ only in M. Repetition m draws from the
+/// streams (seed, identification, m, e) whatever M a plan asks for (random_stream.h), so the
+/// repetitions of M = 20 are the first 20 of M = 100, and one simulation of the largest M gives
+/// every member's O:
+///
+///     for each block b, as simulatedOutputs:
+///         S_b = O^0_b + O^1_b + ... + O^(m)_b          in this order, element by element
+///         when m + 1 = M_k: O_(k) rows b = S_b          (the running sum at each member's M)
+///     O_(k) = O_(k) / M_k                               when M_k > 1
+///
+/// Entry k is simulatedOutputs(plant, discretisation, training, the plan with M = repetitions[k],
+/// seed, schedule) bit for bit: the same sums in the same order, the same division. Without a
+/// disturbance every member simulates one repetition, as simulatedOutputs does. The plan's own
+/// M is replaced by the largest of `repetitions` (each >= 1, any order, repeats allowed).
+/// Memory: that of simulatedOutputs with the largest M, and one p x J matrix per member.
+std::vector<Eigen::MatrixXd> nestedOutputs(const Plant& plant, const Discretisation& discretisation,
+                                           const Reference& training, const ExperimentPlan& plan, std::uint64_t seed,
+                                           const std::vector<int>& repetitions, const ExperimentSchedule& schedule = {});
 
 /// Eq. (27): O_d = y_d(t_j) of the training reference at the plan's sample times (on the grid,
 /// t_j = sampleSteps[j] step).

@@ -7,7 +7,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
+#include <unordered_map>
+#include <utility>
 
 namespace koopinv {
 namespace {
@@ -158,34 +161,74 @@ OperatorFit identifyOperator(const CaseSpec& spec, const ExperimentPlan& plan, c
                                  : fitOperator(O, Od, id.rankThreshold);                 // Eq. (29)
 }
 
-std::vector<CaseResult> runCase(const CaseSpec& spec, std::uint64_t seed, WorkPool* pool) {
-  CaseOptions options;
-  options.pool = pool;
-  return runCase(spec, seed, options);
+namespace {
+
+bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof(double)) == 0; }
+
+bool sameBits(const Eigen::Ref<const Eigen::MatrixXd>& a, const Eigen::Ref<const Eigen::MatrixXd>& b) {
+  if (a.rows() != b.rows() || a.cols() != b.cols()) return false;
+  for (Eigen::Index j = 0; j < a.cols(); ++j)
+    for (Eigen::Index i = 0; i < a.rows(); ++i)
+      if (!sameBits(a(i, j), b(i, j))) return false;
+  return true;
 }
 
-std::vector<CaseResult> runCase(const CaseSpec& spec, std::uint64_t seed, const CaseOptions& options) {
-  const std::vector<std::string> problems = gridProblems(spec);
-  if (!problems.empty()) throw std::invalid_argument(problems.front());
+bool samePlant(const Plant& a, const Plant& b) {
+  return sameBits(a.A, b.A) && sameBits(a.B, b.B) && sameBits(a.C, b.C) && sameBits(a.G, b.G) && sameBits(a.x0, b.x0);
+}
+
+/// Every field of the references, whichever kind uses it.
+bool sameReference(const Reference& a, const Reference& b) {
+  if (a.kind != b.kind || a.components.size() != b.components.size() || a.tones != b.tones ||
+      a.smoothness != b.smoothness)
+    return false;
+  for (std::size_t i = 0; i < a.components.size(); ++i) {
+    const SineComponent &x = a.components[i], &y = b.components[i];
+    if (!sameBits(x.amplitude, y.amplitude) || !sameBits(x.frequency, y.frequency) || !sameBits(x.phase, y.phase))
+      return false;
+  }
+  return sameBits(a.bandMin, b.bandMin) && sameBits(a.bandMax, b.bandMax) && sameBits(a.amplitude, b.amplitude) &&
+         sameBits(a.from, b.from) && sameBits(a.to, b.to) && sameBits(a.start, b.start) && sameBits(a.end, b.end);
+}
+
+/// A hash of some of the fields sameExperiments compares: cases with the same experiments have
+/// the same hash.
+std::size_t experimentsHash(const CaseSpec& spec) {
+  std::uint64_t h = 0x9E3779B97F4A7C15ULL;
+  const auto mixIn = [&h](std::uint64_t v) { h = (h ^ v) * 0x100000001B3ULL + (h >> 29); };
+  const auto mixDouble = [&mixIn](double v) {
+    std::uint64_t bits = 0;
+    std::memcpy(&bits, &v, sizeof bits);
+    mixIn(bits);
+  };
+  const IdentificationSpec& id = spec.identification;
+  mixIn(static_cast<std::uint64_t>(spec.op.N));
+  mixDouble(spec.op.dt);
+  mixIn(static_cast<std::uint64_t>(spec.relativeDegree));
+  mixDouble(spec.simulation.step);
+  mixIn(static_cast<std::uint64_t>(id.samples.count));
+  mixDouble(id.samples.first);
+  mixDouble(id.samples.step);
+  mixDouble(id.disturbance.w);
+  mixDouble(id.disturbance.h);
+  mixIn(static_cast<std::uint64_t>(trainingReference(spec).kind));
+  for (Eigen::Index i = 0; i < spec.plant.A.size(); ++i) mixDouble(spec.plant.A.data()[i]);
+  return static_cast<std::size_t>(h);
+}
+
+/// The part of runCase after O: the fit from O (koopman), then every test reference tracked.
+std::vector<CaseResult> finishCase(const CaseSpec& spec, std::uint64_t seed, const CaseOptions& options,
+                                   const Eigen::MatrixXd* O) {
   const double step = spec.simulation.step;
   const ExperimentPlan plan = experimentPlan(spec);
   const OperatorShape& shape = plan.shape;
   const Eigen::Index horizonSteps = wholeSteps(spec.tracking.horizon, step);
-
   // The step-invariant matrices, once per (plant, step, hold) of the case.
   const Discretisation trackWith = discretise(spec.plant, step, spec.simulation.trackWith);
   OperatorFit fit;
   int experiments = 0;
   if (spec.method == Method::koopman) {
-    // The experiments' inputs are the method's only knowledge besides the measured outputs.
-    const Reference& training = trainingReference(spec);
-    const Discretisation identifyWith = spec.simulation.identifyWith == spec.simulation.trackWith
-                                            ? trackWith
-                                            : discretise(spec.plant, step, spec.simulation.identifyWith);
-    ExperimentSchedule schedule;
-    schedule.pool = options.pool;
-    schedule.blockRows = options.blockRows;
-    fit = identifyOperator(spec, plan, simulatedOutputs(spec.plant, identifyWith, training, plan, seed, schedule));
+    fit = identifyOperator(spec, plan, *O);
     experiments = plan.repetitions * plan.experiments();
   }
 
@@ -237,6 +280,99 @@ std::vector<CaseResult> runCase(const CaseSpec& spec, std::uint64_t seed, const 
     result.status = result.tracking.diverged ? CaseStatus::diverged : CaseStatus::ok;
   });
   return entries;
+}
+
+/// runNest of the cases `members` (one nest, gridProblems checked).
+std::vector<std::vector<CaseResult>> runMembers(const std::vector<const CaseSpec*>& members, std::uint64_t seed,
+                                                const CaseOptions& options) {
+  for (const CaseSpec* spec : members) {
+    const std::vector<std::string> problems = gridProblems(*spec);
+    if (!problems.empty()) throw std::invalid_argument(problems.front());
+  }
+  const CaseSpec& lead = *members.front();
+  std::vector<Eigen::MatrixXd> outputs(members.size());
+  if (lead.method == Method::koopman) {
+    // The experiments' inputs are the method's only knowledge besides the measured outputs.
+    const ExperimentPlan plan = experimentPlan(lead);
+    const Discretisation identifyWith = discretise(lead.plant, plan.step, plan.hold);
+    ExperimentSchedule schedule;
+    schedule.pool = options.pool;
+    schedule.blockRows = options.blockRows;
+    std::vector<int> repetitions;
+    for (const CaseSpec* spec : members) repetitions.push_back(spec->identification.repetitions);
+    outputs = nestedOutputs(lead.plant, identifyWith, trainingReference(lead), plan, seed, repetitions, schedule);
+  }
+  std::vector<std::vector<CaseResult>> results(members.size());
+  // Each member's fit and tracking depend on its O alone: in parallel, in any order.
+  forEach(options.pool, members.size(), [&](std::size_t k) {
+    results[k] = finishCase(*members[k], seed, options, lead.method == Method::koopman ? &outputs[k] : nullptr);
+    outputs[k].resize(0, 0);
+  });
+  return results;
+}
+
+}  // namespace
+
+bool sameExperiments(const CaseSpec& a, const CaseSpec& b) {
+  if (a.method != Method::koopman || b.method != Method::koopman) return false;
+  const IdentificationSpec &x = a.identification, &y = b.identification;
+  return samePlant(a.plant, b.plant) && sameReference(trainingReference(a), trainingReference(b)) &&
+         a.op.N == b.op.N && sameBits(a.op.dt, b.op.dt) && a.relativeDegree == b.relativeDegree &&
+         sameBits(a.simulation.step, b.simulation.step) && a.simulation.identifyWith == b.simulation.identifyWith &&
+         x.design == y.design && x.derivatives == y.derivatives && x.samples.count == y.samples.count &&
+         sameBits(x.samples.first, y.samples.first) && sameBits(x.samples.step, y.samples.step) &&
+         sameBits(x.disturbance.w, y.disturbance.w) && sameBits(x.disturbance.h, y.disturbance.h) &&
+         sameBits(x.disturbance.hold, y.disturbance.hold);
+}
+
+std::vector<std::vector<std::size_t>> caseNests(const std::vector<CaseSpec>& cases, const std::vector<std::size_t>& indices) {
+  std::vector<std::vector<std::size_t>> nests;
+  std::unordered_map<std::size_t, std::vector<std::size_t>> byHash;  // hash -> nests with it
+  for (const std::size_t c : indices) {
+    if (c >= cases.size()) throw std::invalid_argument("caseNests: a case index lies outside the cases");
+    const CaseSpec& spec = cases[c];
+    std::vector<std::size_t>* nest = nullptr;
+    std::vector<std::size_t>* candidates = nullptr;
+    if (spec.method == Method::koopman) {
+      candidates = &byHash[experimentsHash(spec)];
+      for (const std::size_t n : *candidates)
+        if (sameExperiments(cases[nests[n].front()], spec)) {
+          nest = &nests[n];
+          break;
+        }
+    }
+    if (nest) {
+      nest->push_back(c);
+      continue;
+    }
+    if (candidates) candidates->push_back(nests.size());
+    nests.push_back({c});
+  }
+  return nests;
+}
+
+std::vector<CaseResult> runCase(const CaseSpec& spec, std::uint64_t seed, WorkPool* pool) {
+  CaseOptions options;
+  options.pool = pool;
+  return runCase(spec, seed, options);
+}
+
+std::vector<CaseResult> runCase(const CaseSpec& spec, std::uint64_t seed, const CaseOptions& options) {
+  return std::move(runMembers({&spec}, seed, options).front());
+}
+
+std::vector<std::vector<CaseResult>> runNest(const std::vector<CaseSpec>& cases, const std::vector<std::size_t>& nest,
+                                             std::uint64_t seed, const CaseOptions& options) {
+  if (nest.empty()) throw std::invalid_argument("runNest: expected at least one case");
+  std::vector<const CaseSpec*> members;
+  for (const std::size_t c : nest) {
+    if (c >= cases.size()) throw std::invalid_argument("runNest: a case index lies outside the cases");
+    members.push_back(&cases[c]);
+    if (members.size() > 1 && !sameExperiments(*members.front(), *members.back()))
+      throw std::invalid_argument("runNest: cases '" + members.front()->label + "' and '" + members.back()->label +
+                                  "' do not share their experiments (sameExperiments)");
+  }
+  return runMembers(members, seed, options);
 }
 
 }  // namespace koopinv

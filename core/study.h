@@ -12,7 +12,9 @@
 ///             regularisation}, tracking {horizon, divergence_bound, disturbance, window,
 ///             references [{label, reference, window}]}
 ///
-///     runCase(case, seed):                      // one entry per test reference
+///     runCase(case, seed):                      // one entry per test reference (runNest:
+///                                               //   cases that differ only in M share O's
+///                                               //   repetitions, nestedOutputs)
 ///         if method is koopman:
 ///             O   = simulatedOutputs(...)       // M repetitions of the design's experiments,
 ///                                               //   driven by the training reference, in
@@ -186,11 +188,36 @@ struct CaseOptions {
   Eigen::Index inputChunk = 0;     ///< grid points of Phi formed at a time for Eq. (9) (operatorInputOnGrid)
 };
 
+/// Whether two cases identify from the same experiments but for their count M (Theorem 2), so
+/// that one simulation of the larger M serves both (nestedOutputs): both use the koopman method,
+/// and the plant, the training reference, operator.N and dt, relative_degree, simulation.step
+/// and identify_with, and identification.design, derivatives, samples and disturbance are the
+/// same, compared bit for bit. Everything else may differ: repetitions, what is done with O
+/// (rank_threshold, regularisation) and the tracking.
+bool sameExperiments(const CaseSpec& a, const CaseSpec& b);
+
+/// The nests of `cases[indices]` (indices in increasing order): the classes of sameExperiments,
+/// each in increasing index order, ordered by their first case. A baseline, or a case whose
+/// experiments no other case shares, is a nest of one.
+std::vector<std::vector<std::size_t>> caseNests(const std::vector<CaseSpec>& cases,
+                                                const std::vector<std::size_t>& indices);
+
 /// Identification then tracking of every test reference: one entry per test reference, in
 /// order. The experiments run in blocks on the pool (simulatedOutputs), the test references are
 /// tracked in parallel; every number is the same with any pool and any block size. Throws
 /// std::invalid_argument when gridProblems is not empty; Cancelled when the pool was cancelled.
 std::vector<CaseResult> runCase(const CaseSpec& spec, std::uint64_t seed, WorkPool* pool = nullptr);
 std::vector<CaseResult> runCase(const CaseSpec& spec, std::uint64_t seed, const CaseOptions& options);
+
+/// runCase of every case of a nest (caseNests), the largest M simulated once:
+///
+///     O_k = nestedOutputs(..., {M of each member k})    // the running means (identification.h)
+///     for each member k, in parallel on the pool:
+///         fit_k = identifyOperator(case_k, O_k), then the tracking of runCase
+///
+/// Entry k is runCase(cases[nest[k]], seed) bit for bit, with any pool. Throws
+/// std::invalid_argument when a member has gridProblems or the cases are not one nest.
+std::vector<std::vector<CaseResult>> runNest(const std::vector<CaseSpec>& cases, const std::vector<std::size_t>& nest,
+                                             std::uint64_t seed, const CaseOptions& options = {});
 
 }  // namespace koopinv

@@ -4,6 +4,8 @@
 // points is Eq. (9) with the whole basis, the averaged outputs simulated in blocks on a pool are
 // averagedOutputs of all the inputs on one thread, and runCase gives the same bytes with pools of
 // 1, 2 and 3 threads and any block size, and the same bytes as the whole-matrix computation.
+// Cases that differ only in M form a nest, computed from one simulation of the largest M: every
+// member's O and every entry are the bytes of the case computed alone.
 #include <cstring>
 #include <vector>
 
@@ -200,6 +202,153 @@ TEST(CaseSchedule, ACancelledPoolStopsTheCase) {
   WorkPool pool(2);
   pool.cancel();
   EXPECT_THROW(runCase(noisyCase(), 1, &pool), Cancelled);
+  EXPECT_THROW(runNest({noisyCase()}, {0}, 1, CaseOptions{&pool}), Cancelled);
+}
+
+TEST(CaseNest, EachMeanIsTheSimulatedOutputsOfItsM) {
+  CaseSpec spec = noisyCase();
+  spec.identification.samples = SampleSpec{20.5, 0.5, 40};  // shorter experiments: a faster test
+  // Unordered, repeated, and M = 1 (no division): each is the case with that M alone.
+  const std::vector<int> counts{5, 1, 3, 5, 2};
+  for (const Design design : {Design::per_basis, Design::shifted}) {
+    spec.identification.design = design;
+    for (const Disturbance& disturbance : {Disturbance{0.2, 0.2, 0.01}, Disturbance{}}) {
+      spec.identification.disturbance = disturbance;
+      const ExperimentPlan plan = experimentPlan(spec);
+      const Discretisation disc = discretise(spec.plant, plan.step, plan.hold);
+      std::vector<Eigen::MatrixXd> alone;
+      for (const int M : counts) {
+        ExperimentPlan single = plan;
+        single.repetitions = M;
+        alone.push_back(averagedOutputs(spec.plant, disc, experimentInputs(spec.reference, single), single, 11));
+      }
+      for (const int threads : {0, 1, 2, 3}) {
+        WorkPool pool(threads > 0 ? threads : 1);
+        for (const Eigen::Index blockRows : {0, 5, 64}) {
+          ExperimentSchedule schedule;
+          schedule.pool = threads > 0 ? &pool : nullptr;
+          schedule.blockRows = blockRows;
+          const std::vector<Eigen::MatrixXd> nested = nestedOutputs(spec.plant, disc, spec.reference, plan, 11, counts, schedule);
+          ASSERT_EQ(nested.size(), counts.size());
+          for (std::size_t k = 0; k < counts.size(); ++k)
+            EXPECT_TRUE(sameBytes(nested[k], alone[k])) << designName(design) << ", M = " << counts[k] << ", "
+                                                         << (disturbance.active() ? "noisy, " : "noise-free, ") << threads
+                                                         << " threads, blocks of " << blockRows;
+        }
+      }
+      // The repetitions are nested: M = 2 is not M = 5 (the test can tell them apart).
+      if (disturbance.active()) EXPECT_FALSE(sameBytes(alone[0], alone[4]));
+    }
+  }
+  EXPECT_THROW(nestedOutputs(spec.plant, discretise(spec.plant, 0.01, Hold::foh), spec.reference, experimentPlan(spec), 1, {}),
+               std::invalid_argument);
+  EXPECT_THROW(nestedOutputs(spec.plant, discretise(spec.plant, 0.01, Hold::foh), spec.reference, experimentPlan(spec), 1, {2, 0}),
+               std::invalid_argument);
+}
+
+/// noise-sweep's cases at one level (assets/studies/noise-sweep.json): the paper's plant, 20%
+/// disturbances in identification, M = 1, 2, 5, 10, with shorter experiments.
+std::vector<CaseSpec> sweptRepetitions() {
+  std::vector<CaseSpec> cases;
+  for (const int M : {1, 2, 5, 10}) {
+    CaseSpec spec = testing::paperCase();
+    spec.identification.samples = SampleSpec{20.5, 0.5, 40};
+    spec.tracking.horizon = 40.0;
+    spec.tracking.windowBegin = 20.5;
+    spec.tracking.windowEnd = 40.0;
+    spec.identification.disturbance = Disturbance{0.2, 0.2, 0.01};
+    spec.identification.repetitions = M;
+    spec.label = "20% repetitions=" + std::to_string(M);
+    cases.push_back(spec);
+  }
+  return cases;
+}
+
+TEST(CaseNest, EveryEntryIsTheCaseComputedAlone) {
+  std::vector<CaseSpec> cases = sweptRepetitions();
+  // What a case does with O and its tracking may differ within a nest.
+  cases[1].identification.rankThreshold = 1e-4;
+  cases[2].identification.regularisation = RegularisationSpec{true, LambdaChoice::gcv, 0.0, 5};
+  cases[3].tracking.disturbance = Disturbance{0.05, 0.05, 0.01};
+  cases[3].tracking.references = {TestReference{"slow", Reference::sine(0.5, 0.05, 0.3), 25.0, 40.0},
+                                  TestReference{"step", Reference::smoothStep(0.0, 1.0, 10.0, 20.0, 2), 20.0, 40.0}};
+  const std::vector<std::size_t> nest{0, 1, 2, 3};
+  ASSERT_EQ(caseNests(cases, nest), std::vector<std::vector<std::size_t>>{nest});
+  std::vector<std::vector<CaseResult>> alone;
+  for (const CaseSpec& spec : cases) alone.push_back(runCase(spec, 7));
+  for (const int threads : {0, 1, 2, 3}) {
+    WorkPool pool(threads > 0 ? threads : 1);
+    const std::vector<std::vector<CaseResult>> nested = runNest(cases, nest, 7, CaseOptions{threads > 0 ? &pool : nullptr});
+    ASSERT_EQ(nested.size(), cases.size());
+    for (std::size_t k = 0; k < cases.size(); ++k) {
+      ASSERT_EQ(nested[k].size(), alone[k].size());
+      for (std::size_t q = 0; q < alone[k].size(); ++q) {
+        EXPECT_EQ(nested[k][q].label, alone[k][q].label);
+        EXPECT_EQ(nested[k][q].experiments, alone[k][q].experiments);  // M x 42: what the case asks for
+        EXPECT_TRUE(sameEntry(nested[k][q], alone[k][q])) << alone[k][q].label << ", " << threads << " threads";
+      }
+    }
+  }
+  EXPECT_EQ(alone[3].front().experiments, 420);
+  // Members in any order give the same entries.
+  const std::vector<std::vector<CaseResult>> reordered = runNest(cases, {3, 0, 2}, 7);
+  EXPECT_TRUE(sameEntry(reordered[0].front(), alone[3].front()));
+  EXPECT_TRUE(sameEntry(reordered[1].front(), alone[0].front()));
+  EXPECT_TRUE(sameEntry(reordered[2].front(), alone[2].front()));
+}
+
+TEST(CaseNest, NestsAreTheCasesThatShareTheirExperiments) {
+  std::vector<CaseSpec> cases = sweptRepetitions();  // 0-3: one level, M = 1, 2, 5, 10
+  for (CaseSpec spec : sweptRepetitions()) {           // 4-7: another level
+    spec.identification.disturbance.w = 0.4;
+    spec.label.replace(0, 3, "40%");
+    cases.push_back(spec);
+  }
+  CaseSpec baseline = cases[0];  // 8: a baseline identifies nothing: alone
+  baseline.method = Method::stable_inverse;
+  cases.push_back(baseline);
+  cases.push_back(cases[2]);  // 9: the first level again, M = 5 twice
+  cases.back().label = "again";
+  EXPECT_EQ(caseNests(cases, {0, 1, 2, 3, 4, 5, 6, 7, 8, 9}),
+            (std::vector<std::vector<std::size_t>>{{0, 1, 2, 3, 9}, {4, 5, 6, 7}, {8}}));
+  // A subset (a shard's cases) nests among itself.
+  EXPECT_EQ(caseNests(cases, {1, 5, 8, 9}), (std::vector<std::vector<std::size_t>>{{1, 9}, {5}, {8}}));
+
+  // Every field that changes the experiments separates two cases, compared bit for bit.
+  const CaseSpec& base = cases[0];
+  EXPECT_TRUE(sameExperiments(base, cases[3]));
+  std::vector<CaseSpec> differing(12, base);
+  differing[0].plant.A(3, 0) = -1.0000000000000002;
+  differing[1].plant.x0(0) = -0.0;  // a zero of the other sign
+  differing[2].reference = Reference::sine(1.0, 0.1, 1e-300);
+  differing[3].identification.reference = Reference::sine(1.0, 0.2, 0.0);
+  differing[4].op.N = 19;
+  differing[5].op.dt = 0.25;
+  differing[6].simulation.identifyWith = Hold::zoh;
+  differing[7].identification.design = Design::shifted;
+  differing[8].identification.samples.count = 39;
+  differing[9].identification.disturbance.h = 0.1;
+  differing[10].identification.disturbance.hold = 0.02;
+  differing[11].method = Method::causal_inverse;
+  for (std::size_t i = 0; i < differing.size(); ++i) {
+    EXPECT_FALSE(sameExperiments(base, differing[i])) << i;
+    EXPECT_FALSE(sameExperiments(differing[i], base)) << i;
+  }
+  // What is done with O and the tracking do not.
+  CaseSpec same = base;
+  same.identification.repetitions = 100;
+  same.identification.rankThreshold = 1e-3;
+  same.simulation.trackWith = Hold::zoh;
+  same.tracking.horizon = 30.0;
+  same.label = "other";
+  EXPECT_TRUE(sameExperiments(base, same));
+  // runNest refuses cases that are not one nest, naming them.
+  try {
+    runNest(cases, {0, 4}, 1);
+    ADD_FAILURE() << "runNest accepted two levels as one nest";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'20% repetitions=1' and '40% repetitions=1'"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
