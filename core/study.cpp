@@ -216,9 +216,9 @@ std::size_t experimentsHash(const CaseSpec& spec) {
   return static_cast<std::size_t>(h);
 }
 
-/// The part of runCase after O: the fit from O (koopman), then every test reference tracked.
-std::vector<CaseResult> finishCase(const CaseSpec& spec, std::uint64_t seed, const CaseOptions& options,
-                                   const Eigen::MatrixXd* O) {
+/// The part of runCase after O: the fit from O (koopman; O is released once K is fitted), then
+/// every test reference tracked.
+std::vector<CaseResult> finishCase(const CaseSpec& spec, std::uint64_t seed, const CaseOptions& options, Eigen::MatrixXd* O) {
   const double step = spec.simulation.step;
   const ExperimentPlan plan = experimentPlan(spec);
   const OperatorShape& shape = plan.shape;
@@ -229,6 +229,7 @@ std::vector<CaseResult> finishCase(const CaseSpec& spec, std::uint64_t seed, con
   int experiments = 0;
   if (spec.method == Method::koopman) {
     fit = identifyOperator(spec, plan, *O);
+    O->resize(0, 0);
     experiments = plan.repetitions * plan.experiments();
   }
 
@@ -306,7 +307,6 @@ std::vector<std::vector<CaseResult>> runMembers(const std::vector<const CaseSpec
   // Each member's fit and tracking depend on its O alone: in parallel, in any order.
   forEach(options.pool, members.size(), [&](std::size_t k) {
     results[k] = finishCase(*members[k], seed, options, lead.method == Method::koopman ? &outputs[k] : nullptr);
-    outputs[k].resize(0, 0);
   });
   return results;
 }
