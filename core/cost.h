@@ -20,7 +20,7 @@
 ///
 /// In doubles (8 bytes each), the peak of the three phases of runCase:
 ///
-///     identification   p J                                       O
+///     identification   k p J                                     O (k = 1; a nest: below)
 ///                    + min(T, B) (b L + L + b s + F b J)          inputs of a block in flight,
 ///                                                                its transient, its O^m
 ///                    + min(T, B F) (2 b R + 2 b n + 3 b + R)      simulateBatch buffers
@@ -31,14 +31,26 @@
 ///                                                                the input and the simulation
 ///     results          Q (5 H + p + q)                           series, K, singular values
 ///
+/// A nest of k cases that differ only in M (runNest, study.h) simulates the experiments of its
+/// largest M once, c = that M: the identification above with that c and k means of p x J, then
+/// the fits and tracking of min(T, k) members at once, each at most at its own peak (the larger
+/// of fit and tracking above), while the other means wait:
+///
+///     after O          (k - 1) p J + min(T, k) max_members max(fit, tracking)
+///
+/// the working memory is the larger of identification and that; the results and stored bytes
+/// are the members' summed, the experiment-steps c E L + sum_members Q H.
+///
 /// Each term is a function of the study-file fields; `field` names the one that makes the
 /// largest term large. Terms are compared in doubles: a memory term by the doubles it holds, the
 /// simulation by the grid points it steps (c E L + Q H). Within a term that is a product of
 /// factors, the factor furthest above its value in the paper's nominal case (42 experiments,
 /// M = 1, 10,001 grid points, J = 100, one test reference) names the field.
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "core/study.h"
 
@@ -59,5 +71,12 @@ struct CaseCost {
 /// caller). Requires gridProblems(spec) to be empty (the grid relations give the sizes); throws
 /// std::invalid_argument otherwise.
 CaseCost estimateCaseCost(const CaseSpec& spec, int threads);
+
+/// The cost of runNest(cases, nest, seed, pool) with a pool of `threads` threads: `experiments`
+/// and `experimentSteps` count what the nest simulates (its largest M once); the working memory
+/// is the nest's; results and stored bytes are its members' summed. A nest of one case is
+/// estimateCaseCost. Throws std::invalid_argument when a member has gridProblems or the cases are
+/// not one nest.
+CaseCost estimateNestCost(const std::vector<CaseSpec>& cases, const std::vector<std::size_t>& nest, int threads);
 
 }  // namespace koopinv

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The cost estimate of a case (cost.h): its counts are those runCase reports, it grows with the
 // operator, the horizon, the samples and the repetitions, and it names the field that drives the
-// largest term in cases dominated by the experiments, the horizon and the samples.
+// largest term in cases dominated by the experiments, the horizon and the samples. A nest of cases
+// that differ only in M counts its largest M's experiments once and every member's results.
 #include <gtest/gtest.h>
 
 #include "core/cost.h"
@@ -115,6 +116,48 @@ TEST(CaseCost, NamesTheFieldThatDrivesTheLargestTerm) {
   repeated.identification.disturbance = Disturbance{0.2, 0.2, 0.01};
   repeated.identification.repetitions = 100;
   EXPECT_EQ(estimateCaseCost(repeated, 2).field, "identification.repetitions");
+}
+
+TEST(CaseCost, ANestCountsTheExperimentsItSimulates) {
+  // noise-sweep's M = 1, 2, 5, 10, 20, 50, 100 at one level: the repetitions of M = 100 are
+  // simulated once, 4,200 experiments instead of 188 x 42 = 7,896.
+  std::vector<CaseSpec> cases;
+  std::vector<std::size_t> nest;
+  for (const int M : {1, 2, 5, 10, 20, 50, 100}) {
+    CaseSpec spec = testing::paperCase();
+    spec.identification.disturbance = Disturbance{0.2, 0.2, 0.01};
+    spec.identification.repetitions = M;
+    spec.label = "M=" + std::to_string(M);
+    nest.push_back(cases.size());
+    cases.push_back(spec);
+  }
+  const CaseCost largest = estimateCaseCost(cases.back(), 2);
+  const CaseCost nested = estimateNestCost(cases, nest, 2);
+  EXPECT_EQ(nested.experiments, 4200);
+  EXPECT_EQ(nested.experiments, runCase(cases.back(), 1).front().experiments);
+  EXPECT_EQ(nested.experimentSteps, 4200 * 10001 + 7 * 10001);  // once the experiments, 7 tracking runs
+  EXPECT_EQ(nested.field, "identification.repetitions");
+  // Each member's results and stored rows are kept: seven times those of one case.
+  EXPECT_EQ(nested.resultBytes, 7 * largest.resultBytes);
+  EXPECT_EQ(nested.storedBytes, 7 * largest.storedBytes);
+  EXPECT_EQ(nested.storedSeriesBytes, 7 * largest.storedSeriesBytes);
+  // The working memory holds the largest M's and a mean O of 42 x 100 per member, at least.
+  EXPECT_GE(nested.workingBytes, largest.workingBytes);
+  EXPECT_GE(nested.workingBytes - largest.workingBytes, 6 * 42 * 100 * 8);
+  for (const int threads : {1, 2, 3}) {
+    const CaseCost one = estimateNestCost(cases, {6}, threads), alone = estimateCaseCost(cases[6], threads);
+    EXPECT_EQ(one.workingBytes, alone.workingBytes) << threads;  // a nest of one is the case
+    EXPECT_EQ(one.experimentSteps, alone.experimentSteps);
+    EXPECT_EQ(one.field, alone.field);
+    EXPECT_EQ(one.driver, alone.driver);
+  }
+  // Noise-free, every member simulates one repetition: the nest too.
+  for (CaseSpec& spec : cases) spec.identification.disturbance = Disturbance{};
+  EXPECT_EQ(estimateNestCost(cases, nest, 2).experimentSteps, 42 * 10001 + 7 * 10001);
+  CaseSpec other = cases[0];
+  other.op.N = 10;
+  cases.push_back(other);
+  EXPECT_THROW(estimateNestCost(cases, {0, 7}, 2), std::invalid_argument);
 }
 
 TEST(CaseCost, RefusesACaseOffTheGrid) {
