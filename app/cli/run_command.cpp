@@ -182,14 +182,19 @@ std::vector<RunRequest> allRequests(const std::vector<LoadedStudy>& studies,
   return requests;
 }
 
-/// Shard I of N takes every N-th case of the invocation, counted over all runs in order:
-/// the N shards together compute every case once, and a study with one seed spreads too.
+/// Shard I of N takes every N-th nest of the invocation (the cases that differ only in M, or a
+/// case alone: the units of work, caseNests), counted over all runs in order: the N shards
+/// together compute every case once, each nest in one shard, and a study with one seed spreads
+/// too.
 void chooseShard(std::vector<RunRequest>& requests, const Shard& shard) {
   std::size_t unit = 0;
   for (RunRequest& request : requests) {
+    const std::vector<std::vector<std::size_t>> nests = caseNests(request);
     request.allCases = false;
-    for (std::size_t c = 0; c < request.study->study.cases.size(); ++c, ++unit)
-      if (unit % static_cast<std::size_t>(shard.count) == static_cast<std::size_t>(shard.index - 1)) request.cases.push_back(c);
+    for (std::size_t n = 0; n < nests.size(); ++n, ++unit)
+      if (unit % static_cast<std::size_t>(shard.count) == static_cast<std::size_t>(shard.index - 1))
+        request.cases.insert(request.cases.end(), nests[n].begin(), nests[n].end());
+    std::sort(request.cases.begin(), request.cases.end());
   }
 }
 

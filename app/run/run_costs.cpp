@@ -92,29 +92,37 @@ std::vector<RunCost> estimateRunCosts(const std::vector<RunRequest>& requests, i
     RunCost cost;
     cost.study = QString::fromStdString(loaded.study.name);
     cost.seed = request.seed;
-    const std::vector<std::size_t> cases = caseIndices(request);
+    const std::vector<std::vector<std::size_t>> nests = caseNests(request);
     std::int64_t results = 0, largestWorking = 0, largestSingle = 0, largestTerm = -1;
-    for (const std::size_t c : cases) {
-      const CaseSpec& spec = loaded.study.cases[c];
-      const CaseCost all = estimateCaseCost(spec, threads);
-      const CaseCost one = threads > 1 ? estimateCaseCost(spec, 1) : all;
+    // The units of work are the nests (cases that differ only in M share one simulation).
+    for (const std::vector<std::size_t>& nest : nests) {
+      const CaseCost all = estimateNestCost(loaded.study.cases, nest, threads);
+      const CaseCost one = threads > 1 ? estimateNestCost(loaded.study.cases, nest, 1) : all;
       cost.experiments += all.experiments;
       cost.steps += all.experimentSteps;
       results += all.resultBytes;
       largestWorking = std::max(largestWorking, all.workingBytes);
       largestSingle = std::max(largestSingle, one.workingBytes);
-      const bool keeps = c < loaded.storeSeries.size() && loaded.storeSeries[c];
-      cost.storedBytes += keeps ? all.storedBytes : all.storedBytes - all.storedSeriesBytes;
-      if (keeps && storing) cost.storedSeriesBytes += all.storedSeriesBytes;
       const std::int64_t term = std::max(all.workingBytes, all.resultBytes);
+      // The case named: the nest's member of the largest M (the one whose experiments it runs).
+      std::size_t named = nest.front();
+      for (const std::size_t c : nest)
+        if (loaded.study.cases[c].identification.repetitions > loaded.study.cases[named].identification.repetitions) named = c;
       if (term > largestTerm) {
         largestTerm = term;
         cost.field = QString::fromStdString(all.field);
         cost.driver = QString::fromStdString(all.driver);
-        cost.caseLabel = QString::fromStdString(spec.label);
+        cost.caseLabel = QString::fromStdString(loaded.study.cases[named].label);
+      }
+      // What is stored depends on each case's store_series.
+      for (const std::size_t c : nest) {
+        const CaseCost alone = nest.size() == 1 ? all : estimateCaseCost(loaded.study.cases[c], threads);
+        const bool keeps = c < loaded.storeSeries.size() && loaded.storeSeries[c];
+        cost.storedBytes += keeps ? alone.storedBytes : alone.storedBytes - alone.storedSeriesBytes;
+        if (keeps && storing) cost.storedSeriesBytes += alone.storedSeriesBytes;
       }
     }
-    const std::int64_t concurrent = std::min<std::int64_t>(threads, static_cast<std::int64_t>(cases.size()));
+    const std::int64_t concurrent = std::min<std::int64_t>(threads, static_cast<std::int64_t>(nests.size()));
     if (!storing) cost.storedBytes = 0;
     cost.peakBytes = (storing ? 2 : 1) * results + largestWorking + std::max<std::int64_t>(0, concurrent - 1) * largestSingle;
     costs.push_back(cost);

@@ -7,8 +7,10 @@
 /// --allow-large.
 ///
 /// The peak of a run: the results of all its cases (held until the run is stored), twice while
-/// it is stored (the stored form is a copy; once with --no-store), plus the working memory of the cases computed at
-/// once: the largest case with every thread, and threads - 1 more cases of one thread each.
+/// it is stored (the stored form is a copy; once with --no-store), plus the working memory of the
+/// units computed at once, the nests (cases that differ only in M, computed together; a case
+/// alone; core/cost.h estimateNestCost): the largest nest with every thread, and threads - 1 more
+/// nests of one thread each.
 
 #include <cstdint>
 #include <string>

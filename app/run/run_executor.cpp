@@ -10,9 +10,11 @@
 namespace koopinv::app {
 namespace {
 
-/// One case of one run, computed by a body of the pool.
+/// One nest of one run (core/study.h caseNests: cases that differ only in M, or a case alone),
+/// computed by a body of the pool.
 struct Unit {
-  std::size_t run, slot, index;  ///< request, position among the request's cases, case index
+  std::size_t run;
+  std::vector<std::size_t> positions, indices;  ///< per member: position among the request's cases, case index
 };
 
 struct CaseOutcome {
@@ -35,11 +37,12 @@ class Collector {
     handedOver_.assign(requests.size(), false);
   }
 
-  /// Records a finished case and hands over every run that is now next in order and complete.
-  void finish(const Unit& unit, CaseOutcome&& outcome) {
+  /// Records the finished cases of a unit (one outcome per member) and hands over every run
+  /// that is now next in order and complete.
+  void finish(const Unit& unit, std::vector<CaseOutcome>&& outcomes) {
     const std::lock_guard<std::mutex> lock(mutex_);
-    outcomes_[unit.run][unit.slot] = std::move(outcome);
-    --remaining_[unit.run];
+    for (std::size_t k = 0; k < unit.positions.size(); ++k) outcomes_[unit.run][unit.positions[k]] = std::move(outcomes[k]);
+    remaining_[unit.run] -= unit.positions.size();
     handOverNext();
   }
 
@@ -104,13 +107,25 @@ std::vector<std::size_t> caseIndices(const RunRequest& request) {
   return all;
 }
 
+std::vector<std::vector<std::size_t>> caseNests(const RunRequest& request) {
+  return koopinv::caseNests(request.study->study.cases, caseIndices(request));
+}
+
 void executeRuns(const std::vector<RunRequest>& requests, WorkPool& pool, const CompletedCallback& completed,
                  const ProgressCallback& progress) {
   std::vector<std::vector<std::size_t>> cases(requests.size());
   std::vector<Unit> units;
+  std::size_t total = 0;
   for (std::size_t r = 0; r < requests.size(); ++r) {
     cases[r] = caseIndices(requests[r]);
-    for (std::size_t slot = 0; slot < cases[r].size(); ++slot) units.push_back({r, slot, cases[r][slot]});
+    total += cases[r].size();
+    for (std::vector<std::size_t>& nest : koopinv::caseNests(requests[r].study->study.cases, cases[r])) {
+      Unit unit{r, {}, {}};
+      for (const std::size_t c : nest)
+        unit.positions.push_back(static_cast<std::size_t>(std::lower_bound(cases[r].begin(), cases[r].end(), c) - cases[r].begin()));
+      unit.indices = std::move(nest);
+      units.push_back(std::move(unit));
+    }
   }
   Collector collector(requests, cases, completed);
   std::mutex progressMutex;
@@ -119,18 +134,22 @@ void executeRuns(const std::vector<RunRequest>& requests, WorkPool& pool, const 
     // Runs without cases (a shard's share of them is empty) are complete before any work.
     collector.handOverReady();
     pool.forEach(units.size(), [&](std::size_t u) {
-      const Unit unit = units[u];
-      CaseOutcome outcome;
-      outcome.started = std::chrono::system_clock::now();
+      const Unit& unit = units[u];
+      const auto started = std::chrono::system_clock::now();
       const auto start = std::chrono::steady_clock::now();
-      const CaseSpec& spec = requests[unit.run].study->study.cases[unit.index];
-      outcome.entries = runCase(spec, requests[unit.run].seed, &pool);
-      outcome.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      outcome.finished = std::chrono::system_clock::now();
-      collector.finish(unit, std::move(outcome));
+      std::vector<std::vector<CaseResult>> entries =
+          runNest(requests[unit.run].study->study.cases, unit.indices, requests[unit.run].seed, CaseOptions{&pool});
+      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const auto finished = std::chrono::system_clock::now();
+      // The members of a nest were computed together: each is given an equal share of its time.
+      std::vector<CaseOutcome> outcomes(entries.size());
+      for (std::size_t k = 0; k < entries.size(); ++k)
+        outcomes[k] = CaseOutcome{std::move(entries[k]), seconds / static_cast<double>(entries.size()), started, finished};
+      collector.finish(unit, std::move(outcomes));
       if (progress) {
         const std::lock_guard<std::mutex> lock(progressMutex);
-        progress(++done, units.size());
+        done += unit.indices.size();
+        progress(done, total);
       }
     });
   } catch (const Cancelled&) {

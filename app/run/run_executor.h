@@ -1,14 +1,16 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
-/// Runs studies: one run per (study, seed). Every case of every run is one unit of work on a
-/// pool of threads (core/work_pool.h), and a case with many experiments spreads its blocks of
-/// experiments over the same pool. Each case draws its random numbers from streams keyed by the
+/// Runs studies: one run per (study, seed). Every nest of every run (core/study.h caseNests: the
+/// cases that differ only in M, computed together from one simulation of the largest M, or a case
+/// alone) is one unit of work on a pool of threads (core/work_pool.h), and a nest with many
+/// experiments spreads its blocks of experiments over the same pool. Each case draws its random numbers from streams keyed by the
 /// seed (core/random_stream.h) and is computed by the same code whichever thread takes it, so
 /// the results are bit-identical for every thread count.
 ///
 /// A run is handed over (`completed`) as soon as its last case is done, in the order of the
 /// requests, so that it can be stored and printed while later runs are still computed. A shard
-/// of a study computes only some cases of a run (RunRequest::cases); its result holds those.
+/// of a study computes only some cases of a run (RunRequest::cases, whole nests); its result
+/// holds those.
 
 #include <chrono>
 #include <cstdint>
@@ -34,6 +36,10 @@ struct RunRequest {
 /// The indices of the cases `request` computes: `cases`, or every case of its study.
 std::vector<std::size_t> caseIndices(const RunRequest& request);
 
+/// The nests of the cases `request` computes (core/study.h caseNests of caseIndices), the units
+/// of work: cases that differ only in M are computed together.
+std::vector<std::vector<std::size_t>> caseNests(const RunRequest& request);
+
 struct RunResult {
   const LoadedStudy* study = nullptr;
   std::uint64_t seed = 1;
@@ -46,7 +52,7 @@ struct RunResult {
   std::chrono::system_clock::time_point started, finished;
 };
 
-/// Called after each case with the number of cases done and the total, from the worker
+/// Called after each nest with the number of cases done and the total, from the worker
 /// threads, one call at a time.
 using ProgressCallback = std::function<void(std::size_t done, std::size_t total)>;
 

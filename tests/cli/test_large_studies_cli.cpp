@@ -2,7 +2,8 @@
 // Large studies end to end: the cost printed by --check and the refusal of a run that does not
 // fit, runs stored and printed as they complete (--jsonl), SIGTERM and SIGINT in the middle of a
 // study (exit 143 / 130, completed runs kept, no partial run), and --resume, which finishes an
-// interrupted study with the numbers of one uninterrupted process, bit for bit.
+// interrupted study with the numbers of one uninterrupted process, bit for bit; shards, whose
+// merge is the run of one process, bit for bit.
 
 #include <algorithm>
 #include <csignal>
@@ -231,7 +232,8 @@ TEST_F(LargeStudiesCli, TheMemoryEstimateOfALargeRunIsWithinTwiceItsMeasuredPeak
 }
 
 TEST_F(LargeStudiesCli, FourShardsOfOneSeedMergeIntoTheRunOfOneProcessBitForBit) {
-  // paper-sweep: one seed, 260 sweep points; a shard takes every 4th case, so all four work.
+  // paper-sweep: one seed, 260 sweep points; a shard takes every 4th nest (here every case is a
+  // nest of one: the points differ in N and dt), so all four work.
   QTemporaryDir shards;
   QStringList files;
   for (int i = 1; i <= 4; ++i) {
@@ -266,6 +268,44 @@ TEST_F(LargeStudiesCli, FourShardsOfOneSeedMergeIntoTheRunOfOneProcessBitForBit)
   ASSERT_EQ(a.size(), 1u);
   EXPECT_TRUE(a == b) << "the merged run differs from the run of one process";
   EXPECT_TRUE(koopinvDb(words(QStringLiteral("runs show 1"))).out.contains("merged from 4 shards"));
+}
+
+TEST_F(LargeStudiesCli, ShardsHoldWholeNestsAndMergeIntoTheRunsOfOneProcessBitForBit) {
+  // noise-sweep, seeds 1-2: 4 levels x 7 repetition counts M per seed. The 7 cases of a level
+  // differ only in M and are one nest, computed from one simulation of M = 100: a shard takes
+  // every 4th nest, so each shard holds one level of each seed, all 7 of its cases.
+  QTemporaryDir shards;
+  QStringList files;
+  QStringList levels;
+  for (int i = 1; i <= 4; ++i) {
+    files << shards.filePath(QStringLiteral("shard-%1.sqlite").arg(i));
+    const Outcome shard =
+        koopinv(words(QStringLiteral("run noise-sweep --seeds 1-2 --threads 1 --jsonl --shard %1/4 --db ").arg(i) + files.back()));
+    ASSERT_EQ(shard.exitCode, 0) << shard.err.toStdString();
+    const QList<QByteArray> parts = shard.out.trimmed().split('\n');
+    ASSERT_EQ(parts.size(), 2) << shard.out.toStdString();  // one part per seed
+    for (const QByteArray& line : parts) {
+      const QJsonArray cases = parseObject(line)[QStringLiteral("cases")].toArray();
+      ASSERT_EQ(cases.size(), 7) << line.toStdString();
+      const QString level = cases[0][QStringLiteral("label")].toString().section(QLatin1Char(' '), 0, 0);
+      for (const QJsonValue& c : cases)
+        EXPECT_TRUE(c[QStringLiteral("label")].toString().startsWith(level + QStringLiteral(" repetitions=")))
+            << "shard " << i << " splits a nest: " << c[QStringLiteral("label")].toString().toStdString();
+      EXPECT_EQ(cases[6][QStringLiteral("label")].toString(), level + QStringLiteral(" repetitions=100"));
+      if (line == parts.front()) levels << level;
+    }
+  }
+  EXPECT_EQ(levels, (QStringList{QStringLiteral("5%"), QStringLiteral("10%"), QStringLiteral("20%"), QStringLiteral("40%")}));
+
+  const Outcome merged = koopinv(QStringList{QStringLiteral("db"), QStringLiteral("merge"), db()} + files);
+  ASSERT_EQ(merged.exitCode, 0) << merged.err.toStdString();
+  QTemporaryDir other;
+  const QString single = other.filePath(QStringLiteral("single.sqlite"));
+  const Outcome whole = koopinv(words(QStringLiteral("run noise-sweep --seeds 1-2 --threads 2 --no-report --db ") + single));
+  ASSERT_EQ(whole.exitCode, 0) << whole.err.toStdString();
+  const std::map<std::string, std::string> a = runContents(db()), b = runContents(single);
+  ASSERT_EQ(a.size(), 2u);
+  EXPECT_TRUE(a == b) << "the merged runs differ from the runs of one process";
 }
 
 }  // namespace
