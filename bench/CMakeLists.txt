@@ -1,7 +1,7 @@
 # Benchmarks (Google Benchmark): `make bench`. They load the built-in studies through the app
 # library, so they time exactly what `koopinv run paper` computes.
 find_package(benchmark REQUIRED)
-add_executable(koopinv-bench bench_identification.cpp bench_parallel.cpp bench_simulation.cpp)
+add_executable(koopinv-bench bench_identification.cpp bench_parallel.cpp bench_simulation.cpp bench_nest.cpp)
 target_link_libraries(koopinv-bench PRIVATE koopinv_app benchmark::benchmark)
 # The memory of single cases against their estimate (bench/memory.sh runs a set): a measurement.
 add_executable(koopinv-bench-memory bench_memory.cpp)
