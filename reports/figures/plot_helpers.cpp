@@ -8,6 +8,80 @@
 #include "reports/base/style.h"
 
 namespace koopinv::reports::plot {
+namespace {
+
+/// Device pixels per strip, and the fewest points a line must have to be drawn in strips.
+/// Measured on the measured error of the paper's Figure 2 (10,001 noisy points): strips of 2, 4,
+/// 8, 16 and 32 device pixels took 100, 81, 76, 94 and 145 ms, the whole line 615 ms.
+constexpr double kStripPixels = 8.0;
+constexpr qsizetype kStripPoints = 256;
+
+/// The run p[0..n) of a line, in columns of kStripPixels device pixels, each clipped to its
+/// columns and stroked from the last point left of them to the first point right of them, more
+/// than a pen width beyond its edges: every segment whose stroke reaches the columns is in it,
+/// and the ends of the piece (cut where the whole line had a join) fall outside them. So each
+/// pixel is covered by the same outline as when the line is stroked whole. `p` is in increasing
+/// x; the painter's transform a scale and translation.
+void drawInStrips(QCPPainter* painter, const QPointF* p, qsizetype n) {
+  const QTransform m = painter->combinedTransform();
+  const double scale = m.m11(), shift = m.dx();  // device x = scale x + shift
+  const double margin = painter->pen().widthF() + 1.0 / scale;
+  const QRectF clip = painter->clipBoundingRect();
+  const double from = std::max(p[0].x() - margin, clip.left()), to = std::min(p[n - 1].x() + margin, clip.right());
+  qsizetype first = 0;
+  for (double left = std::floor((scale * from + shift) / kStripPixels) * kStripPixels; left < scale * to + shift; left += kStripPixels) {
+    const double l = (left - shift) / scale, r = (left + kStripPixels - shift) / scale;
+    while (first + 1 < n && p[first + 1].x() <= l - margin) ++first;
+    qsizetype last = first;
+    while (last + 1 < n && p[last].x() < r + margin) ++last;
+    painter->save();
+    painter->setClipRect(QRectF(l, clip.top(), r - l, clip.height()), Qt::IntersectClip);
+    painter->drawPolyline(p + first, static_cast<int>(last - first + 1));
+    painter->restore();
+  }
+}
+
+/// A graph whose long solid lines are painted in strips on raster devices (drawInStrips);
+/// everything else as QCPGraph paints it.
+///
+/// Why: Qt's antialiasing rasteriser keeps the cells of each pixel row in a list sorted by x
+/// and walks it for every cell it adds, so a stroke whose outline crosses a row many times
+/// costs time quadratic in those crossings. A noisy series against a range the noise fills
+/// (adaptive sampling leaves each pixel column's first, lowest, highest and last value: the
+/// line zigzags across the panel in every column) is such a stroke.
+class StripGraph : public QCPGraph {
+ public:
+  StripGraph(QCPAxis* key, QCPAxis* value) : QCPGraph(key, value) {}
+
+ protected:
+  void drawLinePlot(QCPPainter* painter, const QVector<QPointF>& lines) const override {
+    const QPen pen = painter->pen();
+    const bool strips = !painter->modes().testFlag(QCPPainter::pmVectorized) && painter->hasClipping() &&
+                        pen.style() == Qt::SolidLine && !pen.isCosmetic() && !qFuzzyCompare(pen.widthF(), 1.0) &&
+                        painter->combinedTransform().type() <= QTransform::TxScale && painter->combinedTransform().m11() > 0.0;
+    if (!strips || lines.size() < kStripPoints) {
+      QCPGraph::drawLinePlot(painter, lines);
+      return;
+    }
+    if (pen.color().alpha() == 0) return;
+    applyDefaultAntialiasingHint(painter);
+    // Non-finite points are gaps, as QCPGraph draws them.
+    qsizetype start = 0;
+    for (qsizetype i = 0; i <= lines.size(); ++i) {
+      if (i < lines.size() && std::isfinite(lines[i].x()) && std::isfinite(lines[i].y())) continue;
+      const QPointF* run = lines.constData() + start;
+      const qsizetype n = i - start;
+      start = i + 1;
+      if (n < kStripPoints || !std::is_sorted(run, run + n, [](const QPointF& a, const QPointF& b) { return a.x() < b.x(); })) {
+        painter->drawPolyline(run, static_cast<int>(n));
+      } else {
+        drawInStrips(painter, run, n);
+      }
+    }
+  }
+};
+
+}  // namespace
 
 QVector<double> toVector(const Eigen::RowVectorXd& values) {
   return QVector<double>(values.data(), values.data() + values.size());
@@ -106,7 +180,8 @@ void logScale(QCPAxis* axis) {
 
 QCPGraph* line(QCustomPlot& plot, QCPAxisRect* rect, const QVector<double>& x, const QVector<double>& y,
                const QPen& pen, const QString& name, QCPLegend* legend) {
-  QCPGraph* graph = plot.addGraph(rect->axis(QCPAxis::atBottom), rect->axis(QCPAxis::atLeft));
+  (void)plot;  // the graph registers itself with the axes' plot
+  QCPGraph* graph = new StripGraph(rect->axis(QCPAxis::atBottom), rect->axis(QCPAxis::atLeft));
   graph->setData(x, y, true);
   graph->setPen(pen);
   graph->setName(name);

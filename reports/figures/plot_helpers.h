@@ -44,6 +44,10 @@ void arrangeLegend(QCPLegend* legend);
 /// A logarithmic axis with ticks at the powers of ten.
 void logScale(QCPAxis* axis);
 
+/// A curve through (x, y). Its line is drawn as one polyline, except that on raster devices a
+/// long solid line is stroked in strips a few device pixels wide (plot_helpers.cpp,
+/// drawInStrips): the same outline in every pixel, without the cost Qt's rasteriser has for one
+/// stroke that crosses each pixel row many times.
 QCPGraph* line(QCustomPlot& plot, QCPAxisRect* rect, const QVector<double>& x, const QVector<double>& y,
                const QPen& pen, const QString& name, QCPLegend* legend);
 
