@@ -67,7 +67,7 @@ std::unique_ptr<QTextDocument> textDocument(const QString& html) {
 
 }  // namespace
 
-QByteArray reportPdf(const Report& report, const std::vector<FigureJob>& jobs) {
+QByteArray reportPdf(const Report& report, const std::vector<FigureJob>& jobs, const FigurePainter& paint) {
   const std::unique_ptr<QTextDocument> body = textDocument(bodyHtml(report));
   const std::unique_ptr<QTextDocument> closing = textDocument(reproducibilitySection(report));
   const int figurePages = static_cast<int>((jobs.size() + 1) / 2);
@@ -102,24 +102,12 @@ QByteArray reportPdf(const Report& report, const std::vector<FigureJob>& jobs) {
   drawText(*body);
   const Style& s = style();
   const double width = kPageWidth - 2 * kMargin;
-  const double scale = width / s.logicalSize.width();
-  const double figureHeight = s.logicalSize.height() * scale;
+  const double figureHeight = s.logicalSize.height() * width / s.logicalSize.width();
   for (std::size_t i = 0; i < jobs.size(); ++i) {
     const bool top = i % 2 == 0;
     if (top) newPage();
     const double y = kMargin + (top ? 0.0 : figureHeight + 70.0);
-    if (jobs[i].image) {
-      painter.drawImage(QRectF(kMargin, y, width, figureHeight), jobs[i].image(s.pngSize));
-    } else {
-      QCustomPlot plot;
-      plot.resize(s.logicalSize);
-      jobs[i].draw(plot);
-      painter.save();
-      painter.translate(kMargin, y);
-      painter.scale(scale, scale);
-      plot.toPainter(&painter, s.logicalSize.width(), s.logicalSize.height());
-      painter.restore();
-    }
+    paint(i, painter, QRectF(kMargin, y, width, figureHeight));
     painter.save();
     painter.setFont(styleFont(8.5));
     painter.setPen(s.axis);

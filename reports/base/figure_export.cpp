@@ -92,11 +92,31 @@ QByteArray encodePng(const QImage& image) {
   return png;
 }
 
+void rasterFigure(QCustomPlot& plot, QImage& image, QSize pixels) {
+  if (image.size() != pixels || image.format() != QImage::Format_RGB32) image = QImage(pixels, QImage::Format_RGB32);
+  // As QCustomPlot::toPixmap(width / 2, height / 2, 2.0) draws (white first: the figures'
+  // background is solid white, layout() in figures/plot_helpers.cpp), into the caller's image.
+  image.fill(Qt::white);
+  QCPPainter painter(&image);
+  if (!painter.isActive()) throw std::runtime_error("cannot draw the figure's image");
+  painter.setMode(QCPPainter::pmNonCosmetic);
+  painter.scale(2.0, 2.0);
+  plot.toPainter(&painter, pixels.width() / 2, pixels.height() / 2);
+}
+
 void savePng(QCustomPlot& plot, const QString& path, QSize pixels) {
-  const QPixmap image = plot.toPixmap(pixels.width() / 2, pixels.height() / 2, 2.0);
-  if (image.width() != pixels.width() || image.height() != pixels.height())
-    throw std::runtime_error("the figure rendered at the wrong size for " + path.toStdString());
-  saveImagePng(image.toImage(), path);
+  QImage image;
+  rasterFigure(plot, image, pixels);
+  saveImagePng(image, path);
+}
+
+void paintFigure(QCustomPlot& plot, QCPPainter& painter, const QRectF& box, QSize logical) {
+  painter.save();
+  painter.translate(box.topLeft());
+  const double scale = box.width() / logical.width();
+  painter.scale(scale, scale);
+  plot.toPainter(&painter, logical.width(), logical.height());
+  painter.restore();
 }
 
 void pinPdfCreationDate(QByteArray& pdf, const QDateTime& created) {

@@ -14,8 +14,10 @@
 #include <QSize>
 #include <QString>
 
+class QCPPainter;
 class QCustomPlot;
 class QImage;
+class QRectF;
 class QPdfWriter;
 
 namespace koopinv::reports {
@@ -32,8 +34,17 @@ inline constexpr int kPngCompressionLevel = 3;
 /// std::invalid_argument for a null image.
 QByteArray encodePng(const QImage& image);
 
-/// Writes `plot` as a PNG of exactly `pixels`.
+/// `plot` drawn into `image` (made RGB32 of `pixels` unless it is: an image kept from figure
+/// to figure is drawn into in place) at twice its logical size, device pixel ratio 2: the
+/// pixels of QCustomPlot::toPixmap(width / 2, height / 2, 2.0).
+void rasterFigure(QCustomPlot& plot, QImage& image, QSize pixels);
+
+/// Writes `plot` as a PNG of exactly `pixels` (rasterFigure, encodePng).
 void savePng(QCustomPlot& plot, const QString& path, QSize pixels);
+
+/// `plot`, of `logical` pixels, drawn by `painter` (a PDF page: vectors) into `box`, scaled to
+/// its width.
+void paintFigure(QCustomPlot& plot, QCPPainter& painter, const QRectF& box, QSize logical);
 
 /// Writes `plot` as a one-page vector PDF of `logical` pixels at 96 dpi.
 void savePdf(QCustomPlot& plot, const QString& path, QSize logical, const QString& title,
