@@ -8,6 +8,7 @@
 // `--font-probe` (by RegisterFonts.MakesTheDejaVuFamilyAvailable, with a fontconfig that knows
 // no fonts) it registers nothing first and reports what registerFonts changes.
 
+#include <algorithm>
 #include <cmath>
 #include <ctime>
 #include <iostream>
@@ -302,6 +303,32 @@ TEST(RenderReport, UnwritableFolderThrowsRuntimeError) {
   blocker.close();
   // A folder below a regular file cannot be made.
   EXPECT_THROW(renderReport(smallReport(), dir.filePath(QStringLiteral("file/report")), FigureFormats::all), std::runtime_error);
+}
+
+TEST(RenderReport, TwoRendersWriteTheSameBytes) {
+  // PNGs and sidecars are made on a second thread while the next figure is drawn: which thread
+  // made a file, and when, must not show in it. Every file, PDFs included, byte for byte.
+  QTemporaryDir dir;
+  const QStringList a = renderReport(smallReport(), dir.filePath(QStringLiteral("a")), FigureFormats::all);
+  const QStringList b = renderReport(smallReport(), dir.filePath(QStringLiteral("b")), FigureFormats::all);
+  ASSERT_EQ(a.size(), b.size());
+  for (qsizetype i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(QFileInfo(a[i]).fileName(), QFileInfo(b[i]).fileName());
+    EXPECT_TRUE(readFile(a[i]) == readFile(b[i])) << QFileInfo(a[i]).fileName().toStdString() << " differs between two renderings";
+  }
+}
+
+TEST(RenderReport, AFigureFileThatCannotBeWrittenThrows) {
+  // A folder where the first figure's PNG goes: its writing fails on the file thread, and the
+  // failure reaches the caller.
+  QTemporaryDir dir;
+  const QString out = dir.filePath(QStringLiteral("blocked"));
+  const QStringList written = renderReport(smallReport(), out, FigureFormats::png);
+  const auto png = std::find_if(written.begin(), written.end(), [](const QString& p) { return p.endsWith(QStringLiteral(".png")); });
+  ASSERT_NE(png, written.end());
+  ASSERT_TRUE(QFile::remove(*png));
+  ASSERT_TRUE(QDir().mkpath(*png));
+  EXPECT_THROW(renderReport(smallReport(), out, FigureFormats::png), std::runtime_error);
 }
 
 TEST(RenderReport, FiguresFollowTheirDataAndOnlyTheirData) {
