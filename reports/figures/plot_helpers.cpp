@@ -11,21 +11,25 @@ namespace koopinv::reports::plot {
 namespace {
 
 /// Device pixels per strip, and the fewest points a line must have to be drawn in strips.
-/// Measured on the measured error of the paper's Figure 2 (10,001 noisy points): strips of 2, 4,
-/// 8, 16 and 32 device pixels took 100, 81, 76, 94 and 145 ms, the whole line 615 ms.
-constexpr double kStripPixels = 8.0;
+/// Measured on the measured error of the paper's Figure 2 (10,001 noisy points, the PNG at
+/// 1600 x 1000): strips of 4, 6, 8 and 12 device pixels took about 84, 75, 74 and 93 ms of
+/// CPU, the whole line 560 ms.
+constexpr double kStripPixels = 6.0;
 constexpr qsizetype kStripPoints = 256;
 
 /// The run p[0..n) of a line, in columns of kStripPixels device pixels, each clipped to its
-/// columns and stroked from the last point left of them to the first point right of them, more
-/// than a pen width beyond its edges: every segment whose stroke reaches the columns is in it,
-/// and the ends of the piece (cut where the whole line had a join) fall outside them. So each
-/// pixel is covered by the same outline as when the line is stroked whole. `p` is in increasing
-/// x; the painter's transform a scale and translation.
+/// columns and stroked from the last point left of them to the first point right of them, a
+/// margin beyond its edges. A square cap reaches w / sqrt(2) from its end and a bevel or round
+/// join w / 2 from its point (w the pen's width), so with a margin of 3 w / 4 and half a device
+/// pixel every segment whose stroke reaches the columns is in the piece, and the ends of the
+/// piece (cut where the whole line has a join) fall outside them: each pixel is covered by the
+/// outline that covers it when the line is stroked whole, and the paper's PNGs come out byte
+/// for byte as the whole lines drew them. `p` is in increasing x; the painter's transform a
+/// scale and translation.
 void drawInStrips(QCPPainter* painter, const QPointF* p, qsizetype n) {
   const QTransform m = painter->combinedTransform();
   const double scale = m.m11(), shift = m.dx();  // device x = scale x + shift
-  const double margin = painter->pen().widthF() + 1.0 / scale;
+  const double margin = 0.75 * painter->pen().widthF() + 0.5 / scale;
   const QRectF clip = painter->clipBoundingRect();
   const double from = std::max(p[0].x() - margin, clip.left()), to = std::min(p[n - 1].x() + margin, clip.right());
   qsizetype first = 0;
@@ -58,6 +62,7 @@ class StripGraph : public QCPGraph {
     const QPen pen = painter->pen();
     const bool strips = !painter->modes().testFlag(QCPPainter::pmVectorized) && painter->hasClipping() &&
                         pen.style() == Qt::SolidLine && !pen.isCosmetic() && !qFuzzyCompare(pen.widthF(), 1.0) &&
+                        (pen.joinStyle() == Qt::BevelJoin || pen.joinStyle() == Qt::RoundJoin) &&
                         painter->combinedTransform().type() <= QTransform::TxScale && painter->combinedTransform().m11() > 0.0;
     if (!strips || lines.size() < kStripPoints) {
       QCPGraph::drawLinePlot(painter, lines);

@@ -3,10 +3,12 @@
 # QApplication and registers the bundled fonts before any test runs.
 
 # reports::renderReport on a hand-built Report, the PDF date, the fonts and the colour map (and,
-# run as --font-probe, what registerFonts changes in a process that has no fonts); the PNG encoder.
+# run as --font-probe, what registerFonts changes in a process that has no fonts); the PNG
+# encoder; the curves' strips against whole lines.
 add_executable(koopinv_report_tests
   test_report.cpp
   test_png_encoding.cpp
+  test_plot_helpers.cpp
 )
 target_link_libraries(koopinv_report_tests PRIVATE koopinv_reports GTest::gtest)
 gtest_discover_tests(koopinv_report_tests DISCOVERY_TIMEOUT 60)
