@@ -129,21 +129,24 @@ QStringList renderReport(const Report& report, const QString& directory, FigureF
     if (png) figureFiles << pngPath;
     if (pdf) figureFiles << pdfPath;
     QImage& raster = images[i % 2];
+    QByteArray figurePdf;
     if (job.image) {
       raster = job.image(s.pngSize);
-      if (pdf) saveImagePdf(raster, pdfPath, s.logicalSize, job.caption, created);
+      if (pdf) figurePdf = imagePdf(raster, s.logicalSize, job.caption, created);
       if (page) page->drawImage(box, raster);
     } else {
       QCustomPlot plot;
       plot.resize(s.logicalSize);
       job.draw(plot);
       if (png) rasterFigure(plot, raster, s.pngSize);
-      if (pdf) savePdf(plot, pdfPath, s.logicalSize, job.caption, created);
+      if (pdf) figurePdf = plotPdf(plot, s.logicalSize, job.caption, created);
       if (page) paintFigure(plot, *page, box, s.logicalSize);
     }
-    files.post([&report, &job, image = png ? &raster : nullptr, pngPath, sidecarPath] {
+    // The files are written on the file thread too (QSaveFile syncs each to disk on commit).
+    files.post([&report, &job, image = png ? &raster : nullptr, figurePdf, pngPath, pdfPath, sidecarPath] {
       writeFileAtomically(sidecarPath, QJsonDocument(sidecarJson(report, job)).toJson(QJsonDocument::Indented));
       if (image) saveImagePng(*image, pngPath);
+      if (!figurePdf.isEmpty()) writeFileAtomically(pdfPath, figurePdf);
     });
   };
 

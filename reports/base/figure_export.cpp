@@ -155,9 +155,8 @@ void configurePdfWriter(QPdfWriter& writer, const QString& title) {
 
 namespace {
 
-/// A one-page PDF of `logical` pixels at 96 dpi, its page painted by `paint`.
-void writeOnePagePdf(const QString& path, QSize logical, const QString& title, const QDateTime& created,
-                     const std::function<void(QCPPainter&)>& paint) {
+/// A one-page PDF of `logical` pixels at 96 dpi, its page painted by `paint`, dated `created`.
+QByteArray onePagePdf(QSize logical, const QString& title, const QDateTime& created, const std::function<void(QCPPainter&)>& paint) {
   QByteArray bytes;
   {
     QBuffer buffer(&bytes);
@@ -167,21 +166,30 @@ void writeOnePagePdf(const QString& path, QSize logical, const QString& title, c
     writer.setPageSize(QPageSize(QSizeF(logical.width() * 72.0 / 96.0, logical.height() * 72.0 / 96.0), QPageSize::Point,
                                  QString(), QPageSize::ExactMatch));
     QCPPainter painter;
-    if (!painter.begin(&writer)) throw std::runtime_error("cannot start the PDF for " + path.toStdString());
+    if (!painter.begin(&writer)) throw std::runtime_error("cannot start the PDF of the figure " + title.toStdString());
     painter.setMode(QCPPainter::pmVectorized);
     painter.setMode(QCPPainter::pmNoCaching);
     paint(painter);
     painter.end();
   }
   pinPdfCreationDate(bytes, created);
-  writeFileAtomically(path, bytes);
+  return bytes;
 }
 
 }  // namespace
 
+QByteArray plotPdf(QCustomPlot& plot, QSize logical, const QString& title, const QDateTime& created) {
+  return onePagePdf(logical, title, created, [&](QCPPainter& painter) { plot.toPainter(&painter, logical.width(), logical.height()); });
+}
+
+QByteArray imagePdf(const QImage& image, QSize logical, const QString& title, const QDateTime& created) {
+  return onePagePdf(logical, title, created, [&](QCPPainter& painter) {
+    painter.drawImage(QRectF(0, 0, logical.width(), logical.height()), image);
+  });
+}
+
 void savePdf(QCustomPlot& plot, const QString& path, QSize logical, const QString& title, const QDateTime& created) {
-  writeOnePagePdf(path, logical, title, created,
-                  [&](QCPPainter& painter) { plot.toPainter(&painter, logical.width(), logical.height()); });
+  writeFileAtomically(path, plotPdf(plot, logical, title, created));
 }
 
 void saveImagePng(const QImage& image, const QString& path) {
@@ -190,9 +198,7 @@ void saveImagePng(const QImage& image, const QString& path) {
 }
 
 void saveImagePdf(const QImage& image, const QString& path, QSize logical, const QString& title, const QDateTime& created) {
-  writeOnePagePdf(path, logical, title, created, [&](QCPPainter& painter) {
-    painter.drawImage(QRectF(0, 0, logical.width(), logical.height()), image);
-  });
+  writeFileAtomically(path, imagePdf(image, logical, title, created));
 }
 
 }  // namespace koopinv::reports

@@ -50,6 +50,13 @@ void paintFigure(QCustomPlot& plot, QCPPainter& painter, const QRectF& box, QSiz
 void savePdf(QCustomPlot& plot, const QString& path, QSize logical, const QString& title,
              const QDateTime& created);
 
+/// The bytes of savePdf's file: `plot` as a one-page vector PDF of `logical` pixels at 96 dpi,
+/// dated `created` (pinPdfCreationDate).
+QByteArray plotPdf(QCustomPlot& plot, QSize logical, const QString& title, const QDateTime& created);
+
+/// The bytes of saveImagePdf's file: a one-page PDF of `logical` pixels at 96 dpi holding `image`.
+QByteArray imagePdf(const QImage& image, QSize logical, const QString& title, const QDateTime& created);
+
 /// A raster figure (the OSMesa surface) as PNG, and as a one-page PDF of `logical` pixels at
 /// 96 dpi holding the image.
 void saveImagePng(const QImage& image, const QString& path);
