@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "app/rig/csv_table.h"
 
+#include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 #include <QLocale>
@@ -20,6 +23,60 @@ QStringList cells(const QByteArray& line) {
   for (const QByteArray& cell : line.split(','))
     result << QString::fromUtf8(cell).trimmed();
   return result;
+}
+
+/// The bytes QByteArray::trimmed removes.
+bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\v' || c == '\f' || c == '\r'; }
+
+bool isDigit(char c) { return c >= '0' && c <= '9'; }
+
+/// The number in [begin, end) when it is written plainly, as csvText and most writers write
+/// numbers: -?D+(.D+)?([eE][+-]?D+)? with D a decimal digit, and its value is zero or a normal
+/// double. std::from_chars rounds correctly, as QString::toDouble does: the same double. Anything
+/// else (a leading '+', ".5", a subnormal, an overflow, text) returns false and is left to
+/// QString::toDouble, which decides what it accepts and what the message says.
+bool plainNumber(const char* begin, const char* end, double& value) {
+  const char* p = begin;
+  if (p != end && *p == '-') ++p;
+  const char* digits = p;
+  bool nonZero = false;
+  while (p != end && isDigit(*p)) nonZero |= *p++ != '0';
+  if (p == digits) return false;
+  if (p != end && *p == '.') {
+    const char* fraction = ++p;
+    while (p != end && isDigit(*p)) nonZero |= *p++ != '0';
+    if (p == fraction) return false;
+  }
+  if (p != end && (*p == 'e' || *p == 'E')) {
+    ++p;
+    if (p != end && (*p == '+' || *p == '-')) ++p;
+    const char* exponent = p;
+    while (p != end && isDigit(*p)) ++p;
+    if (p == exponent) return false;
+  }
+  if (p != end) return false;
+  const std::from_chars_result read = std::from_chars(begin, end, value);
+  if (read.ec != std::errc() || read.ptr != end) return false;
+  return value == 0.0 ? !nonZero : std::isnormal(value);
+}
+
+/// Reads the data line [begin, end) (trimmed, not empty) into `row`, one value per column, when
+/// every cell is a plain number (plainNumber, between spaces); false otherwise.
+bool plainRow(const char* begin, const char* end, std::vector<double>& row) {
+  std::size_t c = 0;
+  for (const char* cell = begin;; ++cell) {
+    const char* comma = static_cast<const char*>(std::memchr(cell, ',', static_cast<std::size_t>(end - cell)));
+    const char* stop = comma ? comma : end;
+    const char* first = cell;
+    const char* last = stop;
+    while (first != last && isSpace(*first)) ++first;
+    while (last != first && isSpace(last[-1])) --last;
+    if (c == row.size() || !plainNumber(first, last, row[c])) return false;
+    ++c;
+    if (!comma) break;
+    cell = comma;
+  }
+  return c == row.size();
 }
 
 QString quoted(const QString& text) {
@@ -56,47 +113,68 @@ const std::vector<double>& CsvTable::column(const QString& name) const {
 
 CsvTable parseCsv(const QByteArray& text, const QString& path, const QStringList& required,
                   const QStringList& optional) {
-  QByteArray body = text;
-  if (body.startsWith("\xEF\xBB\xBF")) body.remove(0, 3);  // UTF-8 byte-order mark
-  const QList<QByteArray> lines = body.split('\n');
+  QByteArrayView body(text);
+  if (body.startsWith("\xEF\xBB\xBF")) body = body.sliced(3);  // UTF-8 byte-order mark
   CsvTable table;
   table.path = path;
   int header = 0;  // the header's line number
-  for (qsizetype i = 0; i < lines.size(); ++i) {
-    const QByteArray line = lines[i].trimmed();
-    if (line.isEmpty()) continue;
-    const int number = static_cast<int>(i) + 1;
+  std::vector<double> row;
+  // Line by line as QByteArray::split('\n') cuts them, each trimmed as QByteArray::trimmed does.
+  const char* const end = body.data() + body.size();
+  int number = 0;
+  for (const char* start = body.data(); start != nullptr;) {
+    const char* newline = static_cast<const char*>(std::memchr(start, '\n', static_cast<std::size_t>(end - start)));
+    const char* stop = newline ? newline : end;
+    const char* first = start;
+    const char* last = stop;
+    start = newline ? newline + 1 : nullptr;
+    ++number;
+    while (first != last && isSpace(*first)) ++first;
+    while (last != first && isSpace(last[-1])) --last;
+    if (first == last) continue;
     if (header == 0) {
       header = number;
-      const QStringList found = cells(line);
+      const QStringList found = cells(QByteArray(first, last - first));
       bool ok = found.size() >= required.size() && found.mid(0, required.size()) == required;
       for (qsizetype c = required.size(); ok && c < found.size(); ++c)
         ok = optional.contains(found[c]) && found.count(found[c]) == 1;
       if (!ok) throw InputError(at(path, number), headerProblem(found, required, optional));
       table.header = found;
       table.columns.resize(static_cast<std::size_t>(found.size()));
+      row.resize(table.columns.size());
+      // One row a line, at most: room for them all, counted once.
+      const std::size_t lines = static_cast<std::size_t>(std::count(start ? start : end, end, '\n')) + 1;
+      for (std::vector<double>& column : table.columns) column.reserve(lines);
+      table.lines.reserve(lines);
       continue;
     }
-    const QStringList row = cells(line);
-    if (row.size() != table.header.size()) {
+    if (plainRow(first, last, row)) {
+      for (std::size_t c = 0; c < row.size(); ++c) table.columns[c].push_back(row[c]);
+      table.lines.push_back(number);
+      continue;
+    }
+    // Anything else is read, or refused with its message, by Qt's reading of numbers.
+    const QStringList cellsOfRow = cells(QByteArray(first, last - first));
+    if (cellsOfRow.size() != table.header.size()) {
       QString reason = QStringLiteral("expected %1 cells (%2), got %3")
                            .arg(table.header.size())
                            .arg(table.header.join(QLatin1Char(',')))
-                           .arg(row.size());
-      if (row.size() > table.header.size())
+                           .arg(cellsOfRow.size());
+      if (cellsOfRow.size() > table.header.size())
         reason += QStringLiteral(": a decimal comma? Numbers are read with '.', e.g. 0.5 and not 0,5");
       throw InputError(at(path, number), reason);
     }
-    for (qsizetype c = 0; c < row.size(); ++c) {
+    for (qsizetype c = 0; c < cellsOfRow.size(); ++c) {
       bool ok = false;
-      const double value = row[c].toDouble(&ok);
+      const double value = cellsOfRow[c].toDouble(&ok);
       if (!ok || !std::isfinite(value)) {
-        const QString got = row[c].isEmpty() ? QStringLiteral("an empty cell") : quoted(row[c]);
+        const QString got = cellsOfRow[c].isEmpty() ? QStringLiteral("an empty cell") : quoted(cellsOfRow[c]);
         throw InputError(at(path, number),
                          QStringLiteral("column %1: expected a finite number, got %2").arg(table.header[c], got));
       }
-      table.columns[static_cast<std::size_t>(c)].push_back(value);
+      row[static_cast<std::size_t>(c)] = value;
     }
+    for (std::size_t c = 0; c < row.size(); ++c) table.columns[c].push_back(row[c]);
     table.lines.push_back(number);
   }
   if (header == 0)
