@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // koopinv identify: K from the outputs a rig measured for a plan, stored as a measured run.
 
+#include <algorithm>
 #include <chrono>
+#include <thread>
 
 #include <QCommandLineParser>
 #include <QFileInfo>
@@ -16,6 +18,7 @@
 #include "app/run/run_output.h"
 #include "app/store/run_database.h"
 #include "core/study.h"
+#include "core/work_pool.h"
 
 namespace koopinv::app {
 namespace {
@@ -73,9 +76,13 @@ int identifyCommand(const QStringList& arguments) {
 
   // Every file is read and checked before anything is stored; the repetitions are averaged and
   // K fitted by the same code as koopinv run's (core/identification.h, core/study.h).
+  // The files are read and parsed on every core; the readings, and the sum over m, are the
+  // same bytes in the same order whatever the threads.
   QJsonArray files;
-  const Eigen::MatrixXd O =
-      averagedOutputs(p, p.repetitions, [&](int m) { return measuredReadings(plan, measured, m + 1, interpolate, files); });
+  const int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  WorkPool pool(threads);
+  const std::vector<Eigen::MatrixXd> readings = allMeasuredReadings(plan, measured, interpolate, files, &pool);
+  const Eigen::MatrixXd O = averagedOutputs(p, p.repetitions, [&](int m) { return readings[static_cast<std::size_t>(m)]; });
 
   const CaseSpec& spec = plan.spec;
   CaseResult result;

@@ -2,7 +2,9 @@
 #include "app/rig/measurements.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <exception>
 
 #include <QDir>
 #include <QFileInfo>
@@ -78,23 +80,80 @@ void refuseUnexpectedMeasurements(const Plan& plan, const QString& measured) {
                            .arg(p.repetitions));
 }
 
+namespace {
+
+/// One measured file read: the plan's readings of it, and its {"file", "sha256"}.
+struct MeasuredFile {
+  Eigen::RowVectorXd readings;
+  QJsonObject file;
+};
+
+/// experiment-NN.rep-m.csv of experiment e (1-based) read at the reading steps `read`.
+MeasuredFile measuredFileOf(const Plan& plan, const QString& measured, int e, int m, const std::vector<Eigen::Index>& read,
+                            bool interpolate) {
+  const ExperimentPlan& p = plan.experiments;
+  const int count = p.experiments();
+  const QString path = QDir(measured).filePath(measuredFile(e, count, m));
+  if (!QFileInfo::exists(path))
+    throw InputError(path, QStringLiteral("missing: expected the measured output of experiment %1 (%2), repetition %3 of %4")
+                               .arg(e)
+                               .arg(plan.files[e - 1])
+                               .arg(m)
+                               .arg(p.repetitions));
+  const QByteArray bytes = readWholeFile(path);
+  const CsvTable table = parseCsv(bytes, path, {QStringLiteral("t"), QStringLiteral("y")});
+  MeasuredFile result;
+  result.readings = valuesAt(table, QStringLiteral("y"), read, p.step, interpolate);
+  result.file = QJsonObject{{QStringLiteral("file"), QFileInfo(path).fileName()}, {QStringLiteral("sha256"), sha256Hex(bytes)}};
+  return result;
+}
+
+}  // namespace
+
 Eigen::MatrixXd measuredReadings(const Plan& plan, const QString& measured, int m, bool interpolate, QJsonArray& files) {
   const ExperimentPlan& p = plan.experiments;
   const int count = p.experiments();
   const std::vector<Eigen::Index> read = readingSteps(p);
   Eigen::MatrixXd readings(count, static_cast<Eigen::Index>(read.size()));
   for (int e = 1; e <= count; ++e) {
-    const QString path = QDir(measured).filePath(measuredFile(e, count, m));
-    if (!QFileInfo::exists(path))
-      throw InputError(path, QStringLiteral("missing: expected the measured output of experiment %1 (%2), repetition %3 of %4")
-                                 .arg(e)
-                                 .arg(plan.files[e - 1])
-                                 .arg(m)
-                                 .arg(p.repetitions));
-    const QByteArray bytes = readWholeFile(path);
-    const CsvTable table = parseCsv(bytes, path, {QStringLiteral("t"), QStringLiteral("y")});
-    readings.row(e - 1) = valuesAt(table, QStringLiteral("y"), read, p.step, interpolate);
-    files.append(QJsonObject{{QStringLiteral("file"), QFileInfo(path).fileName()}, {QStringLiteral("sha256"), sha256Hex(bytes)}});
+    const MeasuredFile file = measuredFileOf(plan, measured, e, m, read, interpolate);
+    readings.row(e - 1) = file.readings;
+    files.append(file.file);
+  }
+  return readings;
+}
+
+std::vector<Eigen::MatrixXd> allMeasuredReadings(const Plan& plan, const QString& measured, bool interpolate, QJsonArray& files,
+                                                 WorkPool* pool) {
+  const ExperimentPlan& p = plan.experiments;
+  const int count = p.experiments();
+  const std::vector<Eigen::Index> read = readingSteps(p);
+  const std::size_t tasks = static_cast<std::size_t>(p.repetitions) * static_cast<std::size_t>(count);
+  // File i is experiment i % count + 1 of repetition i / count + 1: the order measuredReadings
+  // reads them in, repetition after repetition. Every file is read by one body; a file after one
+  // that failed is not needed, and the failure first in that order is the one thrown.
+  std::vector<MeasuredFile> results(tasks);
+  std::vector<std::exception_ptr> errors(tasks);
+  std::atomic<std::size_t> firstError{tasks};
+  forEach(pool, tasks, [&](std::size_t i) {
+    if (i > firstError.load()) return;
+    try {
+      const int e = static_cast<int>(i % static_cast<std::size_t>(count)) + 1;
+      const int m = static_cast<int>(i / static_cast<std::size_t>(count)) + 1;
+      results[i] = measuredFileOf(plan, measured, e, m, read, interpolate);
+    } catch (...) {
+      errors[i] = std::current_exception();
+      std::size_t seen = firstError.load();
+      while (i < seen && !firstError.compare_exchange_weak(seen, i)) {
+      }
+    }
+  });
+  if (firstError.load() < tasks) std::rethrow_exception(errors[firstError.load()]);
+  std::vector<Eigen::MatrixXd> readings(static_cast<std::size_t>(p.repetitions),
+                                        Eigen::MatrixXd(count, static_cast<Eigen::Index>(read.size())));
+  for (std::size_t i = 0; i < tasks; ++i) {
+    readings[i / static_cast<std::size_t>(count)].row(static_cast<Eigen::Index>(i % static_cast<std::size_t>(count))) = results[i].readings;
+    files.append(results[i].file);
   }
   return readings;
 }

@@ -14,6 +14,7 @@
 
 #include "app/rig/csv_table.h"
 #include "app/rig/plan.h"
+#include "core/work_pool.h"
 
 namespace koopinv::app {
 
@@ -34,5 +35,12 @@ void refuseUnexpectedMeasurements(const Plan& plan, const QString& measured);
 /// experiment-NN.rep-m.csv read at the plan's reading times, experiments() x
 /// readingSteps(plan).size(). Appends {"file", "sha256"} of each file read to `files`.
 Eigen::MatrixXd measuredReadings(const Plan& plan, const QString& measured, int m, bool interpolate, QJsonArray& files);
+
+/// measuredReadings of every repetition m = 1..M, in order, the files read and parsed on `pool`
+/// (its threads and the caller's; none: the caller alone): the same matrices bit for bit and the
+/// same `files`, whatever the threads. When files cannot be used, the problem thrown is the one
+/// measuredReadings(1), (2), ... would meet first.
+std::vector<Eigen::MatrixXd> allMeasuredReadings(const Plan& plan, const QString& measured, bool interpolate, QJsonArray& files,
+                                                 WorkPool* pool);
 
 }  // namespace koopinv::app

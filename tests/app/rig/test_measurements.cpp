@@ -9,12 +9,16 @@
 
 #include <QDir>
 #include <QFile>
+#include <QJsonArray>
 #include <QTemporaryDir>
 
 #include "app/rig/csv_table.h"
 #include "app/rig/measurements.h"
+#include "app/rig/plan.h"
 #include "app/rig/trajectory.h"
+#include "app/study/study_file.h"
 #include "common/errors.h"
+#include "core/work_pool.h"
 
 namespace koopinv::app {
 namespace {
@@ -54,6 +58,89 @@ TEST(Measurements, AGridIsUniformFromItsFirstTime) {
   EXPECT_EQ(checkedGrid(table("t,y\n1,0\n1.01,0\n1.02,0\n"), 0.01), (std::vector<double>{1.0, 1.01, 1.02}));
   EXPECT_EQ(errorOf([&] { checkedGrid(table("t,y\n0,0\n0.01,0\n0.03,0\n"), 0.01); }),
             "y.csv:4: expected t = 0.02 (a uniform grid of simulation.step = 0.01 s), got 0.03");
+}
+
+/// A plan of a small study (N = 3: 8 experiments, 3 repetitions) in a temporary folder, and
+/// measured files for it written here: y = sin(k e / 100) + m / 1000 on the plan's grid.
+class MeasuredPlan : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const QByteArray study = R"({
+      "name": "small", "seed": 5,
+      "plant": {"numerator": [1, 1, -2], "denominator": [1, 3.5, 5.5, 4, 1], "G": "input"},
+      "relative_degree": 2,
+      "reference": {"kind": "sine", "amplitude": 1, "frequency": 0.3, "phase": 0},
+      "operator": {"N": 3, "dt": 0.5},
+      "identification": {"samples": {"first": 10, "step": 0.25, "count": 40}, "repetitions": 3},
+      "tracking": {"horizon": 30, "window": [10, 30]}
+    })";
+    writePlan(dir_.filePath("plan"), parseStudy(study, "small.json"), 0);
+    plan_ = readPlan(dir_.filePath("plan"), true);
+    QDir().mkpath(measured());
+    const ExperimentPlan& p = plan_.experiments;
+    for (int m = 1; m <= p.repetitions; ++m)
+      for (int e = 1; e <= p.experiments(); ++e) {
+        std::vector<double> t, y;
+        for (Eigen::Index k = 0; k <= p.lastStep(); ++k) {
+          t.push_back(gridTime(k, p.step));
+          y.push_back(std::sin(static_cast<double>(k * e) / 100.0) + m / 1000.0);
+        }
+        write(e, m, csvText({"t", "y"}, {t, y}));
+      }
+  }
+  QString measured() const { return dir_.filePath("measured"); }
+  QString path(int e, int m) const { return QDir(measured()).filePath(measuredFile(e, plan_.experiments.experiments(), m)); }
+  void write(int e, int m, const QByteArray& text) const {
+    QFile file(path(e, m));
+    ASSERT_TRUE(file.open(QIODevice::WriteOnly));
+    file.write(text);
+  }
+  /// The readings of every repetition read one after the other, or the first problem.
+  std::vector<Eigen::MatrixXd> oneByOne(QJsonArray& files, std::string& error) const {
+    std::vector<Eigen::MatrixXd> readings;
+    error = errorOf([&] {
+      for (int m = 1; m <= plan_.experiments.repetitions; ++m) readings.push_back(measuredReadings(plan_, measured(), m, false, files));
+    });
+    return readings;
+  }
+
+  QTemporaryDir dir_;
+  Plan plan_;
+};
+
+TEST_F(MeasuredPlan, FilesReadOnSeveralThreadsGiveTheReadingsOfOneThreadBitForBit) {
+  QJsonArray expectedFiles;
+  std::string error;
+  const std::vector<Eigen::MatrixXd> expected = oneByOne(expectedFiles, error);
+  ASSERT_EQ(error, "no error");
+  ASSERT_EQ(expected.size(), 3u);
+  EXPECT_EQ(expectedFiles.size(), 24);
+  for (const int threads : {1, 2, 3}) {
+    WorkPool pool(threads);
+    QJsonArray files;
+    const std::vector<Eigen::MatrixXd> readings = allMeasuredReadings(plan_, measured(), false, files, &pool);
+    ASSERT_EQ(readings.size(), expected.size());
+    for (std::size_t m = 0; m < readings.size(); ++m) EXPECT_EQ(readings[m], expected[m]) << threads << " threads, repetition " << m + 1;
+    EXPECT_EQ(files, expectedFiles) << threads << " threads";
+  }
+}
+
+TEST_F(MeasuredPlan, OfSeveralBadFilesTheFirstInTheOrderOfReadingIsTold) {
+  // Repetition 2 before 3; in repetition 2, experiment 1 before 4. Each problem of its own kind.
+  write(2, 3, "t,y\n0,abc\n");
+  QFile::remove(path(4, 2));
+  write(1, 2, "t,y\n0,0\n0.02,0\n0.01,0\n");
+  QJsonArray files;
+  std::string expected;
+  oneByOne(files, expected);
+  EXPECT_EQ(expected, path(1, 2).toStdString() + ":4: expected times increasing, got t = 0.01 after 0.02");
+  for (const int threads : {1, 2, 3})
+    for (int again = 0; again < 5; ++again) {
+      WorkPool pool(threads);
+      QJsonArray ignored;
+      EXPECT_EQ(errorOf([&] { allMeasuredReadings(plan_, measured(), false, ignored, &pool); }), expected) << threads << " threads";
+    }
+  EXPECT_EQ(errorOf([&] { allMeasuredReadings(plan_, measured(), false, files, nullptr); }), expected);
 }
 
 class Trajectories : public ::testing::Test {
