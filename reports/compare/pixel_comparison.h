@@ -41,6 +41,8 @@ PixelComparison comparePixels(const QImage& reference, const QImage& candidate);
 /// kDiffWeak for smaller differences: antialiasing, edges), and a frame (kDiffFrame) around
 /// the region that changed. Requires images of the same size.
 QImage differenceImage(const QImage& reference, const QImage& candidate);
+/// The same, for images already compared: `pixels` is comparePixels(reference, candidate).
+QImage differenceImage(const QImage& reference, const QImage& candidate, const PixelComparison& pixels);
 inline constexpr int kStrongDifference = 64;
 inline constexpr QRgb kDiffStrong = 0xffd7001e;  ///< red
 inline constexpr QRgb kDiffWeak = 0xffff9900;    ///< orange

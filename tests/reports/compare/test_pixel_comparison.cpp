@@ -2,7 +2,12 @@
 // reports/compare/pixel_comparison: the pixel metrics against hand computations, and the diff
 // image.
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -79,6 +84,92 @@ TEST(DifferenceImage, GreysTheNewImageAndMarksStrongAndWeakChanges) {
   const QImage none = differenceImage(a, a);
   for (int y = 0; y < none.height(); ++y)
     for (int x = 0; x < none.width(); ++x) ASSERT_EQ(qRed(none.pixel(x, y)), qBlue(none.pixel(x, y)));
+}
+
+/// The definitions of pixel_comparison.h computed plainly, on both images converted to RGBA8888.
+PixelComparison byDefinition(const QImage& reference, const QImage& candidate) {
+  const QImage a = reference.convertToFormat(QImage::Format_RGBA8888), b = candidate.convertToFormat(QImage::Format_RGBA8888);
+  bool opaque = true;
+  for (int y = 0; y < a.height(); ++y)
+    for (int x = 0; x < a.width(); ++x) opaque = opaque && a.constScanLine(y)[4 * x + 3] == 255 && b.constScanLine(y)[4 * x + 3] == 255;
+  const int channels = opaque ? 3 : 4;
+  PixelComparison p;
+  p.referenceSize = a.size();
+  p.newSize = b.size();
+  p.sameSize = true;
+  double squares = 0;
+  for (int y = 0; y < a.height(); ++y)
+    for (int x = 0; x < a.width(); ++x) {
+      int largest = 0;
+      for (int c = 0; c < channels; ++c) {
+        const int d = std::abs(a.constScanLine(y)[4 * x + c] - b.constScanLine(y)[4 * x + c]);
+        squares += d * d;
+        largest = std::max(largest, d);
+      }
+      if (largest == 0) continue;
+      ++p.differingPixels;
+      p.maxDifference = std::max(p.maxDifference, largest);
+      p.changedRegion |= QRect(x, y, 1, 1);
+    }
+  p.rms = std::sqrt(squares / (static_cast<double>(a.width()) * a.height() * channels));
+  p.differingFraction = static_cast<double>(p.differingPixels) / (static_cast<double>(a.width()) * a.height());
+  return p;
+}
+
+/// An image of random pixels (a fixed seed), some rows equal to `like`'s when given.
+QImage randomImage(int w, int h, QImage::Format format, std::uint32_t seed, bool translucent, const QImage* like = nullptr) {
+  QImage image(w, h, QImage::Format_ARGB32);
+  std::uint32_t state = seed;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      state = state * 1664525u + 1013904223u;
+      const QRgb colour = like && (y % 3 != 0 || (state >> 8) % 5 != 0) ? like->convertToFormat(QImage::Format_ARGB32).pixel(x, y)
+                                                                     : (state | (translucent ? 0u : 0xff000000u));
+      image.setPixel(x, y, colour);
+    }
+  return image.convertToFormat(format);
+}
+
+TEST(ComparePixels, EveryFormatGivesTheNumbersOfTheDefinition) {
+  // 32-bit (A)RGB is read in place, the others converted: the same numbers and diff image.
+  const std::vector<QImage::Format> formats = {QImage::Format_RGB32, QImage::Format_ARGB32, QImage::Format_ARGB32_Premultiplied,
+                                               QImage::Format_RGBA8888, QImage::Format_RGB888, QImage::Format_Grayscale8};
+  for (const bool translucent : {false, true})
+    for (const QImage::Format fa : formats)
+      for (const QImage::Format fb : formats) {
+        const QImage a = randomImage(23, 17, fa, 7, translucent);
+        const QImage b = randomImage(23, 17, fb, 11, translucent, &a);
+        const PixelComparison got = comparePixels(a, b), want = byDefinition(a, b);
+        const std::string what = std::to_string(fa) + " against " + std::to_string(fb) + (translucent ? ", translucent" : "");
+        EXPECT_EQ(got.rms, want.rms) << what;
+        EXPECT_EQ(got.maxDifference, want.maxDifference) << what;
+        EXPECT_EQ(got.differingPixels, want.differingPixels) << what;
+        EXPECT_EQ(got.differingFraction, want.differingFraction) << what;
+        EXPECT_EQ(got.changedRegion, want.changedRegion) << what;
+        // The diff image of the images as given and of their RGBA8888 conversions: one image.
+        const QImage diff = differenceImage(a, b), converted = differenceImage(a.convertToFormat(QImage::Format_RGBA8888),
+                                                                                b.convertToFormat(QImage::Format_RGBA8888));
+        EXPECT_EQ(diff, converted) << what;
+        EXPECT_EQ(differenceImage(a, b, got), diff) << what;
+      }
+}
+
+TEST(ComparePixels, AnImageAgainstItselfOrItsCopyIsIdentical) {
+  const QImage a = randomImage(40, 30, QImage::Format_RGB32, 3, false);
+  QImage copy = a.copy();
+  for (const QImage* other : {&a, static_cast<const QImage*>(&copy)}) {
+    const PixelComparison p = comparePixels(a, *other);
+    EXPECT_TRUE(p.sameSize);
+    EXPECT_EQ(p.rms, 0.0);
+    EXPECT_EQ(p.differingPixels, 0);
+    EXPECT_TRUE(p.changedRegion.isEmpty());
+  }
+  // RGB32 ignores the byte of alpha: 0x00 there is opaque black, as in its conversion.
+  reinterpret_cast<quint32*>(copy.scanLine(5))[5] &= 0x00ffffffu;
+  EXPECT_EQ(comparePixels(a, copy).differingPixels, 0);
+  EXPECT_EQ(differenceImage(a, copy), differenceImage(a, a));
+  reinterpret_cast<quint32*>(copy.scanLine(6))[6] ^= 0x00010000u;
+  EXPECT_EQ(comparePixels(a, copy).differingPixels, 1);
 }
 
 }  // namespace
