@@ -11,6 +11,7 @@
 
 #include <QByteArray>
 #include <QImage>
+#include <QSizeF>
 #include <QString>
 
 namespace Poppler {
@@ -51,13 +52,30 @@ class FigureFile {
   int pageCount() const;
   /// Page `index` (0-based) as an image: the PNG itself, or the PDF page rasterised at kPdfDpi.
   QImage page(int index) const;
+  /// The same image, drawn from a Poppler document of its own: the pages of one file may be
+  /// rasterised on several threads at once (a Poppler document serves one thread at a time).
+  QImage separatePage(int index) const;
+  /// The size in points of PDF page `index` as it is drawn (its crop box, turned by its
+  /// /Rotate); invalid for a PNG or a page Poppler cannot find. Pages of one size in points are
+  /// rasterised to images of one size in pixels.
+  QSizeF pagePoints(int index) const;
 
  private:
+  QImage pageOf(Poppler::Document* pdf, int index) const;
+
   QString path_;
   FigureKind kind_ = FigureKind::png;
   QByteArray bytes_;
   std::unique_ptr<Poppler::Document> pdf_;
 };
+
+/// Whether two figure files draw the same pages, so that one's images stand for the other's:
+/// the same bytes, or two PDFs of one length whose bytes differ only in digits inside the
+/// strings of the document information dictionary (the object the trailer's /Info names, with
+/// no keys but Title, Author, Subject, Keywords, Creator, Producer, CreationDate, ModDate and
+/// Trapped), which no page draws. Qt writes /CreationDate from the clock: a report drawn twice
+/// differs there alone.
+bool sameDrawing(const FigureFile& a, const FigureFile& b);
 
 /// The kind of the figure at `path` by its content (and its name, when it ends in .png or
 /// .pdf, which must agree). Throws FigureFileError.

@@ -3,6 +3,8 @@
 // that are no figures, missing files), and PDF pages rasterised in process.
 
 #include <functional>
+#include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -57,11 +59,12 @@ TEST(FigureFile, FilesThatAreNoFiguresAreRefusedWithTheirName) {
 }
 
 /// A one-page PDF of a figure, as koopinv writes them.
-QByteArray figurePdf(const QString& path, const std::function<void(QCustomPlot&)>& draw) {
+QByteArray figurePdf(const QString& path, const std::function<void(QCustomPlot&)>& draw,
+                     const QDateTime& date = QDateTime(QDate(2026, 1, 2), QTime(3, 4, 5), Qt::UTC)) {
   QCustomPlot plot;
   plot.resize(style().logicalSize);
   draw(plot);
-  savePdf(plot, path, style().logicalSize, QStringLiteral("test"), QDateTime(QDate(2026, 1, 2), QTime(3, 4, 5), Qt::UTC));
+  savePdf(plot, path, style().logicalSize, QStringLiteral("test"), date);
   QFile file(path);
   EXPECT_TRUE(file.open(QIODevice::ReadOnly));
   return file.readAll();
@@ -95,6 +98,65 @@ TEST(FigureFile, PdfPagesAreRasterisedAt100DpiAndDeterministically) {
   ASSERT_EQ(changed.pages.size(), 1u);
   EXPECT_GT(changed.pages[0].pixels.rms, kDefaultTolerance);
   EXPECT_FALSE(changed.pages[0].diffPng.isEmpty());
+}
+
+TEST(SameDrawing, AFigureDrawnAgainLaterDrawsTheSamePagesAndNoOtherChangeDoes) {
+  const QTemporaryDir dir;
+  const auto draw = [](QCustomPlot& plot) {
+    plot.addGraph();
+    plot.graph(0)->setData({0, 1, 2, 3}, {0, 1, 0, 1});
+  };
+  const QString a = dir.filePath(QStringLiteral("a.pdf")), b = dir.filePath(QStringLiteral("b.pdf"));
+  const QByteArray first = figurePdf(a, draw);
+  const QByteArray later = figurePdf(b, draw, QDateTime(QDate(2027, 11, 29), QTime(23, 58, 59), Qt::UTC));
+  ASSERT_EQ(first.size(), later.size());
+  ASSERT_NE(first, later);  // the creation date
+  EXPECT_TRUE(sameDrawing(FigureFile(a), FigureFile(b)));
+  EXPECT_EQ(FigureFile(a).page(0), FigureFile(b).page(0));  // what it stands for
+  EXPECT_TRUE(sameDrawing(FigureFile(a), FigureFile(a)));
+
+  // Any other change, even of one byte, is not known to draw the same: it is rasterised.
+  const auto changed = [&](const QString& name, qsizetype at, char to) {
+    QByteArray bytes = later;
+    bytes[at] = to;
+    const QString path = dir.filePath(name);
+    writeFile(path, bytes);
+    return sameDrawing(FigureFile(a), FigureFile(path));
+  };
+  const qsizetype date = later.indexOf("/CreationDate (D:") + 17;
+  ASSERT_GT(date, 17);
+  EXPECT_FALSE(changed(QStringLiteral("letter.pdf"), date + 3, 'x'));   // a digit of the date to a letter
+  const qsizetype length = later.indexOf("/Length ") + 8;
+  ASSERT_GT(length, 8);
+  EXPECT_FALSE(changed(QStringLiteral("length.pdf"), length, later[length] == '1' ? '2' : '1'));  // a digit elsewhere
+  const qsizetype producer = later.indexOf("/Producer (") + 11;
+  ASSERT_GT(producer, 11);
+  EXPECT_FALSE(changed(QStringLiteral("producer.pdf"), producer + 4, '7'));  // inside the dictionary, not a digit
+  QByteArray longer = later;
+  longer.insert(date, '1');
+  writeFile(dir.filePath(QStringLiteral("longer.pdf")), longer);
+  EXPECT_FALSE(sameDrawing(FigureFile(a), FigureFile(dir.filePath(QStringLiteral("longer.pdf")))));
+
+  // PNG files: the same bytes, or not.
+  const QString x = dir.filePath(QStringLiteral("x.png")), y = dir.filePath(QStringLiteral("y.png")), z = dir.filePath(QStringLiteral("z.png"));
+  writeFile(x, pngBytes(filled(20, 10, Qt::darkCyan)));
+  writeFile(y, pngBytes(filled(20, 10, Qt::darkCyan)));
+  writeFile(z, pngBytes(filled(20, 10, Qt::darkRed)));
+  EXPECT_TRUE(sameDrawing(FigureFile(x), FigureFile(y)));
+  EXPECT_FALSE(sameDrawing(FigureFile(x), FigureFile(z)));
+  EXPECT_FALSE(sameDrawing(FigureFile(x), FigureFile(a)));
+}
+
+TEST(FigureFile, PagesDrawnFromSeparateDocumentsOnSeveralThreadsAreThePages) {
+  const QTemporaryDir dir;
+  const QString path = dir.filePath(QStringLiteral("pages.pdf"));
+  testing::writePdf(path, {Qt::red, Qt::darkGreen, Qt::blue, Qt::yellow, Qt::black, Qt::cyan});
+  const FigureFile file(path);
+  std::vector<QImage> pages(static_cast<std::size_t>(file.pageCount()));
+  std::vector<std::thread> threads;
+  for (std::size_t i = 0; i < pages.size(); ++i) threads.emplace_back([&, i] { pages[i] = file.separatePage(static_cast<int>(i)); });
+  for (std::thread& t : threads) t.join();
+  for (std::size_t i = 0; i < pages.size(); ++i) EXPECT_EQ(pages[i], file.page(static_cast<int>(i))) << i;
 }
 
 }  // namespace
