@@ -2,7 +2,9 @@
 #include "reports/compare/directory_comparison.h"
 
 #include <algorithm>
+#include <optional>
 #include <set>
+#include <thread>
 
 #include <QCollator>
 #include <QDir>
@@ -11,7 +13,9 @@
 #include <QLocale>
 
 #include "common/errors.h"
+#include "core/work_pool.h"
 #include "reports/base/sidecar.h"
+#include "reports/compare/ordered_work.h"
 
 namespace koopinv::reports {
 namespace {
@@ -97,11 +101,11 @@ int rank(SummaryEntry::Status status) {
   return 5;
 }
 
-SummaryEntry entryOf(const FigurePair& pair, const CompareOptions& options) {
+SummaryEntry entryOf(const FigurePair& pair, const CompareOptions& options, WorkPool* pool, SidecarCache& sidecars) {
   SummaryEntry entry;
   entry.path = pair.path;
   if (pair.inReference && pair.inNew) {
-    entry.comparison = compareFigureFiles(pair.reference, pair.candidate, options);
+    entry.comparison = compareFigureFiles(pair.reference, pair.candidate, options, pool, &sidecars);
     entry.status = statusOf(*entry.comparison);
   } else {
     entry.status = pair.inReference ? SummaryEntry::Status::missingInNew : SummaryEntry::Status::extraInNew;
@@ -109,6 +113,20 @@ SummaryEntry entryOf(const FigurePair& pair, const CompareOptions& options) {
     entry.onlySide = pagesOf(entry.onlySidePath, options.keepImages);
   }
   return entry;
+}
+
+/// The figures compared on a pool of options.threads threads (0: one per core), pages of one
+/// figure too: the entries in the order of `figures`, the same whatever the threads. Of figures
+/// that cannot be compared, the first one's problem is thrown, as when compared one by one.
+std::vector<SummaryEntry> entriesOf(const std::vector<FigurePair>& figures, const CompareOptions& options) {
+  const int threads = options.threads > 0 ? options.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::optional<WorkPool> pool;
+  if (threads > 1 && !figures.empty()) pool.emplace(threads);
+  WorkPool* const used = pool ? &*pool : nullptr;
+  SidecarCache sidecars;
+  std::vector<SummaryEntry> entries(figures.size());
+  forEachInOrder(used, figures.size(), [&](std::size_t i) { entries[i] = entryOf(figures[i], options, used, sidecars); });
+  return entries;
 }
 
 }  // namespace
@@ -175,18 +193,20 @@ ComparisonSummary compareInputs(const QString& reference, const QString& candida
   summary.tolerance = options.tolerance;
   summary.dataTolerance = options.dataTolerance;
   summary.directories = newKind == InputKind::directory;
+  std::vector<FigurePair> figures;
+  if (summary.directories) {
+    DirectoryPairing pairing = pairDirectories(reference, candidate, skip);
+    summary.missingFiles = pairing.missing;
+    summary.extraFiles = pairing.extra;
+    summary.ignoredFiles = pairing.ignored;
+    figures = std::move(pairing.figures);
+  } else {
+    const QString name = QFileInfo(candidate).fileName();
+    figures.push_back({name, reference, candidate, referenceExists, true});
+    if (!referenceExists) summary.extraFiles << name;
+  }
   try {
-    if (summary.directories) {
-      const DirectoryPairing pairing = pairDirectories(reference, candidate, skip);
-      summary.missingFiles = pairing.missing;
-      summary.extraFiles = pairing.extra;
-      summary.ignoredFiles = pairing.ignored;
-      for (const FigurePair& pair : pairing.figures) summary.entries.push_back(entryOf(pair, options));
-    } else {
-      const QString name = QFileInfo(candidate).fileName();
-      summary.entries.push_back(entryOf({name, reference, candidate, referenceExists, true}, options));
-      if (!referenceExists) summary.extraFiles << name;
-    }
+    summary.entries = entriesOf(figures, options);
   } catch (const FigureFileError& error) {
     badInput(QString::fromUtf8(error.what()));
   }

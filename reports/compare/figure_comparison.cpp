@@ -2,13 +2,17 @@
 #include "reports/compare/figure_comparison.h"
 
 #include <algorithm>
+#include <exception>
+#include <memory>
 
 #include <QFileInfo>
 #include <QImage>
 #include <QSize>
 
 #include "common/shortest_text.h"
+#include "core/work_pool.h"
 #include "reports/base/sidecar.h"
+#include "reports/compare/ordered_work.h"
 
 namespace koopinv::reports {
 namespace {
@@ -28,7 +32,82 @@ QString rmsText(double rms, double tolerance) {
   return (rms > tolerance) != (text.toDouble() > tolerance) ? shortestText(rms) : text;
 }
 
+namespace {
+
+/// The sidecars of a figure pair compared, or why they cannot be; read (through `cache` when
+/// there is one) before the pages are, the failure kept until the pages are compared.
+struct SidecarOutcome {
+  QString referenceSidecar, newSidecar;
+  std::optional<DataComparison> data;
+  QString problem;
+  std::exception_ptr error;
+};
+
+SidecarOutcome sidecarsOf(const QString& reference, const QString& candidate, double dataTolerance, SidecarCache* cache) {
+  SidecarOutcome outcome;
+  const auto read = [&](const QString& path) {
+    if (cache) return cache->read(path);
+    QJsonObject document = readSidecar(path);
+    std::vector<SidecarSeries> series = sidecarSeries(document, path);
+    return std::make_shared<const CheckedSidecar>(CheckedSidecar{std::move(document), std::move(series)});
+  };
+  try {
+    const QString sideA = sidecarPath(reference), sideB = sidecarPath(candidate);
+    const bool hasA = QFileInfo(sideA).isFile(), hasB = QFileInfo(sideB).isFile();
+    if (hasA) outcome.referenceSidecar = sideA;
+    if (hasB) outcome.newSidecar = sideB;
+    if (hasA && hasB) {
+      // The new sidecar is read first: of two that cannot be read, its problem is the one told.
+      const std::shared_ptr<const CheckedSidecar> b = read(sideB);
+      const std::shared_ptr<const CheckedSidecar> a = read(sideA);
+      outcome.data = compareSidecars(*a, *b, dataTolerance);
+      if (outcome.data->verdict == DataVerdict::differs) outcome.problem = QStringLiteral("data differs");
+    } else if (hasA) {
+      read(sideA);
+      outcome.problem = QStringLiteral("no sidecar beside the new figure (the reference has %1)").arg(sideA);
+    } else if (hasB) {
+      read(sideB);
+      outcome.problem = QStringLiteral("no sidecar beside the reference (the new figure has %1)").arg(sideB);
+    }
+  } catch (...) {
+    outcome.error = std::current_exception();
+  }
+  return outcome;
+}
+
+/// Page `index` of two figure files compared; `same`: they draw the same pages (sameDrawing),
+/// so the reference's page stands for both; `keepThumbnail`: a page found identical keeps one.
+/// `separate`: the page is drawn from documents of its own, as on a thread of a pool.
+PageComparison comparedPage(const FigureFile& a, const FigureFile& b, int index, bool same, bool keepThumbnail,
+                            const CompareOptions& options, bool separate) {
+  const QImage x = separate ? a.separatePage(index) : a.page(index);
+  const QImage y = same ? x : separate ? b.separatePage(index) : b.page(index);
+  PageComparison page;
+  page.page = index + 1;
+  page.pixels = comparePixels(x, y);
+  page.withinTolerance = page.pixels.sameSize && page.pixels.rms <= options.tolerance;
+  const bool identical = page.pixels.sameSize && page.pixels.differingPixels == 0;
+  if (page.pixels.sameSize && !identical) page.diffPng = pngBytes(differenceImage(x, y, page.pixels));
+  if (options.keepImages) {
+    if (identical) {
+      if (keepThumbnail) page.images.thumbnail = thumbnail(y);
+    } else {
+      page.images.reference = a.kind() == FigureKind::png ? a.bytes() : pngBytes(x);
+      page.images.candidate = b.kind() == FigureKind::png ? b.bytes() : pngBytes(y);
+      page.images.diff = page.diffPng;
+    }
+  }
+  return page;
+}
+
+}  // namespace
+
 FigureComparison compareFigureFiles(const QString& reference, const QString& candidate, const CompareOptions& options) {
+  return compareFigureFiles(reference, candidate, options, nullptr, nullptr);
+}
+
+FigureComparison compareFigureFiles(const QString& reference, const QString& candidate, const CompareOptions& options, WorkPool* pool,
+                                    SidecarCache* sidecars) {
   const FigureFile a(reference);
   const FigureFile b(candidate);
   if (a.kind() != b.kind())
@@ -47,48 +126,56 @@ FigureComparison compareFigureFiles(const QString& reference, const QString& can
   if (result.referencePages != result.newPages)
     result.problems << QStringLiteral("%1 pages -> %2 pages").arg(result.referencePages).arg(result.newPages);
   const bool paged = a.kind() == FigureKind::pdf && std::max(result.referencePages, result.newPages) > 1;
-  for (int i = 0; i < std::min(result.referencePages, result.newPages); ++i) {
-    const QImage x = a.page(i), y = b.page(i);
-    PageComparison page;
-    page.page = i + 1;
-    page.pixels = comparePixels(x, y);
-    page.withinTolerance = page.pixels.sameSize && page.pixels.rms <= options.tolerance;
+
+  // The sidecars first (their failure told after the pages', as when read last): when the files
+  // draw the same pages, the data alone decides whether the summary page shows every page or
+  // only the first (summary_page.h), and so which thumbnails are made.
+  const SidecarOutcome side = sidecarsOf(reference, candidate, options.dataTolerance, sidecars);
+  const bool same = sameDrawing(a, b);
+  const bool shownWhole =
+      !same || side.error || !side.problem.isEmpty() || (side.data && side.data->verdict != DataVerdict::identical);
+
+  // Of two files that draw the same pages and are shown by their first page alone, a later page
+  // of the first one's size in points is identical, and of its size in pixels, undrawn.
+  const std::size_t common = static_cast<std::size_t>(std::min(result.referencePages, result.newPages));
+  std::vector<char> drawn(common, 1);
+  if (same && !shownWhole && a.kind() == FigureKind::pdf) {
+    const QSizeF first = a.pagePoints(0);
+    for (std::size_t i = 1; i < common; ++i) {
+      const QSizeF size = a.pagePoints(static_cast<int>(i));
+      drawn[i] = !(first.isValid() && size.width() == first.width() && size.height() == first.height());
+    }
+  }
+  // Every other page on its own; the failure of the first page that fails is the one thrown.
+  std::vector<PageComparison> pages(common);
+  const bool separate = pool && pool->threads() > 1 && std::count(drawn.begin(), drawn.end(), 1) > 1;
+  forEachInOrder(separate ? pool : nullptr, common, [&](std::size_t i) {
+    if (drawn[i]) pages[i] = comparedPage(a, b, static_cast<int>(i), same, i == 0 || shownWhole, options, separate);
+  });
+  for (std::size_t i = 0; i < common; ++i) {
+    if (drawn[i]) continue;
+    pages[i].page = static_cast<int>(i) + 1;
+    pages[i].pixels.referenceSize = pages[i].pixels.newSize = pages.front().pixels.newSize;
+    pages[i].pixels.sameSize = true;
+    pages[i].withinTolerance = pages[i].pixels.rms <= options.tolerance;
+  }
+  for (PageComparison& page : pages) {
     const QString where = paged ? QStringLiteral("page %1: ").arg(page.page) : QString();
     if (!page.pixels.sameSize) {
       result.problems << where + QStringLiteral("size %1 -> %2").arg(sizeText(page.pixels.referenceSize), sizeText(page.pixels.newSize));
     } else if (!page.withinTolerance) {
       result.problems << where + QStringLiteral("RMS %1 > %2").arg(rmsText(page.pixels.rms, options.tolerance), shortestText(options.tolerance));
     }
-    const bool identical = page.pixels.sameSize && page.pixels.differingPixels == 0;
-    if (page.pixels.sameSize && !identical) page.diffPng = pngBytes(differenceImage(x, y));
-    if (options.keepImages) {
-      if (identical) {
-        page.images.thumbnail = thumbnail(y);
-      } else {
-        page.images.reference = a.kind() == FigureKind::png ? a.bytes() : pngBytes(x);
-        page.images.candidate = b.kind() == FigureKind::png ? b.bytes() : pngBytes(y);
-        page.images.diff = page.diffPng;
-      }
-    }
-    result.pixelsIdentical = result.pixelsIdentical && identical;
+    result.pixelsIdentical = result.pixelsIdentical && page.pixels.sameSize && page.pixels.differingPixels == 0;
     result.pixelsWithinTolerance = result.pixelsWithinTolerance && page.withinTolerance;
     result.pages.push_back(std::move(page));
   }
 
-  const QString sideA = sidecarPath(reference), sideB = sidecarPath(candidate);
-  const bool hasA = QFileInfo(sideA).isFile(), hasB = QFileInfo(sideB).isFile();
-  if (hasA) result.referenceSidecar = sideA;
-  if (hasB) result.newSidecar = sideB;
-  if (hasA && hasB) {
-    result.data = compareSidecars(readSidecar(sideA), readSidecar(sideB), options.dataTolerance);
-    if (result.data->verdict == DataVerdict::differs) result.problems << QStringLiteral("data differs");
-  } else if (hasA) {
-    readSidecar(sideA);
-    result.problems << QStringLiteral("no sidecar beside the new figure (the reference has %1)").arg(sideA);
-  } else if (hasB) {
-    readSidecar(sideB);
-    result.problems << QStringLiteral("no sidecar beside the reference (the new figure has %1)").arg(sideB);
-  }
+  if (side.error) std::rethrow_exception(side.error);
+  result.referenceSidecar = side.referenceSidecar;
+  result.newSidecar = side.newSidecar;
+  result.data = side.data;
+  if (!side.problem.isEmpty()) result.problems << side.problem;
   result.differs = !result.problems.isEmpty();
   return result;
 }

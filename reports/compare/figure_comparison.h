@@ -19,12 +19,17 @@
 #include "reports/compare/pixel_comparison.h"
 #include "reports/compare/sidecar_comparison.h"
 
+namespace koopinv {
+class WorkPool;
+}
+
 namespace koopinv::reports {
 
 struct CompareOptions {
   double tolerance = kDefaultTolerance;  ///< RMS, 0-255
   double dataTolerance = 0.0;            ///< absolute, on the sidecars' values
   bool keepImages = true;                ///< encode the images for the summary page
+  int threads = 0;                       ///< for compareInputs: 0 one per core; the result is the same with any
 };
 
 /// The images of one page for the summary page, PNG-encoded; empty when not kept.
@@ -60,6 +65,16 @@ struct FigureComparison {
 /// Compares a figure file with its reference, pages and sidecars (when beside the files).
 /// Throws FigureFileError for either file, InputError (readSidecar) for either sidecar.
 FigureComparison compareFigureFiles(const QString& reference, const QString& candidate, const CompareOptions& options);
+
+/// The same comparison, its pages compared on `pool` (none: on the calling thread, in order)
+/// and its sidecars read through `sidecars` (none: read here). Two files that draw the same
+/// pages (sameDrawing) have each page drawn once, from the reference; of an identical figure
+/// the summary page shows the first page alone, so unless their data differ the later pages of
+/// two such files are drawn only when their size in points is not the first page's (else they
+/// are identical and of its size in pixels). The result, and the problem thrown when several
+/// exist, are the same with any pool.
+FigureComparison compareFigureFiles(const QString& reference, const QString& candidate, const CompareOptions& options, WorkPool* pool,
+                                    SidecarCache* sidecars);
 
 /// The verdict of a comparison in words, one line each, as `koopinv compare` prints it and the
 /// summary page shows it: the pixels (per page of a PDF), the data, the notes.

@@ -9,6 +9,7 @@
 
 #include <QStringList>
 
+#include "common/files.h"
 #include "common/json_text.h"
 #include "reports/base/sidecar.h"
 
@@ -73,10 +74,18 @@ QString dataVerdictName(DataVerdict verdict) {
 }
 
 DataComparison compareSidecars(const QJsonObject& reference, const QJsonObject& candidate, double dataTolerance) {
+  CheckedSidecar a{reference, sidecarSeries(reference, QStringLiteral("reference sidecar"))};
+  CheckedSidecar b{candidate, sidecarSeries(candidate, QStringLiteral("new sidecar"))};
+  return compareSidecars(a, b, dataTolerance);
+}
+
+DataComparison compareSidecars(const CheckedSidecar& referenceSidecar, const CheckedSidecar& candidateSidecar, double dataTolerance) {
+  const QJsonObject& reference = referenceSidecar.document;
+  const QJsonObject& candidate = candidateSidecar.document;
+  const std::vector<SidecarSeries>& a = referenceSidecar.series;
+  const std::vector<SidecarSeries>& b = candidateSidecar.series;
   DataComparison result;
   result.dataTolerance = dataTolerance;
-  const std::vector<SidecarSeries> a = sidecarSeries(reference, QStringLiteral("reference sidecar"));
-  const std::vector<SidecarSeries> b = sidecarSeries(candidate, QStringLiteral("new sidecar"));
   std::map<QString, const SidecarSeries*> byName;
   for (const SidecarSeries& s : b) byName[s.name] = &s;
   bool identical = true, comparable = true;
@@ -140,6 +149,38 @@ DataComparison compareSidecars(const QJsonObject& reference, const QJsonObject& 
   }
   result.notes = notesOf(reference, candidate);
   return result;
+}
+
+std::shared_ptr<const CheckedSidecar> SidecarCache::read(const QString& path) {
+  std::shared_ptr<Slot> slot;
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    std::shared_ptr<Slot>& found = byPath_[path];
+    if (!found) found = std::make_shared<Slot>();
+    slot = found;
+  }
+  std::call_once(slot->once, [&] {
+    try {
+      // readSidecar reads the file first: the same failure, if it cannot be read.
+      const QByteArray bytes = readNamedFile(path);
+      {
+        const std::lock_guard<std::mutex> lock(mutex_);
+        if (const auto same = byContent_.find(bytes); same != byContent_.end()) {
+          slot->sidecar = same->second;
+          return;
+        }
+      }
+      QJsonObject document = readSidecar(path);
+      std::vector<SidecarSeries> series = sidecarSeries(document, path);
+      auto sidecar = std::make_shared<const CheckedSidecar>(CheckedSidecar{std::move(document), std::move(series)});
+      const std::lock_guard<std::mutex> lock(mutex_);
+      slot->sidecar = byContent_.emplace(bytes, std::move(sidecar)).first->second;
+    } catch (...) {
+      slot->error = std::current_exception();
+    }
+  });
+  if (slot->error) std::rethrow_exception(slot->error);
+  return slot->sidecar;
 }
 
 }  // namespace koopinv::reports

@@ -16,11 +16,18 @@
 /// compared too and reported as notes: they explain a pixel change without a data change, and
 /// are not differences by themselves.
 
+#include <exception>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <optional>
 #include <vector>
 
+#include <QByteArray>
 #include <QJsonObject>
 #include <QString>
+
+#include "reports/base/sidecar.h"
 
 namespace koopinv::reports {
 
@@ -61,5 +68,33 @@ struct DataComparison {
 /// Compares two sidecars read by readSidecar. `dataTolerance` >= 0 is absolute. Throws
 /// InputError (sidecarSeries) when either is not a sidecar.
 DataComparison compareSidecars(const QJsonObject& reference, const QJsonObject& candidate, double dataTolerance);
+
+/// A sidecar read and checked by readSidecar, with its series (sidecarSeries).
+struct CheckedSidecar {
+  QJsonObject document;
+  std::vector<SidecarSeries> series;
+};
+
+/// The same comparison, of sidecars whose series are decoded already.
+DataComparison compareSidecars(const CheckedSidecar& reference, const CheckedSidecar& candidate, double dataTolerance);
+
+/// The sidecars of one comparison of REF and NEW, each read once although a PNG and a PDF
+/// figure share theirs, and decoded once for every content (REF and NEW often hold the same
+/// bytes). Safe to use from several threads at once.
+class SidecarCache {
+ public:
+  /// readSidecar(path) with its series; throws what readSidecar throws, every time it is asked.
+  std::shared_ptr<const CheckedSidecar> read(const QString& path);
+
+ private:
+  struct Slot {
+    std::once_flag once;
+    std::shared_ptr<const CheckedSidecar> sidecar;
+    std::exception_ptr error;
+  };
+  std::mutex mutex_;
+  std::map<QString, std::shared_ptr<Slot>> byPath_;
+  std::map<QByteArray, std::shared_ptr<const CheckedSidecar>> byContent_;
+};
 
 }  // namespace koopinv::reports

@@ -4,6 +4,7 @@
 // and the text and JSON that koopinv compare prints of it.
 
 #include <stdexcept>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -16,6 +17,7 @@
 #include "common/errors.h"
 #include "reports/compare/comparison_folder.h"
 #include "reports/compare/comparison_text.h"
+#include "reports/compare/figure_file.h"
 #include "reports/compare/summary_page.h"
 #include "tests/reports/compare/compare_test_support.h"
 
@@ -107,6 +109,106 @@ TEST(ComparisonText, TheJsonNamesTheDiffImagesWritten) {
   // Without a folder (--update), no diff image is named.
   EXPECT_TRUE(entryJson(c.summary.entries[0], QString())[QStringLiteral("pages")][0][QStringLiteral("diff_image")].isNull());
   EXPECT_FALSE(entryJson(c.summary.entries[0], QStringLiteral("out"))[QStringLiteral("pages")][0][QStringLiteral("diff_image")].isNull());
+}
+
+/// `pdf` with its creation date set to another time, digit for digit: a report drawn again later.
+QByteArray drawnLater(QByteArray pdf) {
+  const qsizetype at = pdf.indexOf("/CreationDate (D:") + 17;
+  EXPECT_GT(at, 17);
+  const QByteArray later = "20991231235959";
+  for (qsizetype i = 0; i < later.size(); ++i)
+    if (pdf[at + i] >= '0' && pdf[at + i] <= '9') pdf[at + i] = later[i];
+  return pdf;
+}
+
+/// REF and NEW with a figure of every kind of outcome, sidecars shared, equal and differing.
+struct EveryOutcome {
+  QTemporaryDir dir;
+  QString ref = dir.filePath(QStringLiteral("ref")), next = dir.filePath(QStringLiteral("new"));
+  QString in(const QString& side, const char* name) const { return QDir(side).filePath(QString::fromLatin1(name)); }
+  void both(const char* name, const QByteArray& a, const QByteArray& b) const {
+    writeFileIn(in(ref, name), a);
+    writeFileIn(in(next, name), b);
+  }
+  EveryOutcome() {
+    const QByteArray grey = pngBytes(filled(30, 20, Qt::gray));
+    QImage dotted = filled(30, 20, Qt::gray);
+    dotted.setPixelColor(4, 5, Qt::red);
+    const QByteArray sameData = QJsonDocument(testing::sidecar({{"y", {1.0, 2.0}}})).toJson();
+    const QByteArray otherData = QJsonDocument(testing::sidecar({{"y", {1.0, 2.5}}})).toJson();
+    both("a-same.png", grey, grey);
+    both("a-same.json", sameData, sameData);
+    testing::writePdf(in(ref, "b-redrawn.pdf"), {Qt::white, Qt::blue, Qt::green});
+    const QByteArray pdf = testing::fileBytes(in(ref, "b-redrawn.pdf")).value();
+    both("b-redrawn.pdf", pdf, drawnLater(pdf));
+    both("b-redrawn.json", sameData, sameData);
+    both("c-redrawn-data.pdf", pdf, drawnLater(pdf));
+    both("c-redrawn-data.json", sameData, otherData);
+    testing::writePdf(in(ref, "d-page.pdf"), {Qt::white, Qt::blue, Qt::green});
+    testing::writePdf(in(next, "d-page.pdf"), {Qt::white, Qt::red, Qt::green});
+    testing::writePdf(in(ref, "e-pages.pdf"), {Qt::white, Qt::blue});
+    testing::writePdf(in(next, "e-pages.pdf"), {Qt::white, Qt::blue, Qt::green});
+    both("f-dot.png", grey, pngBytes(dotted));
+    both("f-dot.pdf", pdf, pdf);
+    both("f-dot.json", sameData, otherData);  // one sidecar for the PNG and the PDF
+    both("g-size.png", grey, pngBytes(filled(30, 21, Qt::gray)));
+    writeFileIn(in(ref, "h-missing.png"), grey);
+    testing::writePdf(in(next, "i-extra.pdf"), {Qt::white, Qt::blue});
+  }
+};
+
+TEST(ComparisonOutput, AnyNumberOfThreadsGivesTheSameTextJsonAndSummaryPage) {
+  const EveryOutcome e;
+  const auto outputs = [&](int threads) {
+    CompareOptions options;
+    options.threads = threads;
+    const ComparisonSummary summary = compareInputs(e.ref, e.next, options, QString(), false);
+    return std::vector<QByteArray>{comparisonText(summary, QStringLiteral("out"), QStringLiteral("out/index.html")).toUtf8(),
+                                   QJsonDocument(comparisonJson(summary, QStringLiteral("out"), QStringLiteral("out/index.html"))).toJson(),
+                                   summaryHtml(summary)};
+  };
+  const std::vector<QByteArray> one = outputs(1);
+  for (const int threads : {2, 3, 4})
+    for (std::size_t k = 0; k < one.size(); ++k) EXPECT_EQ(outputs(threads)[k], one[k]) << threads << " threads, output " << k;
+
+  // Drawn again later: identical, every page of the size it is drawn at; with other data, every
+  // page shown (with a thumbnail).
+  const ComparisonSummary summary = compareInputs(e.ref, e.next, {}, QString(), false);
+  const FigureFile drawn(e.in(e.ref, "b-redrawn.pdf"));
+  for (const SummaryEntry& entry : summary.entries) {
+    if (entry.path == QStringLiteral("b-redrawn.pdf")) {
+      EXPECT_EQ(entry.status, SummaryEntry::Status::identical);
+      ASSERT_EQ(entry.comparison->pages.size(), 3u);
+      for (int i = 0; i < 3; ++i) {
+        const PageComparison& page = entry.comparison->pages[static_cast<std::size_t>(i)];
+        EXPECT_EQ(page.page, i + 1);
+        EXPECT_EQ(page.pixels.newSize, drawn.page(i).size()) << i;
+        EXPECT_EQ(page.pixels.referenceSize, drawn.page(i).size()) << i;
+        EXPECT_TRUE(page.withinTolerance);
+      }
+      EXPECT_FALSE(entry.comparison->pages[0].images.thumbnail.isEmpty());
+    }
+    if (entry.path == QStringLiteral("c-redrawn-data.pdf")) {
+      EXPECT_EQ(entry.status, SummaryEntry::Status::differs);
+      for (const PageComparison& page : entry.comparison->pages) EXPECT_FALSE(page.images.thumbnail.isEmpty()) << page.page;
+    }
+  }
+}
+
+TEST(ComparisonOutput, OfSeveralFiguresThatCannotBeComparedTheFirstIsToldWithAnyThreads) {
+  const EveryOutcome e;
+  writeFileIn(e.in(e.next, "a-same.json"), "{not json");                            // a: its sidecar
+  writeFileIn(e.in(e.next, "d-page.pdf"), "%PDF-1.4\n");                            // d: truncated
+  writeFileIn(e.in(e.ref, "g-size.png"), pngBytes(filled(30, 20, Qt::gray)).left(50));  // g: truncated
+  const auto message = [&](int threads) {
+    CompareOptions options;
+    options.threads = threads;
+    return testing::messageOf<InputError>([&] { compareInputs(e.ref, e.next, options, QString(), false); });
+  };
+  const QString first = message(1);
+  EXPECT_TRUE(first.startsWith(e.in(e.next, "a-same.json") + QStringLiteral(": not a JSON document"))) << first.toStdString();
+  for (const int threads : {2, 3, 4})
+    for (int again = 0; again < 3; ++again) EXPECT_EQ(message(threads), first) << threads << " threads";
 }
 
 }  // namespace
