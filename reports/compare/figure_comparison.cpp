@@ -46,10 +46,7 @@ struct SidecarOutcome {
 SidecarOutcome sidecarsOf(const QString& reference, const QString& candidate, double dataTolerance, SidecarCache* cache) {
   SidecarOutcome outcome;
   const auto read = [&](const QString& path) {
-    if (cache) return cache->read(path);
-    QJsonObject document = readSidecar(path);
-    std::vector<SidecarSeries> series = sidecarSeries(document, path);
-    return std::make_shared<const CheckedSidecar>(CheckedSidecar{std::move(document), std::move(series)});
+    return cache ? cache->read(path) : std::make_shared<const CheckedSidecar>(readSidecar(path), path);
   };
   try {
     const QString sideA = sidecarPath(reference), sideB = sidecarPath(candidate);

@@ -37,8 +37,8 @@ enum class FigureKind { png, pdf };
 QString figureKindName(FigureKind kind);
 
 /// A PNG or PDF figure file, checked on opening: a PNG's chunks must reach IEND, a PDF must
-/// end with %%EOF and Poppler must load it. Pages are decoded or rasterised one at a time, so
-/// a long PDF is never held as images all at once. Throws FigureFileError.
+/// end with %%EOF and Poppler must load it. Pages are decoded or rasterised one at a time (one
+/// a thread, with separatePage), so a long PDF is never held as images all at once. Throws FigureFileError.
 class FigureFile {
  public:
   explicit FigureFile(const QString& path);

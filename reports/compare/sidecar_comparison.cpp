@@ -6,7 +6,9 @@
 #include <limits>
 #include <map>
 #include <set>
+#include <utility>
 
+#include <QJsonArray>
 #include <QStringList>
 
 #include "common/files.h"
@@ -73,19 +75,31 @@ QString dataVerdictName(DataVerdict verdict) {
   return QString();
 }
 
+CheckedSidecar::CheckedSidecar(QJsonObject document, QString where) : document_(std::move(document)), where_(std::move(where)) {}
+
+const std::vector<SidecarSeries>& CheckedSidecar::series() const {
+  std::call_once(decoded_, [this] { series_ = sidecarSeries(document_, where_); });
+  return series_;
+}
+
 DataComparison compareSidecars(const QJsonObject& reference, const QJsonObject& candidate, double dataTolerance) {
-  CheckedSidecar a{reference, sidecarSeries(reference, QStringLiteral("reference sidecar"))};
-  CheckedSidecar b{candidate, sidecarSeries(candidate, QStringLiteral("new sidecar"))};
-  return compareSidecars(a, b, dataTolerance);
+  return compareSidecars(CheckedSidecar(reference, QStringLiteral("reference sidecar")), CheckedSidecar(candidate, QStringLiteral("new sidecar")),
+                         dataTolerance);
 }
 
 DataComparison compareSidecars(const CheckedSidecar& referenceSidecar, const CheckedSidecar& candidateSidecar, double dataTolerance) {
-  const QJsonObject& reference = referenceSidecar.document;
-  const QJsonObject& candidate = candidateSidecar.document;
-  const std::vector<SidecarSeries>& a = referenceSidecar.series;
-  const std::vector<SidecarSeries>& b = candidateSidecar.series;
   DataComparison result;
   result.dataTolerance = dataTolerance;
+  if (&referenceSidecar == &candidateSidecar) {
+    // Every series found and equal to itself (a second one of a name is told apart by its
+    // order), every other field too.
+    result.seriesCompared = referenceSidecar.document().value(QStringLiteral("series")).toArray().size();
+    return result;
+  }
+  const QJsonObject& reference = referenceSidecar.document();
+  const QJsonObject& candidate = candidateSidecar.document();
+  const std::vector<SidecarSeries>& a = referenceSidecar.series();
+  const std::vector<SidecarSeries>& b = candidateSidecar.series();
   std::map<QString, const SidecarSeries*> byName;
   for (const SidecarSeries& s : b) byName[s.name] = &s;
   bool identical = true, comparable = true;
@@ -170,9 +184,7 @@ std::shared_ptr<const CheckedSidecar> SidecarCache::read(const QString& path) {
           return;
         }
       }
-      QJsonObject document = readSidecar(path);
-      std::vector<SidecarSeries> series = sidecarSeries(document, path);
-      auto sidecar = std::make_shared<const CheckedSidecar>(CheckedSidecar{std::move(document), std::move(series)});
+      auto sidecar = std::make_shared<const CheckedSidecar>(readSidecar(path), path);
       const std::lock_guard<std::mutex> lock(mutex_);
       slot->sidecar = byContent_.emplace(bytes, std::move(sidecar)).first->second;
     } catch (...) {

@@ -69,21 +69,34 @@ struct DataComparison {
 /// InputError (sidecarSeries) when either is not a sidecar.
 DataComparison compareSidecars(const QJsonObject& reference, const QJsonObject& candidate, double dataTolerance);
 
-/// A sidecar read and checked by readSidecar, with its series (sidecarSeries).
-struct CheckedSidecar {
-  QJsonObject document;
-  std::vector<SidecarSeries> series;
+/// A sidecar document and its series (sidecarSeries), decoded when first asked for, once, on
+/// any thread. `where` names it in the messages of sidecarSeries.
+class CheckedSidecar {
+ public:
+  CheckedSidecar(QJsonObject document, QString where);
+  const QJsonObject& document() const { return document_; }
+  /// Throws what sidecarSeries throws.
+  const std::vector<SidecarSeries>& series() const;
+
+ private:
+  QJsonObject document_;
+  QString where_;
+  mutable std::once_flag decoded_;
+  mutable std::vector<SidecarSeries> series_;
 };
 
-/// The same comparison, of sidecars whose series are decoded already.
+/// The same comparison, of sidecars that may have been decoded already. One sidecar against
+/// itself (the same object, as SidecarCache gives for two files of one content) is identical,
+/// every series compared and no note, without decoding: it must have been checked (readSidecar).
 DataComparison compareSidecars(const CheckedSidecar& reference, const CheckedSidecar& candidate, double dataTolerance);
 
 /// The sidecars of one comparison of REF and NEW, each read once although a PNG and a PDF
-/// figure share theirs, and decoded once for every content (REF and NEW often hold the same
-/// bytes). Safe to use from several threads at once.
+/// figure share theirs, and parsed and decoded once for every content (REF and NEW often hold
+/// the same bytes). Safe to use from several threads at once.
 class SidecarCache {
  public:
-  /// readSidecar(path) with its series; throws what readSidecar throws, every time it is asked.
+  /// readSidecar(path), one object for every path of the same bytes; throws what readSidecar
+  /// throws, every time it is asked.
   std::shared_ptr<const CheckedSidecar> read(const QString& path);
 
  private:

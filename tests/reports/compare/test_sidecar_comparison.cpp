@@ -116,5 +116,26 @@ TEST(CompareSidecars, NotesShowTheFieldsAsCompactJsonShortenedAndAbsent) {
   EXPECT_EQ(d.notes[3].reference.size(), 100);
 }
 
+TEST(CompareSidecars, OneSidecarAgainstItselfIsWhatTwoCopiesOfItGive) {
+  // Two series of one name, NaN and -0: the same verdict, count, differences and notes as two
+  // copies decoded and compared value by value.
+  const QJsonObject document = sidecar({{"default: t", kT}, {"default: y", {0.0, -0.0, std::nan(""), 1.0}}, {"default: y", kY}});
+  const CheckedSidecar one(document, QStringLiteral("one"));
+  const DataComparison itself = compareSidecars(one, one, 0.0);
+  const DataComparison copies = compareSidecars(document, document, 0.0);
+  EXPECT_EQ(itself.verdict, copies.verdict);
+  EXPECT_EQ(itself.verdict, DataVerdict::identical);
+  EXPECT_EQ(itself.seriesCompared, copies.seriesCompared);
+  EXPECT_EQ(itself.seriesCompared, 3);
+  EXPECT_EQ(itself.maxAbsDifference, copies.maxAbsDifference);
+  EXPECT_EQ(itself.differences.size(), copies.differences.size());
+  EXPECT_EQ(itself.notes.size(), copies.notes.size());
+  EXPECT_EQ(itself.dataTolerance, copies.dataTolerance);
+  // Decoded when asked for, once: the same values.
+  ASSERT_EQ(one.series().size(), 3u);
+  EXPECT_EQ(one.series()[2].name, QStringLiteral("default: y (2)"));
+  EXPECT_TRUE(std::signbit(one.series()[1].values(1)));
+}
+
 }  // namespace
 }  // namespace koopinv::reports
