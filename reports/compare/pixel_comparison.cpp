@@ -110,12 +110,17 @@ void drawDifference(const Pair& p, const PixelComparison& pixels, QImage& diff) 
   // The region that changed, framed a few pixels outside so the frame hides no change.
   // Its width follows the image's, so that it stays visible when a page shows the image small.
   const int frameWidth = std::max(3, width / 200), margin = 2 * frameWidth;
-  const QRect frame = pixels.changedRegion.isEmpty() ? QRect() : pixels.changedRegion.adjusted(-margin, -margin, margin, margin);
+  const bool framed = !pixels.changedRegion.isEmpty();
+  const QRect frame = framed ? pixels.changedRegion.adjusted(-margin, -margin, margin, margin) : QRect();
   const QRect inner = frame.adjusted(frameWidth, frameWidth, -frameWidth, -frameWidth);
   for (int y = 0; y < height; ++y) {
     const uchar* rowA = p.a.constScanLine(y);
     const uchar* rowB = p.b.constScanLine(y);
     const bool same = sameRow(p, y);
+    // The frame on this row: the pixels of `frame` that are not in `inner` (both valid when
+    // framed, so that QRect::contains is these comparisons).
+    const bool frameRow = framed && y >= frame.top() && y <= frame.bottom();
+    const bool innerRow = frameRow && y >= inner.top() && y <= inner.bottom();
     auto* out = reinterpret_cast<QRgb*>(diff.scanLine(y));
     for (int x = 0; x < width; ++x) {
       int largest = 0;
@@ -126,7 +131,7 @@ void drawDifference(const Pair& p, const PixelComparison& pixels, QImage& diff) 
         out[x] = kDiffStrong;
       } else if (largest > 0) {
         out[x] = kDiffWeak;
-      } else if (frame.contains(x, y) && !inner.contains(x, y)) {
+      } else if (frameRow && x >= frame.left() && x <= frame.right() && !(innerRow && x >= inner.left() && x <= inner.right())) {
         out[x] = kDiffFrame;
       } else {
         // Grey, faded towards white: the figure stays readable behind the changes.
