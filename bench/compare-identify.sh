@@ -133,7 +133,8 @@ timed() {
   # shellcheck disable=SC2046
   (cd "$RUN" && /usr/bin/time -f "%U %S" -o "$WORK/time.out" "$bin" $(args "$s") > /dev/null 2>&1) || true
   local end=$EPOCHREALTIME
-  awk -v a="$start" -v b="$end" '{ printf "%.4f %.2f\n", b - a, $1 + $2 }' "$WORK/time.out"
+  # (GNU time puts "Command exited with non-zero status N" first when the exit code is not 0.)
+  tail -n 1 "$WORK/time.out" | awk -v a="$start" -v b="$end" '{ printf "%.4f %.2f\n", b - a, $1 + $2 }'
 }
 # min, first quartile, median, third quartile, max of the numbers on stdin
 quartiles() {
