@@ -115,15 +115,9 @@ double identificationPeak(const Sizes& z, double held, std::vector<Term>& terms)
   const double O = z.p * z.J;
   const double generation = z.perBasis ? z.L + z.b * z.s + (z.r + 1.0) * z.L : (z.r + 1.0) * z.L;
   const double slot = z.perBasis ? z.b * z.J : z.p * z.J + z.E * z.R;
-  // The last block (all of them when there is one) may simulate its repetitions g at a time,
-  // stacked: a copy of its inputs g times, and batches of g times its rows.
-  const double lastRows = z.E - (z.B - 1.0) * z.b;
-  const double g = stackedRepetitions(static_cast<Eigen::Index>(lastRows), static_cast<Eigen::Index>(z.L), static_cast<int>(z.c));
-  const double stacked = g > 1.0 ? g * lastRows * z.L : 0.0;
-  const double rows = std::max(z.b, g * lastRows);  // of a running simulation
   const double block = z.b * z.L + generation + z.F * slot;
-  const double simulation = 2.0 * rows * z.R + 2.0 * rows * z.n + 3.0 * rows + z.R;
-  const double peak = held * O + z.active * block + stacked + std::min(z.T, z.B * z.F) * simulation;
+  const double simulation = 2.0 * z.b * z.R + 2.0 * z.b * z.n + 3.0 * z.b + z.R;
+  const double peak = held * O + z.active * block + std::min(z.T, z.B * z.F) * simulation;
   terms.push_back(term(z.c * z.E * z.L,
                        {{z.E, kPaperExperiments, z.perBasis ? "operator.N" : "relative_degree"},
                         {z.c, 1.0, "identification.repetitions"},
@@ -190,15 +184,15 @@ CaseCost membersCost(const std::vector<const CaseSpec*>& members, int threads) {
   for (const CaseSpec* spec : members)
     if (spec->identification.repetitions > lead->identification.repetitions) lead = spec;
   const Sizes shared = sizesOf(*lead, threads, lead->identification.repetitions);
-  const double nc = static_cast<double>(members.size());
+  const double k = static_cast<double>(members.size());
 
   CaseCost cost;
   std::vector<Term> terms;
   // Identification holds the running sum and one mean per member of a smaller M.
-  const double identification = shared.koopman ? identificationPeak(shared, nc, terms) : 0.0;
+  const double identification = shared.koopman ? identificationPeak(shared, k, terms) : 0.0;
   if (shared.koopman)
     cost.experiments = static_cast<std::int64_t>(std::max(1, lead->identification.repetitions)) * static_cast<std::int64_t>(shared.E);
-  // The members' fits and tracking, min(T, nc) at once, each at most at its own peak, while the
+  // The members' fits and tracking, min(T, k) at once, each at most at its own peak, while the
   // means of the others wait.
   double finish = 0.0, steps = shared.koopman ? shared.c * shared.E * shared.L : 0.0;
   for (const CaseSpec* spec : members) {
@@ -210,7 +204,7 @@ CaseCost membersCost(const std::vector<const CaseSpec*>& members, int threads) {
     cost.storedSeriesBytes += f.storedSeriesBytes;
     steps += z.Q * z.H;
   }
-  const double after = (nc - 1.0) * shared.p * shared.J * (shared.koopman ? 1.0 : 0.0) + std::min(shared.T, nc) * finish;
+  const double after = (k - 1.0) * shared.p * shared.J * (shared.koopman ? 1.0 : 0.0) + std::min(shared.T, k) * finish;
   cost.workingBytes = bytes(std::max(identification, after));
   cost.experimentSteps = static_cast<std::int64_t>(steps);
 

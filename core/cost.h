@@ -17,18 +17,13 @@
 /// | H      | tracking.horizon / step + 1, the grid points of a tracking run              |
 /// | Q      | test references                                                             |
 /// | T      | threads; b = experimentBlockRows, B = ceil(E / b) blocks, F = repetitionsInFlight |
-/// | g, e   | stackedRepetitions of the last block, whose rows are e = E - (B - 1) b      |
-/// | nc     | the cases of a nest (1 for a case alone)                                    |
 ///
 /// In doubles (8 bytes each), the peak of the three phases of runCase:
 ///
-///     identification   nc p J                                    O (nc = 1; a nest: below)
+///     identification   k p J                                     O (k = 1; a nest: below)
 ///                    + min(T, B) (b L + L + b s + F b J)          inputs of a block in flight,
 ///                                                                its transient, its O^m
-///                    + g e L                                     the last block's e rows stacked
-///                                                                g times (stackedRepetitions)
-///                    + min(T, B F) (2 w R + 2 w n + 3 w + R)      simulateBatch buffers,
-///                                                                w = max(b, g e) experiments
+///                    + min(T, B F) (2 b R + 2 b n + 3 b + R)      simulateBatch buffers
 ///     fit              p J + 4 a q + 4 q^2  (a = max(p, J), q = min(p, J))   O and its SVD
 ///                    (+ 2 a q for a ridge fit, + a q more for holdout)
 ///     tracking         min(T, Q) (H + 2 N s + p (k + 1) + 8 H)   y_d on the shifted grid, a
@@ -36,12 +31,12 @@
 ///                                                                the input and the simulation
 ///     results          Q (5 H + p + q)                           series, K, singular values
 ///
-/// A nest of nc cases that differ only in M (runNest, study.h) simulates the experiments of its
-/// largest M once, c = that M: the identification above with that c and nc means of p x J,
-/// then the fits and tracking of min(T, nc) members at once, each at most at its own peak (the
-/// larger of fit and tracking above), while the other means wait:
+/// A nest of k cases that differ only in M (runNest, study.h) simulates the experiments of its
+/// largest M once, c = that M: the identification above with that c and k means of p x J, then
+/// the fits and tracking of min(T, k) members at once, each at most at its own peak (the larger
+/// of fit and tracking above), while the other means wait:
 ///
-///     after O          (nc - 1) p J + min(T, nc) max_members max(fit, tracking)
+///     after O          (k - 1) p J + min(T, k) max_members max(fit, tracking)
 ///
 /// the working memory is the larger of identification and that; the results and stored bytes
 /// are the members' summed, the experiment-steps c E L + sum_members Q H.

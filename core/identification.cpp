@@ -157,12 +157,9 @@ namespace {
 
 /// The experiments whose inputs are the rows of `inputs` and whose streams are the rows
 /// `rows` (streamRows of the plan, one per input row), repetition m, recorded at `recordAt`.
-/// With `stacked` > 1 the inputs are those of `stacked` repetitions m, m + 1, ... one above the
-/// other (inputs.rows() / stacked rows each, the same rows of `rows`).
 Eigen::MatrixXd simulateRows(const Plant& plant, const Discretisation& discretisation, const Eigen::MatrixXd& inputs,
                              const ExperimentPlan& plan, const std::uint64_t* rows, std::uint64_t seed, int repetition,
-                             const std::vector<Eigen::Index>& recordAt, int stacked = 1) {
-  const Eigen::Index each = inputs.rows() / stacked;
+                             const std::vector<Eigen::Index>& recordAt) {
   BatchRequest request;
   request.inputs = &inputs;
   request.steps = plan.lastStep();  // each experiment runs from x0 to its last reading
@@ -171,8 +168,7 @@ Eigen::MatrixXd simulateRows(const Plant& plant, const Discretisation& discretis
   request.divergenceBound = std::numeric_limits<double>::infinity();
   if (plan.disturbance.active())
     for (Eigen::Index e = 0; e < inputs.rows(); ++e)
-      request.streams.push_back(
-          streamKey(seed, Phase::identification, static_cast<std::uint64_t>(repetition + e / each), rows[e % each]));
+      request.streams.push_back(streamKey(seed, Phase::identification, static_cast<std::uint64_t>(repetition), rows[e]));
   return simulateBatch(plant, discretisation, request).measured;
 }
 
@@ -250,17 +246,6 @@ int repetitionsInFlight(int repetitions, Eigen::Index outputDoubles, int threads
   return static_cast<int>(std::max<Eigen::Index>(1, std::min<Eigen::Index>(inFlight, std::max(repetitions, 1))));
 }
 
-int stackedRepetitions(Eigen::Index blockRows, Eigen::Index gridPoints, int repetitions) {
-  constexpr Eigen::Index width = 8;  // simulateBatch's fused blocks of experiments (simulation.cpp)
-  constexpr Eigen::Index bytes = Eigen::Index{16} << 20;
-  if (blockRows < 1) return 1;
-  Eigen::Index g = 1;
-  while ((g * blockRows) % width != 0) g *= 2;
-  const Eigen::Index doubles = g * blockRows * std::max<Eigen::Index>(gridPoints, 1);
-  if (g == 1 || g > repetitions || doubles * static_cast<Eigen::Index>(sizeof(double)) > bytes) return 1;
-  return static_cast<int>(g);
-}
-
 Eigen::MatrixXd simulatedOutputs(const Plant& plant, const Discretisation& disc, const Reference& training,
                                  const ExperimentPlan& plan, std::uint64_t seed, const ExperimentSchedule& schedule) {
   return std::move(nestedOutputs(plant, disc, training, plan, seed, {plan.repetitions}, schedule).front());
@@ -302,30 +287,16 @@ std::vector<Eigen::MatrixXd> nestedOutputs(const Plant& plant, const Discretisat
     const Eigen::Index first = static_cast<Eigen::Index>(b) * blockRows;
     const Eigen::Index rowCount = std::min(blockRows, experiments - first);
     const Eigen::MatrixXd inputs = experimentInputs(training, plan, first, rowCount);
-    // Repetitions simulated as one batch, their experiments one above the other, so that the
-    // batch fills simulateBatch's blocks; an experiment's numbers do not depend on its batch.
-    const int g = stackedRepetitions(rowCount, plan.lastStep() + 1, count);
-    const Eigen::MatrixXd stacked = g > 1 ? Eigen::MatrixXd(inputs.replicate(g, 1)) : Eigen::MatrixXd();
     // The rows of O this block gives: its own (per-basis), or all of them (shifted).
     const Eigen::Index firstRow = perBasis ? first : 0, targetRows = perBasis ? rowCount : p;
     Eigen::Block<Eigen::MatrixXd> target = O.middleRows(firstRow, targetRows);
     std::vector<Eigen::MatrixXd> outputs(static_cast<std::size_t>(inFlight));
-    const auto keep = [&](std::size_t i, const Eigen::Ref<const Eigen::MatrixXd>& readings) {
-      outputs[i] = perBasis ? Eigen::MatrixXd(readings) : assembleOutputs(plan, readings);  // O^m of the block
-    };
     for (int m0 = 0; m0 < count; m0 += inFlight) {
       const int n = std::min(inFlight, count - m0);
-      // Bodies of g repetitions (the last of a chunk may be fewer, simulated one by one).
-      const int bodies = (n + g - 1) / g;
-      forEach(schedule.pool, static_cast<std::size_t>(bodies), [&](std::size_t j) {
-        const int i0 = static_cast<int>(j) * g, size = std::min(g, n - i0);
-        if (size == g && g > 1) {
-          const Eigen::MatrixXd readings = simulateRows(plant, disc, stacked, plan, rows.data() + first, seed, m0 + i0, read, g);
-          for (int i = 0; i < g; ++i) keep(static_cast<std::size_t>(i0 + i), readings.middleRows(i * rowCount, rowCount));
-          return;
-        }
-        for (int i = i0; i < i0 + size; ++i)
-          keep(static_cast<std::size_t>(i), simulateRows(plant, disc, inputs, plan, rows.data() + first, seed, m0 + i, read));
+      forEach(schedule.pool, static_cast<std::size_t>(n), [&](std::size_t i) {
+        const int m = m0 + static_cast<int>(i);
+        Eigen::MatrixXd readings = simulateRows(plant, disc, inputs, plan, rows.data() + first, seed, m, read);
+        outputs[i] = perBasis ? std::move(readings) : assembleOutputs(plan, readings);  // O^m of the block
       });
       // Eq. (32): the O^m added in the order m = 0, 1, ..., as averagedOutputs adds them; the sum
       // of the first M of them is member M's.

@@ -177,20 +177,12 @@ int repetitionsInFlight(const ExperimentPlan& plan, Eigen::Index blockRows, int 
 /// The same rule for `repetitions` repetitions whose O^m of a block hold `outputDoubles` doubles.
 int repetitionsInFlight(int repetitions, Eigen::Index outputDoubles, int threads);
 
-/// The repetitions of a block of `blockRows` experiments of `gridPoints` grid points simulated as
-/// one batch, their experiments stacked (each with its own stream): the least g (1, 2, 4 or 8)
-/// that makes g blockRows a multiple of simulateBatch's block width of 8 experiments (a remainder
-/// costs about 4 times as much per experiment), when the stacked inputs stay within 16 MB and
-/// g <= `repetitions`; else 1. The numbers do not depend on it.
-int stackedRepetitions(Eigen::Index blockRows, Eigen::Index gridPoints, int repetitions);
-
 /// averagedOutputs(plant, discretisation, experimentInputs(training, plan), plan, seed), bit for
 /// bit, without the experiments' inputs of all rows at once:
 ///
 ///     for each block b of experiments (rows of O; the shifted design: one block), on the pool:
 ///         U_b = experimentInputs(training, plan, rows of b)
-///         for m = 0..count-1, repetitionsInFlight at a time, on the pool, stackedRepetitions
-///         of them as one batch:
+///         for m = 0..count-1, repetitionsInFlight at a time, on the pool:
 ///             O^m_b = the rows b of O^m (per-basis: the block's readings; shifted: assembled)
 ///         O_b = O^0_b + O^1_b + ... + O^(count-1)_b    in this order, element by element
 ///     O = O / count                                    when count > 1 (count = M, or 1 without
@@ -198,10 +190,10 @@ int stackedRepetitions(Eigen::Index blockRows, Eigen::Index gridPoints, int repe
 ///
 /// Each experiment's numbers do not depend on the experiments that share its batch
 /// (simulateBatch), and every element of O is the same sum in the same order, so neither the
-/// threads nor the block size nor the stacking change a bit. Memory: one block's inputs (and
-/// their stacked copy) and repetitionsInFlight blocks of O^m per block in flight (at most
-/// `threads` blocks), the simulation buffers of at most `threads` running simulations, and O.
-/// It is nestedOutputs with the one count M.
+/// threads nor the block size change a bit. Memory: one block's inputs and repetitionsInFlight
+/// blocks of O^m per block in flight (at most `threads` blocks), the simulation buffers of at most
+/// `threads` running simulations, and O (the running sum and the mean). It is nestedOutputs with
+/// the one count M.
 Eigen::MatrixXd simulatedOutputs(const Plant& plant, const Discretisation& discretisation, const Reference& training,
                                  const ExperimentPlan& plan, std::uint64_t seed,
                                  const ExperimentSchedule& schedule = {});

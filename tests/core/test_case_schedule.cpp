@@ -105,32 +105,6 @@ TEST(CaseSchedule, SimulatedOutputsAreAveragedOutputsForEveryPoolAndBlock) {
   }
 }
 
-TEST(CaseSchedule, StackedRepetitionsAreTheRepetitionsOneByOne) {
-  CaseSpec spec = noisyCase();
-  spec.identification.samples = SampleSpec{20.5, 0.5, 40};
-  spec.identification.repetitions = 9;  // stacks of 4 (or 2, or 8) and the repetitions left over
-  for (const Design design : {Design::per_basis, Design::shifted}) {
-    spec.identification.design = design;
-    const ExperimentPlan plan = experimentPlan(spec);
-    const Discretisation disc = discretise(spec.plant, plan.step, plan.hold);
-    const Eigen::MatrixXd expected = averagedOutputs(spec.plant, disc, experimentInputs(spec.reference, plan), plan, 3);
-    WorkPool pool(2);
-    for (const Eigen::Index blockRows : {0, 2, 4, 6}) {  // 42 rows: g = 4; 2: 4; 4: 2; 6: 4; shifted, 3: 8
-      ExperimentSchedule schedule;
-      schedule.pool = &pool;
-      schedule.blockRows = blockRows;
-      EXPECT_TRUE(sameBytes(simulatedOutputs(spec.plant, disc, spec.reference, plan, 3, schedule), expected))
-          << designName(design) << ", blocks of " << blockRows;
-    }
-  }
-  EXPECT_EQ(stackedRepetitions(42, 10001, 100), 4);  // 168 experiments: 21 full blocks of 8
-  EXPECT_EQ(stackedRepetitions(42, 10001, 3), 1);    // fewer repetitions than a stack
-  EXPECT_EQ(stackedRepetitions(48, 10001, 100), 1);  // full blocks already
-  EXPECT_EQ(stackedRepetitions(4, 10001, 100), 2);
-  EXPECT_EQ(stackedRepetitions(3, 26001, 100), 8);   // the shifted design's 1 + r experiments
-  EXPECT_EQ(stackedRepetitions(42, 25001, 100), 1);  // 4 x 42 x 25,001 doubles exceed 16 MB
-}
-
 TEST(CaseSchedule, BlockRowsFollowMemoryAndThreads) {
   ExperimentPlan plan = experimentPlan(testing::paperCase());  // 42 experiments of 10,001 steps
   EXPECT_EQ(experimentBlockRows(plan, 1), 48);                 // one block
@@ -263,9 +237,7 @@ TEST(CaseNest, EachMeanIsTheSimulatedOutputsOfItsM) {
         }
       }
       // The repetitions are nested: M = 2 is not M = 5 (the test can tell them apart).
-      if (disturbance.active()) {
-        EXPECT_FALSE(sameBytes(alone[0], alone[4]));
-      }
+      if (disturbance.active()) EXPECT_FALSE(sameBytes(alone[0], alone[4]));
     }
   }
   EXPECT_THROW(nestedOutputs(spec.plant, discretise(spec.plant, 0.01, Hold::foh), spec.reference, experimentPlan(spec), 1, {}),
