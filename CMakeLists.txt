@@ -25,6 +25,8 @@ find_package(QCustomPlotQt6 CONFIG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMesa REQUIRED IMPORTED_TARGET GLOBAL osmesa)
 find_package(SQLite3 REQUIRED)
+# zlib: the CRCs of PNG chunks checked by koopinv compare.
+find_package(ZLIB REQUIRED)
 
 # The code version (git describe, dirty flag) is regenerated at every build.
 add_custom_target(koopinv_version_header

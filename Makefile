@@ -17,7 +17,7 @@ KOOPINV := $(BUILD_DIR)/bin/koopinv
 # The Debian 12 packages of the main job: building koopinv, running a study, rendering its report.
 PACKAGES := build-essential cmake pkg-config ninja-build git \
   qt6-base-dev libqt6sql6-sqlite libqcustomplot-dev libqcustomplot2.1-qt6 \
-  libeigen3-dev libosmesa6-dev libsqlite3-dev fonts-dejavu-core libpoppler-qt6-dev
+  libeigen3-dev libosmesa6-dev libsqlite3-dev zlib1g-dev fonts-dejavu-core libpoppler-qt6-dev
 
 # What building and running the tests and benchmarks adds: GoogleTest, Google Benchmark, and
 # poppler's tools, with which the tests rasterise and read the PDFs.

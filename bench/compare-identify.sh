@@ -113,6 +113,42 @@ for s in $SCENARIOS; do
         mv "$RUN/out" "$d/out"
       fi
     done
+    if [ "$s" != identify ]; then
+      # The PNGs both write (diff images, and the images inside index.html) are encoded by
+      # different PNG writers: they are compared by their pixels, with the new binary's compare,
+      # and set aside; index.html is compared with its images' data cut out. The images of
+      # index.html are compared but for the thumbnails: of two PNG files of the same bytes the
+      # new binary shows the file itself, not a copy made smaller.
+      for who in base new; do
+        o=$CHECK/$s$json/$who/out
+        mkdir -p "$CHECK/$s$json/$who.png"
+        if [ -d "$o" ]; then
+          find "$o" -name '*.png' -exec mv {} "$CHECK/$s$json/$who.png/" \;
+          python3 - "$o/index.html" "$CHECK/$s$json/$who.png" <<'PY'
+import base64, pathlib, re, sys
+page, images = pathlib.Path(sys.argv[1]), pathlib.Path(sys.argv[2])
+if page.exists():
+    text, n = page.read_text(), 0
+    def cut(m):
+        global n
+        n += 1
+        tag_end = text.index(">", m.end())
+        thumbnail = text[max(0, m.start() - 60):m.start()].endswith('identical</figcaption><img src="') or \
+            'style="width:100%' in text[m.end():tag_end]
+        if not thumbnail:
+            (images / f"index-{n}.png").write_bytes(base64.b64decode(m.group(1)))
+        return "data:image/png;base64,(image)"
+    page.write_text(re.sub(r"data:image/png;base64,([A-Za-z0-9+/=]+)", cut, text))
+PY
+        fi
+      done
+      if ! (cd "$RUN/.." && "$NEW" compare "$CHECK/$s$json/base.png" "$CHECK/$s$json/new.png" --tolerance 0 --out "$WORK/png-check" --json) |
+        jq -e '([.figures[] | select(.status != "identical")] | length) == 0 and (.missing | length) == 0 and (.extra | length) == 0' > /dev/null; then
+        same=0
+        echo "DIFFERENT PIXELS: $s $json (images in $CHECK/$s$json/base.png and new.png)"
+      fi
+      rm -rf "$WORK/png-check"
+    fi
     if diff -r "$CHECK/$s$json/base" "$CHECK/$s$json/new" > "$CHECK/$s$json.diff"; then
       echo "same output: $s $json (exit code $(cat "$CHECK/$s$json/base/run.rc"))"
     else

@@ -40,7 +40,8 @@ target_link_libraries(koopinv_reports PUBLIC
   koopinv_common
   koopinv_core
   Qt6::Widgets Qt6::PrintSupport QCustomPlotQt6::QCustomPlotQt6
-  PkgConfig::PopplerQt6)
+  PkgConfig::PopplerQt6
+  ZLIB::ZLIB)
 qt_add_resources(koopinv_reports koopinv_fonts
   PREFIX /fonts
   BASE ${CMAKE_SOURCE_DIR}/assets/fonts

@@ -14,6 +14,7 @@
 
 #include "common/errors.h"
 #include "core/work_pool.h"
+#include "reports/base/figure_export.h"
 #include "reports/base/sidecar.h"
 #include "reports/compare/ordered_work.h"
 
@@ -78,7 +79,7 @@ std::vector<QByteArray> pagesOf(const QString& path, bool keepImages) {
   std::vector<QByteArray> pages;
   for (int i = 0; i < file.pageCount(); ++i) {
     const QImage image = file.page(i);
-    if (keepImages) pages.push_back(file.kind() == FigureKind::png ? file.bytes() : pngBytes(image));
+    if (keepImages) pages.push_back(file.kind() == FigureKind::png ? file.bytes() : encodePng(image));
   }
   return pages;
 }

@@ -11,6 +11,7 @@
 
 #include "common/shortest_text.h"
 #include "core/work_pool.h"
+#include "reports/base/figure_export.h"
 #include "reports/base/sidecar.h"
 #include "reports/compare/ordered_work.h"
 
@@ -20,7 +21,7 @@ namespace {
 constexpr int kThumbnailWidth = 480;
 
 QByteArray thumbnail(const QImage& image) {
-  return pngBytes(image.width() > kThumbnailWidth ? image.scaledToWidth(kThumbnailWidth, Qt::SmoothTransformation) : image);
+  return encodePng(image.width() > kThumbnailWidth ? image.scaledToWidth(kThumbnailWidth, Qt::SmoothTransformation) : image);
 }
 
 QString sizeText(QSize size) { return QStringLiteral("%1 x %2").arg(size.width()).arg(size.height()); }
@@ -77,20 +78,29 @@ SidecarOutcome sidecarsOf(const QString& reference, const QString& candidate, do
 /// `separate`: the page is drawn from documents of its own, as on a thread of a pool.
 PageComparison comparedPage(const FigureFile& a, const FigureFile& b, int index, bool same, bool keepThumbnail,
                             const CompareOptions& options, bool separate) {
-  const QImage x = separate ? a.separatePage(index) : a.page(index);
-  const QImage y = same ? x : separate ? b.separatePage(index) : b.page(index);
   PageComparison page;
   page.page = index + 1;
+  if (same && b.kind() == FigureKind::png) {
+    // Two PNG files of the same bytes have the same pixels; their chunks and CRCs were checked
+    // on opening, and decoding them would tell nothing more.
+    page.pixels.referenceSize = page.pixels.newSize = b.pixelSize();
+    page.pixels.sameSize = true;
+    page.withinTolerance = page.pixels.rms <= options.tolerance;
+    if (options.keepImages && keepThumbnail) page.images.thumbnail = b.bytes();
+    return page;
+  }
+  const QImage x = separate ? a.separatePage(index) : a.page(index);
+  const QImage y = same ? x : separate ? b.separatePage(index) : b.page(index);
   page.pixels = comparePixels(x, y);
   page.withinTolerance = page.pixels.sameSize && page.pixels.rms <= options.tolerance;
   const bool identical = page.pixels.sameSize && page.pixels.differingPixels == 0;
-  if (page.pixels.sameSize && !identical) page.diffPng = pngBytes(differenceImage(x, y, page.pixels));
+  if (page.pixels.sameSize && !identical) page.diffPng = encodePng(differenceImage(x, y, page.pixels));
   if (options.keepImages) {
     if (identical) {
       if (keepThumbnail) page.images.thumbnail = thumbnail(y);
     } else {
-      page.images.reference = a.kind() == FigureKind::png ? a.bytes() : pngBytes(x);
-      page.images.candidate = b.kind() == FigureKind::png ? b.bytes() : pngBytes(y);
+      page.images.reference = a.kind() == FigureKind::png ? a.bytes() : encodePng(x);
+      page.images.candidate = b.kind() == FigureKind::png ? b.bytes() : encodePng(y);
       page.images.diff = page.diffPng;
     }
   }

@@ -35,7 +35,9 @@ struct CompareOptions {
 /// The images of one page for the summary page, PNG-encoded; empty when not kept.
 struct PageImages {
   QByteArray reference, candidate, diff;
-  QByteArray thumbnail;  ///< of a page whose pixels are identical: the new page, small
+  /// Of a page whose pixels are identical: the new page, small; of two PNG files of the same
+  /// bytes, which are not decoded, the new file itself (the summary page shows it scaled).
+  QByteArray thumbnail;
 };
 
 struct PageComparison {

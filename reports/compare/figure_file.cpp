@@ -14,6 +14,7 @@
 #include <QtEndian>
 
 #include <poppler-qt6.h>
+#include <zlib.h>
 
 #include "common/errors.h"
 #include "common/files.h"
@@ -56,10 +57,14 @@ FigureKind kindOfBytes(const QString& path, const QByteArray& bytes) {
 }
 
 /// A PNG's chunks, from the signature to IEND, must lie inside the file: a file cut short
-/// (a partial download, a full disk) is named as truncated, not decoded in part.
-void checkPngStructure(const QString& path, const QByteArray& bytes) {
+/// (a partial download, a full disk) is named as truncated, not decoded in part. Each chunk's
+/// CRC must match its type and data, as a PNG decoder requires, so that a file damaged inside
+/// is told even when it is not decoded (two files of the same bytes, figure_comparison.h).
+/// Returns the image's size from the IHDR chunk.
+QSize checkPngStructure(const QString& path, const QByteArray& bytes) {
   qsizetype at = kPngSignature.size();
   QByteArray last;
+  QSize size;
   for (;;) {
     if (at + 8 > bytes.size())
       fail(path, QStringLiteral("truncated PNG: the file ends at byte %1, %2, before the IEND chunk")
@@ -77,7 +82,22 @@ void checkPngStructure(const QString& path, const QByteArray& bytes) {
                      .arg(bytes.size())
                      .arg(QString::fromLatin1(type))
                      .arg(end));
-    if (type == "IEND") return;
+    const auto* typeAndData = reinterpret_cast<const Bytef*>(bytes.constData() + at + 4);
+    const quint32 crc = static_cast<quint32>(crc32(crc32(0L, Z_NULL, 0), typeAndData, static_cast<uInt>(length) + 4));
+    if (crc != qFromBigEndian<quint32>(bytes.constData() + end - 4))
+      fail(path, QStringLiteral("not a valid PNG image (the CRC of the %1 chunk at byte %2 does not match its data: the file is "
+                                "damaged)")
+                     .arg(QString::fromLatin1(type))
+                     .arg(at));
+    if (type == "IHDR") {
+      if (length != 13) fail(path, QStringLiteral("not a valid PNG image (an IHDR chunk of %1 bytes, expected 13)").arg(length));
+      const quint32 width = qFromBigEndian<quint32>(bytes.constData() + at + 8);
+      const quint32 height = qFromBigEndian<quint32>(bytes.constData() + at + 12);
+      if (width == 0 || height == 0 || width > 0x7fffffffu || height > 0x7fffffffu)
+        fail(path, QStringLiteral("not a valid PNG image (a size of %1 x %2 pixels)").arg(width).arg(height));
+      size = QSize(static_cast<int>(width), static_cast<int>(height));
+    }
+    if (type == "IEND") return size;
     last = type;
     at = end;
   }
@@ -257,7 +277,7 @@ FigureKind figureKindOf(const QString& path) { return kindOfBytes(path, readFigu
 FigureFile::FigureFile(const QString& path) : path_(path), bytes_(readFigure(path)) {
   kind_ = kindOfBytes(path, bytes_);
   if (kind_ == FigureKind::png) {
-    checkPngStructure(path, bytes_);
+    pixelSize_ = checkPngStructure(path, bytes_);
     return;
   }
   // Qt and every other writer end a PDF with %%EOF (and a line end): a file cut short does not.
@@ -310,14 +330,6 @@ QImage FigureFile::pageOf(Poppler::Document* pdf, int index) const {
   const QImage image = page ? page->renderToImage(kPdfDpi, kPdfDpi) : QImage();
   if (image.isNull()) fail(path_, QStringLiteral("page %1 could not be rasterised%2").arg(index + 1).arg(popplerDetail()));
   return image;
-}
-
-QByteArray pngBytes(const QImage& image) {
-  QByteArray bytes;
-  QBuffer buffer(&bytes);
-  buffer.open(QIODevice::WriteOnly);
-  if (!image.save(&buffer, "PNG")) throw std::runtime_error("cannot encode a PNG image");
-  return bytes;
 }
 
 }  // namespace koopinv::reports

@@ -11,6 +11,7 @@
 
 #include <QByteArray>
 #include <QImage>
+#include <QSize>
 #include <QSizeF>
 #include <QString>
 
@@ -36,9 +37,10 @@ enum class FigureKind { png, pdf };
 /// "PNG" or "PDF".
 QString figureKindName(FigureKind kind);
 
-/// A PNG or PDF figure file, checked on opening: a PNG's chunks must reach IEND, a PDF must
-/// end with %%EOF and Poppler must load it. Pages are decoded or rasterised one at a time (one
-/// a thread, with separatePage), so a long PDF is never held as images all at once. Throws FigureFileError.
+/// A PNG or PDF figure file, checked on opening: a PNG's chunks must reach IEND with their
+/// CRCs right, a PDF must end with %%EOF and Poppler must load it. Pages are decoded or
+/// rasterised one at a time (one a thread, with separatePage), so a long PDF is never held as
+/// images all at once. Throws FigureFileError.
 class FigureFile {
  public:
   explicit FigureFile(const QString& path);
@@ -50,6 +52,8 @@ class FigureFile {
   FigureKind kind() const { return kind_; }
   const QByteArray& bytes() const { return bytes_; }
   int pageCount() const;
+  /// The size in pixels of a PNG, from its header (not decoded); invalid for a PDF.
+  QSize pixelSize() const { return pixelSize_; }
   /// Page `index` (0-based) as an image: the PNG itself, or the PDF page rasterised at kPdfDpi.
   QImage page(int index) const;
   /// The same image, drawn from a Poppler document of its own: the pages of one file may be
@@ -66,6 +70,7 @@ class FigureFile {
   QString path_;
   FigureKind kind_ = FigureKind::png;
   QByteArray bytes_;
+  QSize pixelSize_;
   std::unique_ptr<Poppler::Document> pdf_;
 };
 
@@ -80,8 +85,5 @@ bool sameDrawing(const FigureFile& a, const FigureFile& b);
 /// The kind of the figure at `path` by its content (and its name, when it ends in .png or
 /// .pdf, which must agree). Throws FigureFileError.
 FigureKind figureKindOf(const QString& path);
-
-/// Encodes an image as PNG (throws std::runtime_error when it cannot).
-QByteArray pngBytes(const QImage& image);
 
 }  // namespace koopinv::reports

@@ -15,6 +15,7 @@
 #include <QTemporaryDir>
 
 #include "common/errors.h"
+#include "reports/base/figure_export.h"
 #include "reports/compare/comparison_folder.h"
 #include "reports/compare/comparison_text.h"
 #include "reports/compare/figure_file.h"
@@ -34,11 +35,11 @@ struct Compared {
   QString ref = dir.filePath(QStringLiteral("ref")), next = dir.filePath(QStringLiteral("new")), out = dir.filePath(QStringLiteral("out"));
   ComparisonSummary summary;
   Compared() {
-    writeFileIn(QDir(ref).filePath(QStringLiteral("sub/x.png")), pngBytes(filled(20, 10, Qt::white)));
-    writeFileIn(QDir(next).filePath(QStringLiteral("sub/x.png")), pngBytes(filled(20, 10, Qt::black)));
+    writeFileIn(QDir(ref).filePath(QStringLiteral("sub/x.png")), encodePng(filled(20, 10, Qt::white)));
+    writeFileIn(QDir(next).filePath(QStringLiteral("sub/x.png")), encodePng(filled(20, 10, Qt::black)));
     testing::writePdf(QDir(ref).filePath(QStringLiteral("y.pdf")), {Qt::white, Qt::white});
     testing::writePdf(QDir(next).filePath(QStringLiteral("y.pdf")), {Qt::white, Qt::blue});
-    for (const QString& side : {ref, next}) writeFileIn(QDir(side).filePath(QStringLiteral("z.png")), pngBytes(filled(20, 10, Qt::red)));
+    for (const QString& side : {ref, next}) writeFileIn(QDir(side).filePath(QStringLiteral("z.png")), encodePng(filled(20, 10, Qt::red)));
     writeFileIn(QDir(ref).filePath(QStringLiteral("z.json")), QJsonDocument(testing::sidecar({{"y", {1.0}}})).toJson());
     summary = compareInputs(ref, next, {}, QString(), false);
   }
@@ -131,7 +132,7 @@ struct EveryOutcome {
     writeFileIn(in(next, name), b);
   }
   EveryOutcome() {
-    const QByteArray grey = pngBytes(filled(30, 20, Qt::gray));
+    const QByteArray grey = encodePng(filled(30, 20, Qt::gray));
     QImage dotted = filled(30, 20, Qt::gray);
     dotted.setPixelColor(4, 5, Qt::red);
     const QByteArray sameData = QJsonDocument(testing::sidecar({{"y", {1.0, 2.0}}})).toJson();
@@ -148,10 +149,10 @@ struct EveryOutcome {
     testing::writePdf(in(next, "d-page.pdf"), {Qt::white, Qt::red, Qt::green});
     testing::writePdf(in(ref, "e-pages.pdf"), {Qt::white, Qt::blue});
     testing::writePdf(in(next, "e-pages.pdf"), {Qt::white, Qt::blue, Qt::green});
-    both("f-dot.png", grey, pngBytes(dotted));
+    both("f-dot.png", grey, encodePng(dotted));
     both("f-dot.pdf", pdf, pdf);
     both("f-dot.json", sameData, otherData);  // one sidecar for the PNG and the PDF
-    both("g-size.png", grey, pngBytes(filled(30, 21, Qt::gray)));
+    both("g-size.png", grey, encodePng(filled(30, 21, Qt::gray)));
     writeFileIn(in(ref, "h-missing.png"), grey);
     testing::writePdf(in(next, "i-extra.pdf"), {Qt::white, Qt::blue});
   }
@@ -199,7 +200,7 @@ TEST(ComparisonOutput, OfSeveralFiguresThatCannotBeComparedTheFirstIsToldWithAny
   const EveryOutcome e;
   writeFileIn(e.in(e.next, "a-same.json"), "{not json");                            // a: its sidecar
   writeFileIn(e.in(e.next, "d-page.pdf"), "%PDF-1.4\n");                            // d: truncated
-  writeFileIn(e.in(e.ref, "g-size.png"), pngBytes(filled(30, 20, Qt::gray)).left(50));  // g: truncated
+  writeFileIn(e.in(e.ref, "g-size.png"), encodePng(filled(30, 20, Qt::gray)).left(50));  // g: truncated
   const auto message = [&](int threads) {
     CompareOptions options;
     options.threads = threads;

@@ -14,6 +14,7 @@
 #include <QTemporaryDir>
 
 #include "common/errors.h"
+#include "reports/base/figure_export.h"
 #include "reports/compare/directory_comparison.h"
 #include "tests/reports/compare/compare_test_support.h"
 
@@ -128,13 +129,13 @@ TEST(PairDirectories, AReferenceThatIsNoDirectoryHasNoFiles) {
 
 // --- compared -------------------------------------------------------------------------------
 
-QByteArray png(QColor colour) { return pngBytes(filled(20, 10, colour)); }
+QByteArray png(QColor colour) { return encodePng(filled(20, 10, colour)); }
 
 /// `base` with one pixel changed by `by` in red: an RMS of by / sqrt(600).
 QByteArray pngWithOnePixel(int by) {
   QImage image = filled(20, 10, QColor(100, 100, 100));
   image.setPixelColor(3, 4, QColor(100 + by, 100, 100));
-  return pngBytes(image);
+  return encodePng(image);
 }
 
 TEST(CompareInputs, EveryFigureIsComparedAndTheDifferingComeFirst) {

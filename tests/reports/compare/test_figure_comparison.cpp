@@ -9,6 +9,7 @@
 #include <QTemporaryDir>
 
 #include "common/errors.h"
+#include "reports/base/figure_export.h"
 #include "reports/compare/figure_comparison.h"
 #include "tests/reports/compare/compare_test_support.h"
 
@@ -22,7 +23,7 @@ using testing::writeFileIn;
 /// A figure <dir>/<name>.png, with a sidecar of `y` unless `y` is empty.
 QString figure(const QTemporaryDir& dir, const QString& name, const QImage& image, const std::vector<double>& y) {
   const QString path = dir.filePath(name + QStringLiteral(".png"));
-  writeFileIn(path, pngBytes(image));
+  writeFileIn(path, encodePng(image));
   if (!y.empty())
     writeFileIn(dir.filePath(name + QStringLiteral(".json")), QJsonDocument(sidecar({{"c: t", {0.0, 1.0, 2.0}}, {"c: y", y}})).toJson());
   return path;
@@ -44,6 +45,32 @@ TEST(CompareFigureFiles, SamePixelsAndDataAreIdentical) {
   EXPECT_FALSE(c.pages[0].images.thumbnail.isEmpty());
   EXPECT_EQ(describeComparison(c),
             (QStringList{QStringLiteral("pixels identical (40 x 30)"), QStringLiteral("data identical (2 series, every hash equal)")}));
+}
+
+TEST(CompareFigureFiles, PngFilesOfTheSameBytesAreIdenticalUndecodedAndShownByThemselves) {
+  const QTemporaryDir dir;
+  const QImage image = filled(900, 30, Qt::darkCyan);
+  const QString a = figure(dir, QStringLiteral("a"), image, {1.0, 2.0, 3.0});
+  const QString b = figure(dir, QStringLiteral("b"), image, {1.0, 2.0, 3.0});
+  const FigureComparison same = compareFigureFiles(a, b, {});
+  EXPECT_TRUE(same.pixelsIdentical);
+  ASSERT_EQ(same.pages.size(), 1u);
+  EXPECT_EQ(same.pages[0].pixels.newSize, QSize(900, 30));
+  EXPECT_EQ(same.pages[0].pixels.referenceSize, QSize(900, 30));
+  EXPECT_EQ(same.pages[0].images.thumbnail, encodePng(image));  // the file, not a smaller copy
+  EXPECT_EQ(describeComparison(same).front(), QStringLiteral("pixels identical (900 x 30)"));
+
+  // The same pixels in other bytes (an RGBA file) are decoded and compared; the thumbnail is
+  // made smaller.
+  QImage withAlpha = image.convertToFormat(QImage::Format_ARGB32);
+  const QString c = figure(dir, QStringLiteral("c"), withAlpha, {1.0, 2.0, 3.0});
+  const FigureComparison decoded = compareFigureFiles(a, c, {});
+  EXPECT_TRUE(decoded.pixelsIdentical);
+  ASSERT_EQ(decoded.pages.size(), 1u);
+  EXPECT_EQ(decoded.pages[0].pixels.newSize, QSize(900, 30));
+  EXPECT_EQ(decoded.pages[0].pixels.differingPixels, 0);
+  EXPECT_NE(decoded.pages[0].images.thumbnail, encodePng(image));
+  EXPECT_FALSE(decoded.pages[0].images.thumbnail.isEmpty());
 }
 
 TEST(CompareFigureFiles, DataThatChangedBelowAnyPixelDiffers) {

@@ -30,7 +30,7 @@ QString errorOf(const std::function<void()>& f) { return testing::messageOf<Figu
 
 TEST(FigureFile, ATruncatedPngIsNamedAsTruncated) {
   const QTemporaryDir dir;
-  const QByteArray png = pngBytes(filled(200, 100, Qt::darkCyan));
+  const QByteArray png = encodePng(filled(200, 100, Qt::darkCyan));
   const QString whole = dir.filePath(QStringLiteral("whole.png")), cut = dir.filePath(QStringLiteral("cut.png"));
   writeFile(whole, png);
   writeFile(cut, png.left(png.size() - 20));
@@ -39,6 +39,24 @@ TEST(FigureFile, ATruncatedPngIsNamedAsTruncated) {
   EXPECT_TRUE(message.startsWith(cut + QStringLiteral(": truncated PNG: the file ends at byte %1").arg(png.size() - 20)))
       << message.toStdString();
   EXPECT_TRUE(message.contains(QStringLiteral("before the IEND chunk"))) << message.toStdString();
+}
+
+TEST(FigureFile, APngDamagedInsideIsNamedByTheChunkWhoseCrcFails) {
+  const QTemporaryDir dir;
+  const QByteArray png = encodePng(filled(200, 100, Qt::darkCyan));
+  const QString whole = dir.filePath(QStringLiteral("whole.png")), damaged = dir.filePath(QStringLiteral("damaged.png"));
+  writeFile(whole, png);
+  // One bit of the image data flipped (the IDAT chunk follows the signature, IHDR and pHYs).
+  const qsizetype idat = png.indexOf("IDAT");
+  ASSERT_GT(idat, 0);
+  QByteArray bad = png;
+  bad[idat + 10] = static_cast<char>(bad[idat + 10] ^ 0x10);
+  writeFile(damaged, bad);
+  EXPECT_EQ(FigureFile(whole).pixelSize(), QSize(200, 100));
+  EXPECT_EQ(errorOf([&] { FigureFile file(damaged); }),
+            damaged + QStringLiteral(": not a valid PNG image (the CRC of the IDAT chunk at byte %1 does not match its data: the file "
+                                     "is damaged)")
+                          .arg(idat - 4));
 }
 
 TEST(FigureFile, FilesThatAreNoFiguresAreRefusedWithTheirName) {
@@ -139,9 +157,9 @@ TEST(SameDrawing, AFigureDrawnAgainLaterDrawsTheSamePagesAndNoOtherChangeDoes) {
 
   // PNG files: the same bytes, or not.
   const QString x = dir.filePath(QStringLiteral("x.png")), y = dir.filePath(QStringLiteral("y.png")), z = dir.filePath(QStringLiteral("z.png"));
-  writeFile(x, pngBytes(filled(20, 10, Qt::darkCyan)));
-  writeFile(y, pngBytes(filled(20, 10, Qt::darkCyan)));
-  writeFile(z, pngBytes(filled(20, 10, Qt::darkRed)));
+  writeFile(x, encodePng(filled(20, 10, Qt::darkCyan)));
+  writeFile(y, encodePng(filled(20, 10, Qt::darkCyan)));
+  writeFile(z, encodePng(filled(20, 10, Qt::darkRed)));
   EXPECT_TRUE(sameDrawing(FigureFile(x), FigureFile(y)));
   EXPECT_FALSE(sameDrawing(FigureFile(x), FigureFile(z)));
   EXPECT_FALSE(sameDrawing(FigureFile(x), FigureFile(a)));

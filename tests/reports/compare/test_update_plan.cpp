@@ -9,6 +9,7 @@
 #include <QJsonDocument>
 #include <QTemporaryDir>
 
+#include "reports/base/figure_export.h"
 #include "reports/compare/update_plan.h"
 #include "tests/reports/compare/compare_test_support.h"
 
@@ -20,7 +21,7 @@ using testing::writeFileIn;
 
 const QColor kGrey(128, 128, 128);  ///< 128 from black in every channel: an RMS of 128
 
-QByteArray png(QColor colour) { return pngBytes(filled(20, 10, colour)); }
+QByteArray png(QColor colour) { return encodePng(filled(20, 10, colour)); }
 QByteArray sidecarOf(double y) { return QJsonDocument(testing::sidecar({{"y", {y}}})).toJson(); }
 
 struct Folders {
