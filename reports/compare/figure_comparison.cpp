@@ -80,17 +80,27 @@ PageComparison comparedPage(const FigureFile& a, const FigureFile& b, int index,
                             const CompareOptions& options, bool separate) {
   PageComparison page;
   page.page = index + 1;
-  if (same && b.kind() == FigureKind::png) {
-    // Two PNG files of the same bytes have the same pixels; their chunks and CRCs were checked
-    // on opening, and decoding them would tell nothing more.
-    page.pixels.referenceSize = page.pixels.newSize = b.pixelSize();
+  if (same) {
+    // Files that draw the same pages (sameDrawing) have the same pixels: two PNG files of the
+    // same bytes (their chunks and CRCs checked on opening), or two PDFs that differ in their
+    // creation date. Only a thumbnail is drawn: the PNG file itself, or the PDF page
+    // rasterised at the thumbnail's width.
+    page.pixels.referenceSize = page.pixels.newSize = b.pageSize(index);
     page.pixels.sameSize = true;
     page.withinTolerance = page.pixels.rms <= options.tolerance;
-    if (options.keepImages && keepThumbnail) page.images.thumbnail = b.bytes();
+    if (options.keepImages && keepThumbnail) {
+      if (b.kind() == FigureKind::png) {
+        page.images.thumbnail = b.bytes();
+      } else {
+        const int width = page.pixels.newSize.width();
+        const double dpi = width > kThumbnailWidth ? kPdfDpi * kThumbnailWidth / width : kPdfDpi;
+        page.images.thumbnail = encodePng(b.pdfPageAt(index, dpi, separate));
+      }
+    }
     return page;
   }
   const QImage x = separate ? a.separatePage(index) : a.page(index);
-  const QImage y = same ? x : separate ? b.separatePage(index) : b.page(index);
+  const QImage y = separate ? b.separatePage(index) : b.page(index);
   page.pixels = comparePixels(x, y);
   page.withinTolerance = page.pixels.sameSize && page.pixels.rms <= options.tolerance;
   const bool identical = page.pixels.sameSize && page.pixels.differingPixels == 0;

@@ -300,13 +300,25 @@ int FigureFile::pageCount() const { return pdf_ ? pdf_->numPages() : 1; }
 
 QImage FigureFile::page(int index) const { return pageOf(pdf_.get(), index); }
 
-QImage FigureFile::separatePage(int index) const {
-  if (kind_ == FigureKind::png) return pageOf(nullptr, index);
+QImage FigureFile::separatePage(int index) const { return kind_ == FigureKind::png ? pageOf(nullptr, index) : pdfPageAt(index, kPdfDpi, true); }
+
+QImage FigureFile::pdfPageAt(int index, double dpi, bool separate) const {
+  if (!separate) return pageOf(pdf_.get(), index, dpi);
   popplerMessages().clear();
   const std::unique_ptr<Poppler::Document> own = loadedPdf(bytes_);
   if (!own || own->isLocked())
     fail(path_, QStringLiteral("page %1 could not be rasterised%2").arg(index + 1).arg(popplerDetail()));
-  return pageOf(own.get(), index);
+  return pageOf(own.get(), index, dpi);
+}
+
+QSize FigureFile::pageSize(int index) const {
+  if (kind_ == FigureKind::png) return pixelSize_;
+  // Poppler's Splash output is (int)(points * dpi / 72 + 0.5) pixels a side (SplashOutputDev::
+  // startPage); tests/reports/compare/test_figure_file.cpp checks it against drawn pages.
+  const QSizeF points = pagePoints(index);
+  if (!points.isValid()) return QSize();
+  const auto pixels = [](double length) { return static_cast<int>(length * kPdfDpi / 72.0 + 0.5); };
+  return QSize(pixels(points.width()), pixels(points.height()));
 }
 
 QSizeF FigureFile::pagePoints(int index) const {
@@ -315,7 +327,7 @@ QSizeF FigureFile::pagePoints(int index) const {
   return page ? page->pageSizeF() : QSizeF();
 }
 
-QImage FigureFile::pageOf(Poppler::Document* pdf, int index) const {
+QImage FigureFile::pageOf(Poppler::Document* pdf, int index, double dpi) const {
   if (kind_ == FigureKind::png) {
     QBuffer buffer;
     buffer.setData(bytes_);
@@ -327,7 +339,7 @@ QImage FigureFile::pageOf(Poppler::Document* pdf, int index) const {
   }
   popplerMessages().clear();
   const std::unique_ptr<Poppler::Page> page = pdf->page(index);
-  const QImage image = page ? page->renderToImage(kPdfDpi, kPdfDpi) : QImage();
+  const QImage image = page ? page->renderToImage(dpi, dpi) : QImage();
   if (image.isNull()) fail(path_, QStringLiteral("page %1 could not be rasterised%2").arg(index + 1).arg(popplerDetail()));
   return image;
 }

@@ -63,9 +63,15 @@ class FigureFile {
   /// /Rotate); invalid for a PNG or a page Poppler cannot find. Pages of one size in points are
   /// rasterised to images of one size in pixels.
   QSizeF pagePoints(int index) const;
+  /// The size in pixels of page `index` as page() makes it, without drawing it: the PNG's
+  /// size, or the PDF page's size in points at kPdfDpi, rounded as Poppler rounds it.
+  QSize pageSize(int index) const;
+  /// PDF page `index` rasterised at `dpi` rather than kPdfDpi (a thumbnail), from a document
+  /// of its own when `separate` (as separatePage). Throws FigureFileError.
+  QImage pdfPageAt(int index, double dpi, bool separate) const;
 
  private:
-  QImage pageOf(Poppler::Document* pdf, int index) const;
+  QImage pageOf(Poppler::Document* pdf, int index, double dpi = kPdfDpi) const;
 
   QString path_;
   FigureKind kind_ = FigureKind::png;

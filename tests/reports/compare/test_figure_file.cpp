@@ -10,6 +10,10 @@
 
 #include <QDateTime>
 #include <QFile>
+#include <QMarginsF>
+#include <QPageSize>
+#include <QPainter>
+#include <QPdfWriter>
 #include <QTemporaryDir>
 
 #include <qcustomplot.h>
@@ -163,6 +167,51 @@ TEST(SameDrawing, AFigureDrawnAgainLaterDrawsTheSamePagesAndNoOtherChangeDoes) {
   EXPECT_TRUE(sameDrawing(FigureFile(x), FigureFile(y)));
   EXPECT_FALSE(sameDrawing(FigureFile(x), FigureFile(z)));
   EXPECT_FALSE(sameDrawing(FigureFile(x), FigureFile(a)));
+}
+
+TEST(FigureFile, ThePageSizeKnownWithoutDrawingIsTheSizeOfTheDrawnPage) {
+  // Pages of sizes in points whose pixels at 100 dpi round up, down and to .5, some turned by
+  // /Rotate 90: pageSize must be what Poppler draws, since a page of a PDF that draws the same
+  // pages as the other is told by its size alone.
+  const QTemporaryDir dir;
+  const std::vector<QSizeF> sizes = {{600, 375}, {595.276, 841.89}, {100.3, 50.7}, {333.33, 222.22}, {72.36, 36.18}, {1000.1, 20.02}};
+  std::vector<QSize> upright(sizes.size());
+  for (const bool rotated : {false, true}) {
+    for (std::size_t i = 0; i < sizes.size(); ++i) {
+      const QString path = dir.filePath(QStringLiteral("page-%1-%2.pdf").arg(i).arg(rotated));
+      {
+        QPdfWriter writer(path);
+        writer.setResolution(72);
+        writer.setPageSize(QPageSize(sizes[i], QPageSize::Point));
+        writer.setPageMargins(QMarginsF(0, 0, 0, 0));
+        QPainter painter(&writer);
+        painter.fillRect(QRectF(QPointF(0, 0), sizes[i] / 2), Qt::darkCyan);
+      }
+      if (rotated) {
+        QFile file(path);
+        ASSERT_TRUE(file.open(QIODevice::ReadOnly));
+        QByteArray bytes = file.readAll();
+        file.close();
+        // The same length, so that the cross-reference table stays right.
+        const qsizetype annots = bytes.indexOf("/Annots ");
+        ASSERT_GT(annots, 0);
+        const qsizetype end = bytes.indexOf('\n', annots);
+        bytes.replace(annots, end - annots, QByteArray("/Rotate 90").leftJustified(end - annots, ' '));
+        writeFile(path, bytes);
+      }
+      const FigureFile figure(path);
+      const QSize drawn = figure.page(0).size();
+      EXPECT_EQ(figure.pageSize(0), drawn) << sizes[i].width() << " x " << sizes[i].height() << (rotated ? " turned" : "");
+      if (rotated) {
+        EXPECT_EQ(drawn, upright[i].transposed()) << i;  // the page is turned
+      } else {
+        upright[i] = drawn;
+      }
+    }
+  }
+  const QString png = dir.filePath(QStringLiteral("a.png"));
+  writeFile(png, encodePng(filled(31, 17, Qt::darkCyan)));
+  EXPECT_EQ(FigureFile(png).pageSize(0), QSize(31, 17));
 }
 
 TEST(FigureFile, PagesDrawnFromSeparateDocumentsOnSeveralThreadsAreThePages) {
