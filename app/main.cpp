@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
@@ -9,6 +10,8 @@
 #include <QFile>
 #include <QHashFunctions>
 
+#include <malloc.h>
+#include <sys/mman.h>
 #include <unistd.h>
 
 #include "app/cli/cli.h"
@@ -51,9 +54,40 @@ void prepareEnvironment() {
   QHashSeed::setDeterministicGlobalSeed();
 }
 
+/// koopinv allocates and frees blocks of megabytes, again and again: the basis of a case (2N + r
+/// rows over every grid point), the outputs of its experiments, page bitmaps and figure images.
+/// glibc maps each block above its mmap threshold afresh and unmaps it when it is freed, and
+/// grows and trims its heaps a little at a time, so the next block is faulted in 4 KiB page by
+/// page again: perf showed the page faults of fresh buffers as a third of `koopinv run paper
+/// --no-store --no-report` and 10-15% of `koopinv compare` (about 1,000 mprotect and brk calls).
+/// So: blocks up to 32 MB (the largest mmap threshold mallopt takes on 64-bit) come from the
+/// heap, the heap grows by 64 MB at a time, freed memory is kept for the next block rather than
+/// trimmed; and the main heap's first 96 MB are asked for as transparent huge pages (faulted in
+/// 2 MiB at a time where the kernel allows it, /sys/kernel/mm/transparent_hugepage). Untouched
+/// pages are not resident; the peak is what is in use at once. (One heap for all threads, so
+/// that theirs would be huge pages too, made noise-sweep 12% slower.) docs/performance.md has
+/// the times.
+void keepFreedMemory() {
+  constexpr int kHeapBlock = 32 << 20;
+  constexpr std::uintptr_t kHugePage = 2 << 20;
+  mallopt(M_MMAP_THRESHOLD, kHeapBlock);
+  mallopt(M_TRIM_THRESHOLD, 8 * kHeapBlock);
+  mallopt(M_TOP_PAD, 2 * kHeapBlock);
+  // Grow the heap now, by a block below the mmap threshold and M_TOP_PAD (about 96 MB, not
+  // touched), and advise it while no page of it is resident.
+  void* volatile block = std::malloc(kHeapBlock - (1 << 20));
+  std::free(block);
+  const auto end = reinterpret_cast<std::uintptr_t>(sbrk(0));
+  const auto heap = static_cast<std::uintptr_t>(mallinfo2().arena);
+  if (end == static_cast<std::uintptr_t>(-1) || heap == 0 || heap > end) return;
+  const std::uintptr_t first = (end - heap + kHugePage - 1) & ~(kHugePage - 1), last = end & ~(kHugePage - 1);
+  if (last > first) madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  keepFreedMemory();
   prepareEnvironment();
   // The commands that draw nothing start with Qt Core alone; the others load the drawing
   // module first (app/report/render_module_loader.h), which makes their QApplication.

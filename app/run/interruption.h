@@ -28,7 +28,8 @@ class Interruption {
  private:
   std::function<void(int)> onFirst_;
   std::atomic<int> signal_{0};
-  std::atomic<bool> stop_{false};
+  int signals_ = -1;  ///< a signalfd of SIGINT and SIGTERM
+  int wake_ = -1;     ///< an eventfd the destructor writes to end the watcher
   sigset_t previous_;
   std::thread watcher_;
 };
