@@ -183,7 +183,8 @@ template <int V, int N, bool withW>
     load(xi, xiW);
     w = aw * (a * xi);
   }
-  for (Eigen::Index i = 0; i < n; ++i) {
+  // Component i of xi_(k+1): its sum in the order of simulation.h.
+  const auto component = [&](Eigen::Index i) {
     D acc = c.drive[i] * uv;
     if constexpr (withW) acc = acc + c.gw[i] * w;
     for (Eigen::Index l = 0; l < n; ++l) {
@@ -192,6 +193,30 @@ template <int V, int N, bool withW>
       acc = acc + c.phi[i * n + l] * x;
     }
     store(next + i * m, acc);
+  };
+  if constexpr (N > 0) {
+    for (Eigen::Index i = 0; i < N; ++i) component(i);
+  } else {
+    // An order known at run time: kRows components at once, each the same sum as component(i),
+    // so that their chains of dependent additions run side by side (one alone waits for each
+    // addition: the order-50 plant took twice as long as before the loop was vectorised) and
+    // each load of the state serves kRows of them.
+    constexpr int kRows = 4;
+    Eigen::Index i = 0;
+    for (; i + kRows <= n; i += kRows) {
+      D acc[kRows];
+      for (int r = 0; r < kRows; ++r) {
+        acc[r] = c.drive[i + r] * uv;
+        if constexpr (withW) acc[r] = acc[r] + c.gw[i + r] * w;
+      }
+      for (Eigen::Index l = 0; l < n; ++l) {
+        D x;
+        load(x, cur + l * m);
+        for (int r = 0; r < kRows; ++r) acc[r] = acc[r] + c.phi[(i + r) * n + l] * x;
+      }
+      for (int r = 0; r < kRows; ++r) store(next + (i + r) * m, acc[r]);
+    }
+    for (; i < n; ++i) component(i);
   }
 }
 

@@ -147,8 +147,9 @@ TEST(SimulationPaths, EveryPathGivesTheBytesOfTheExperimentByExperimentSums) {
       Disturbance{0.3, 0.2, 0.03}};  // the last held over 3 steps
   const Eigen::Index steps = 160;
   int compared = 0;
-  // Orders 1, 4 and 7 take loops unrolled when compiling, 10 the loops of an order known at run time.
-  for (const Plant& plant : {testing::paperPlant(), firstOrderPlant(), fullPlant(7), fullPlant(10)}) {
+  // Orders 1, 4 and 7 take loops unrolled when compiling; 10, 12 and 13 the loops of an order
+  // known at run time (four components at a time, and the two or one left).
+  for (const Plant& plant : {testing::paperPlant(), firstOrderPlant(), fullPlant(7), fullPlant(10), fullPlant(12), fullPlant(13)}) {
     for (const Hold hold : {Hold::foh, Hold::zoh, Hold::partition}) {
       const Discretisation disc = discretise(plant, 0.01, hold);
       for (const Eigen::Index m : {1, 2, 3, 5, 8, 15, 16, 17, 33, 42, 100}) {
