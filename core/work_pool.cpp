@@ -2,7 +2,10 @@
 #include "core/work_pool.h"
 
 #include <algorithm>
+#include <atomic>
+#include <exception>
 #include <stdexcept>
+#include <vector>
 
 namespace koopinv {
 
@@ -137,6 +140,23 @@ void forEach(WorkPool* pool, std::size_t count, const std::function<void(std::si
     return;
   }
   for (std::size_t i = 0; i < count; ++i) body(i);
+}
+
+void forEachInOrder(WorkPool* pool, std::size_t count, const std::function<void(std::size_t)>& body) {
+  std::vector<std::exception_ptr> errors(count);
+  std::atomic<std::size_t> first{count};
+  forEach(pool, count, [&](std::size_t i) {
+    if (i > first.load()) return;
+    try {
+      body(i);
+    } catch (...) {
+      errors[i] = std::current_exception();
+      std::size_t seen = first.load();
+      while (i < seen && !first.compare_exchange_weak(seen, i)) {
+      }
+    }
+  });
+  if (first.load() < count) std::rethrow_exception(errors[first.load()]);
 }
 
 void WorkPool::work() {

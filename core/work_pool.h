@@ -91,4 +91,11 @@ class WorkPool {
 /// pool->forEach(count, body), or body(0), body(1), ... on the caller when there is no pool.
 void forEach(WorkPool* pool, std::size_t count, const std::function<void(std::size_t)>& body);
 
+/// forEach(pool, count, body) for bodies that may fail, with the failure a loop would meet: a
+/// body after one that has failed is skipped, and the exception rethrown is that of the failing
+/// body of the smallest index, whatever the threads and their timing. (A body before the first
+/// failure always runs: only bodies after an index that failed are skipped, and the smallest
+/// failing index only falls.)
+void forEachInOrder(WorkPool* pool, std::size_t count, const std::function<void(std::size_t)>& body);
+
 }  // namespace koopinv

@@ -2,9 +2,7 @@
 #include "app/rig/measurements.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <exception>
 
 #include <QDir>
 #include <QFileInfo>
@@ -133,22 +131,11 @@ std::vector<Eigen::MatrixXd> allMeasuredReadings(const Plan& plan, const QString
   // reads them in, repetition after repetition. Every file is read by one body; a file after one
   // that failed is not needed, and the failure first in that order is the one thrown.
   std::vector<MeasuredFile> results(tasks);
-  std::vector<std::exception_ptr> errors(tasks);
-  std::atomic<std::size_t> firstError{tasks};
-  forEach(pool, tasks, [&](std::size_t i) {
-    if (i > firstError.load()) return;
-    try {
-      const int e = static_cast<int>(i % static_cast<std::size_t>(count)) + 1;
-      const int m = static_cast<int>(i / static_cast<std::size_t>(count)) + 1;
-      results[i] = measuredFileOf(plan, measured, e, m, read, interpolate);
-    } catch (...) {
-      errors[i] = std::current_exception();
-      std::size_t seen = firstError.load();
-      while (i < seen && !firstError.compare_exchange_weak(seen, i)) {
-      }
-    }
+  forEachInOrder(pool, tasks, [&](std::size_t i) {
+    const int e = static_cast<int>(i % static_cast<std::size_t>(count)) + 1;
+    const int m = static_cast<int>(i / static_cast<std::size_t>(count)) + 1;
+    results[i] = measuredFileOf(plan, measured, e, m, read, interpolate);
   });
-  if (firstError.load() < tasks) std::rethrow_exception(errors[firstError.load()]);
   std::vector<Eigen::MatrixXd> readings(static_cast<std::size_t>(p.repetitions),
                                         Eigen::MatrixXd(count, static_cast<Eigen::Index>(read.size())));
   for (std::size_t i = 0; i < tasks; ++i) {

@@ -15,7 +15,6 @@
 ///   comparison_folder.h     the output folder: diff images and the summary page
 ///   summary_page.h          the summary page, index.html
 ///   update_plan.h           --update: what is replaced, and the copies
-///   ordered_work.h          figures and pages compared on several threads, failures told in order
 ///
 /// The sidecar format itself, written and read, is reports/base/sidecar.h's.
 
@@ -24,7 +23,6 @@
 #include "reports/compare/directory_comparison.h"
 #include "reports/compare/figure_comparison.h"
 #include "reports/compare/figure_file.h"
-#include "reports/compare/ordered_work.h"
 #include "reports/compare/pixel_comparison.h"
 #include "reports/compare/sidecar_comparison.h"
 #include "reports/compare/summary_page.h"

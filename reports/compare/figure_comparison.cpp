@@ -13,7 +13,6 @@
 #include "core/work_pool.h"
 #include "reports/base/figure_export.h"
 #include "reports/base/sidecar.h"
-#include "reports/compare/ordered_work.h"
 
 namespace koopinv::reports {
 namespace {

@@ -237,7 +237,9 @@ TEST(CaseNest, EachMeanIsTheSimulatedOutputsOfItsM) {
         }
       }
       // The repetitions are nested: M = 2 is not M = 5 (the test can tell them apart).
-      if (disturbance.active()) EXPECT_FALSE(sameBytes(alone[0], alone[4]));
+      if (disturbance.active()) {
+        EXPECT_FALSE(sameBytes(alone[0], alone[4]));
+      }
     }
   }
   EXPECT_THROW(nestedOutputs(spec.plant, discretise(spec.plant, 0.01, Hold::foh), spec.reference, experimentPlan(spec), 1, {}),

@@ -7,9 +7,11 @@
 #include <atomic>
 #include <chrono>
 #include <cstddef>
+#include <memory>
 #include <mutex>
 #include <set>
 #include <stdexcept>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -155,6 +157,34 @@ TEST(WorkPool, RethrowsTheFirstExceptionAndSkipsUnstartedBodies) {
     pool.forEach(10, [&](std::size_t) { after.fetch_add(1); });
     EXPECT_EQ(after.load(), 10);
   }
+}
+
+TEST(ForEachInOrder, ThrowsTheFailureALoopWouldMeetWithAnyThreads) {
+  // Bodies 5, 9 and 13 fail, 9 first in time when it can: the failure of 5 is the one thrown,
+  // every body before it ran, and no body after 5 that had not started is needed.
+  for (const int threads : {0, 1, 2, 4}) {
+    std::unique_ptr<WorkPool> pool = threads > 0 ? std::make_unique<WorkPool>(threads) : nullptr;
+    for (int round = 0; round < 20; ++round) {
+      std::vector<std::atomic<int>> ran(40);
+      try {
+        forEachInOrder(pool.get(), ran.size(), [&](std::size_t i) {
+          ran[i] = 1;
+          if (i == 5) std::this_thread::sleep_for(std::chrono::microseconds(200));
+          if (i == 5 || i == 9 || i == 13) throw std::runtime_error("body " + std::to_string(i));
+        });
+        ADD_FAILURE() << "no exception";
+      } catch (const std::runtime_error& error) {
+        EXPECT_STREQ(error.what(), "body 5") << threads << " threads";
+      }
+      for (std::size_t i = 0; i <= 5; ++i) EXPECT_EQ(ran[i].load(), 1) << i << ", " << threads << " threads";
+      if (threads <= 1) {
+        for (std::size_t i = 6; i < ran.size(); ++i) EXPECT_EQ(ran[i].load(), 0) << i;  // a loop stops at 5
+      }
+    }
+  }
+  int sum = 0;
+  forEachInOrder(nullptr, 4, [&](std::size_t i) { sum += static_cast<int>(i); });
+  EXPECT_EQ(sum, 6);
 }
 
 TEST(WorkPool, ANestedExceptionReachesTheOuterCaller) {
