@@ -20,6 +20,7 @@
 #include "app/cli/commands.h"
 #include "app/cli/exit_codes.h"
 #include "app/report/report_builder.h"
+#include "app/report/report_folder.h"
 #include "app/run/interruption.h"
 #include "app/run/run_costs.h"
 #include "app/run/run_executor.h"
@@ -34,7 +35,7 @@ namespace {
 
 const QString kRunUsage = QStringLiteral(
     "Usage: koopinv run [STUDY...] [--seed N | --seeds A-B] [--threads N] [--check] [--json | --jsonl]\n"
-    "                   [--db PATH | --no-store] [--out DIR | --no-report] [--resume]\n"
+    "                   [--db PATH | --no-store] [--out DIR [--force] | --no-report] [--resume]\n"
     "                   [--shard I/N] [--allow-large]\n"
     "\n"
     "STUDY is a built-in study name (koopinv studies) or a study file path; default: paper\n"
@@ -50,7 +51,9 @@ const QString kRunUsage = QStringLiteral(
     "  --jsonl        machine-readable output on stdout, one JSON object per run as it completes\n"
     "  --db PATH      the run database (default: $KOOPINV_DB, else koopinv.sqlite here)\n"
     "  --no-store     do not store the runs (and so make no report)\n"
-    "  --out DIR      render the report into DIR/<name>-<first run id>/ (default: koopinv-out)\n"
+    "  --out DIR      render the report into DIR/<name>-<first run id>/ (default: koopinv-out);\n"
+    "                 a folder of that name is kept: the report goes to <name>-<id>~2, ~3, ...\n"
+    "  --force        replace the report folder of that name, whole, once the new one is complete\n"
     "  --no-report    store the runs but render no report\n"
     "  --resume       skip every run (resolved study, seed, code version) stored already\n"
     "  --shard I/N    compute shard I of N of the work into the shard database --db PATH;\n"
@@ -211,6 +214,7 @@ int runCommand(const QStringList& arguments) {
   parser.addOption({QStringLiteral("no-store"), QStringLiteral("do not store the runs")});
   parser.addOption({QStringLiteral("no-report"), QStringLiteral("render no report")});
   parser.addOption({QStringLiteral("out"), QStringLiteral("the report folder"), QStringLiteral("DIR")});
+  parser.addOption({QStringLiteral("force"), QStringLiteral("replace the report folder")});
   parser.addOption({QStringLiteral("resume"), QStringLiteral("skip the runs stored already")});
   parser.addOption({QStringLiteral("shard"), QStringLiteral("shard I of N"), QStringLiteral("I/N")});
   parser.addOption({QStringLiteral("allow-large"), QStringLiteral("run large studies")});
@@ -236,6 +240,9 @@ int runCommand(const QStringList& arguments) {
   const bool report = store && !shard.active() && !parser.isSet(QStringLiteral("no-report"));
   if (parser.isSet(QStringLiteral("out")) && !report)
     throw UsageError{QStringLiteral("--out: no report is rendered with --no-report, --no-store or --shard")};
+  if (parser.isSet(QStringLiteral("force")) && !report)
+    throw UsageError{QStringLiteral("--force: no report is rendered with --no-report, --no-store or --shard")};
+  const bool force = parser.isSet(QStringLiteral("force"));
   const QString out = parser.isSet(QStringLiteral("out")) ? parser.value(QStringLiteral("out")) : QStringLiteral("koopinv-out");
 
   QStringList names = parser.positionalArguments();
@@ -248,6 +255,8 @@ int runCommand(const QStringList& arguments) {
     for (const std::string& warning : loaded.warnings)
       writeErr(QStringLiteral("koopinv: warning: %1: %2\n")
                    .arg(QString::fromStdString(loaded.study.name), QString::fromStdString(warning)));
+  // The report's place is checked before anything is computed or stored.
+  if (report) checkReportParent(QStringLiteral("--out"), out);
   std::vector<RunRequest> requests = allRequests(studies, seeds);
   if (shard.active()) chooseShard(requests, shard);
 
@@ -404,7 +413,7 @@ int runCommand(const QStringList& arguments) {
     std::vector<std::int64_t> shown = skippedIds;
     shown.insert(shown.end(), ids.begin(), ids.end());
     std::sort(shown.begin(), shown.end());
-    const QString path = renderStoredReport(*database, shown, out, reports::FigureFormats::all);
+    const QString path = renderStoredReport(*database, shown, out, reports::FigureFormats::all, force);
     writeErr(QStringLiteral("koopinv: report: %1\n").arg(path));
   }
   return kSuccess;

@@ -2,5 +2,6 @@
 # the drawing module, loaded on first use.
 target_sources(koopinv_app PRIVATE
   report_builder.cpp
+  report_folder.cpp
   render_module_loader.cpp
 )

@@ -9,6 +9,7 @@
 #include <QRegularExpression>
 
 #include "app/report/render_module_loader.h"
+#include "app/report/report_folder.h"
 #include "app/study/builtin_studies.h"
 #include "common/json_text.h"
 #include "app/study/study_file.h"
@@ -130,16 +131,17 @@ reports::Report reportFromDatabase(RunDatabase& database, const std::vector<std:
   return report;
 }
 
-QString reportDirectory(const QString& out, const reports::Report& report) {
-  return QDir(out).filePath(QStringLiteral("%1-%2").arg(report.name).arg(report.runs.front().id));
+QString reportStem(const reports::Report& report) {
+  return QStringLiteral("%1-%2").arg(report.name).arg(report.runs.front().id);
 }
 
 QString renderStoredReport(RunDatabase& database, const std::vector<std::int64_t>& ids, const QString& out,
-                           reports::FigureFormats formats) {
+                           reports::FigureFormats formats, bool force) {
   const reports::Report report = reportFromDatabase(database, ids);
-  const QString directory = reportDirectory(out, report);
-  const QStringList files = renderModule().renderReport(report, directory, formats);
-  return formats == reports::FigureFormats::png ? directory : files.front();
+  const QString folder = reportFolder(out, reportStem(report), force);
+  const QStringList files = publishReportFolder(
+      folder, force, [&](const QString& directory) { return renderModule().renderReport(report, directory, formats); });
+  return formats == reports::FigureFormats::png ? folder : files.front();
 }
 
 }  // namespace koopinv::app

@@ -17,12 +17,13 @@ namespace koopinv::app {
 /// The runs `ids` of `database`, in that order. Unknown ids throw InputError.
 reports::Report reportFromDatabase(RunDatabase& database, const std::vector<std::int64_t>& ids);
 
-/// The report's folder under `out`: <name>-<first run id>.
-QString reportDirectory(const QString& out, const reports::Report& report);
+/// The name of the report's folder: <name>-<first run id>.
+QString reportStem(const reports::Report& report);
 
-/// Renders the stored runs `ids` into out/<name>-<first id>/ and returns the path of the main
-/// file (report.pdf, or the folder when only PNGs are asked for).
+/// Renders the stored runs `ids` into out/<name>-<first id>/ (or the first free <...>~2, ~3, ...
+/// of it; with `force` replacing it: report_folder.h) and returns the path of the main file
+/// (report.pdf, or the folder when only PNGs are asked for).
 QString renderStoredReport(RunDatabase& database, const std::vector<std::int64_t>& ids, const QString& out,
-                           reports::FigureFormats formats);
+                           reports::FigureFormats formats, bool force);
 
 }  // namespace koopinv::app
