@@ -58,8 +58,12 @@ TEST(ReportFolder, AFolderTheUserCannotWriteIsRefusedWithTheSystemsReason) {
   if (!QFileInfo::exists(QStringLiteral("/usr/bin/setpriv"))) GTEST_SKIP() << "no setpriv";
   const QStringList asNobody{QStringLiteral("--reuid=nobody"), QStringLiteral("--regid=nogroup"), QStringLiteral("--clear-groups"),
                              QStringLiteral(KOOPINV_BINARY)};
-  if (runProgram(QStringLiteral("/usr/bin/setpriv"), asNobody + QStringList{QStringLiteral("--version")}, QDir::tempPath()).exitCode != 0)
-    GTEST_SKIP() << "the user nobody cannot run " << KOOPINV_BINARY << " (a build folder it cannot reach)";
+  // A drawing command loads the drawing module first: nobody must be able to reach both (a build
+  // folder of mode 700, or a binary nobody may not read, whose /proc/self/exe it cannot follow).
+  const Outcome probe = runProgram(QStringLiteral("/usr/bin/setpriv"),
+                                   asNobody + words(QStringLiteral("report 1 --db /nonexistent/none.sqlite")), QDir::tempPath());
+  if (probe.exitCode != 2 || probe.err.contains("drawing module"))
+    GTEST_SKIP() << "the user nobody cannot run " << KOOPINV_BINARY << " with its drawing module: " << probe.err.toStdString();
   const QTemporaryDir dir;
   ASSERT_TRUE(QFile::setPermissions(dir.path(), QFileDevice::ReadOwner | QFileDevice::WriteOwner | QFileDevice::ExeOwner |
                                                      QFileDevice::ReadOther | QFileDevice::WriteOther | QFileDevice::ExeOther));
