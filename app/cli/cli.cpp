@@ -42,13 +42,22 @@ const QString kUsage = QStringLiteral(
     "  simulate-rig STUDY PLAN --out DIR play the rig in simulation (or --apply u.csv -o y.csv)\n"
     "\n"
     "Options:\n"
-    "  -h, --help           this help (koopinv COMMAND --help for a command's options)\n"
+    "  -h, --help           this help (koopinv help COMMAND or koopinv COMMAND --help for a\n"
+    "                       command's options)\n"
     "  --version            the version of koopinv and of its libraries\n"
     "\n"
     "Exit codes: 0 success; 1 differences found (compare, runs diff); 2 the input or the\n"
     "environment cannot be used (runs completed before the problem are kept, and listed);\n"
     "3 internal failure (a bug); 130 / 143 interrupted by SIGINT / SIGTERM (completed runs are\n"
     "kept, none is partial).\n");
+
+const QStringList kCommands = {QStringLiteral("run"),    QStringLiteral("runs"),         QStringLiteral("report"),
+                               QStringLiteral("compare"), QStringLiteral("db"),          QStringLiteral("studies"),
+                               QStringLiteral("design"),  QStringLiteral("simulate-rig"), QStringLiteral("identify"),
+                               QStringLiteral("feedforward")};
+
+/// "run, runs, ..., identify or feedforward".
+QString commandList() { return kCommands.mid(0, kCommands.size() - 1).join(QStringLiteral(", ")) + QStringLiteral(" or ") + kCommands.last(); }
 
 QString versionText() {
   return QStringLiteral("%1\nEigen %2.%3.%4, Qt %5 (built with %6), %7\n")
@@ -66,9 +75,20 @@ int runCli(const QStringList& arguments) {
   try {
     const QString command = arguments.size() > 1 ? arguments[1] : QString();
     const QStringList rest = QStringList{arguments.value(0)} + arguments.mid(2);
-    if (command == QStringLiteral("--help") || command == QStringLiteral("-h") || command == QStringLiteral("help")) {
+    if (command == QStringLiteral("--help") || command == QStringLiteral("-h") || (command == QStringLiteral("help") && arguments.size() < 3)) {
       writeOut(kUsage);
       return kSuccess;
+    }
+    if (command.isEmpty()) {
+      writeErr(QStringLiteral("koopinv: error: expected a command\n\n") + kUsage);
+      return kInvalidInput;
+    }
+    if (command == QStringLiteral("help")) {
+      // koopinv help COMMAND: that command's help, as koopinv COMMAND --help prints it.
+      const QString topic = arguments[2];
+      if (!kCommands.contains(topic))
+        throw UsageError{QStringLiteral("help: unknown command '%1' (expected %2)").arg(topic, commandList())};
+      return runCli(QStringList{arguments.value(0), topic, QStringLiteral("--help")});
     }
     if (command == QStringLiteral("--version")) {
       writeOut(versionText());
@@ -84,8 +104,7 @@ int runCli(const QStringList& arguments) {
     if (command == QStringLiteral("simulate-rig")) return simulateRigCommand(rest);
     if (command == QStringLiteral("identify")) return identifyCommand(rest);
     if (command == QStringLiteral("feedforward")) return feedforwardCommand(rest);
-    if (command.isEmpty()) throw UsageError{QStringLiteral("expected a command")};
-    throw UsageError{QStringLiteral("unknown command '%1' (expected run, runs, report, compare, db, studies, design, simulate-rig, identify or feedforward)").arg(command)};
+    throw UsageError{QStringLiteral("unknown command '%1' (expected %2)").arg(command, commandList())};
   } catch (const UsageError& error) {
     writeErr(QStringLiteral("koopinv: error: %1\nTry 'koopinv --help'.\n").arg(error.message));
     return kInvalidInput;

@@ -46,7 +46,8 @@ const QString kRunUsage = QStringLiteral(
     "  --seed N       the seed of every run (default: the study's \"seed\")\n"
     "  --seeds A-B    one run per seed A, A+1, ..., B\n"
     "  --threads N    worker threads (default: the number of cores); results do not depend on it\n"
-    "  --check        validate, print the resolved studies and what each run costs, run nothing\n"
+    "  --check        validate and run nothing: each resolved study on stdout (a study file that\n"
+    "                 replays the run), what each run costs on stderr\n"
     "  --json         machine-readable output on stdout, one document at the end\n"
     "  --jsonl        machine-readable output on stdout, one JSON object per run as it completes\n"
     "  --db PATH      the run database (default: $KOOPINV_DB, else koopinv.sqlite here)\n"
@@ -265,13 +266,17 @@ int runCommand(const QStringList& arguments) {
   if (parser.isSet(QStringLiteral("check"))) {
     QJsonArray resolved;
     QString text;
+    // stdout: the resolved studies alone, each a study file that replays its runs; what is
+    // said of them goes to stderr.
+    QString status;
     for (const LoadedStudy& loaded : studies) {
       resolved.append(loaded.resolved);
-      text += QStringLiteral("%1 (%2): valid, %3 case(s)\n")
-                  .arg(QString::fromStdString(loaded.study.name), loaded.source)
-                  .arg(loaded.study.cases.size());
+      status += QStringLiteral("%1 (%2): valid, %3 case(s)\n")
+                    .arg(QString::fromStdString(loaded.study.name), loaded.source)
+                    .arg(loaded.study.cases.size());
       text += QString::fromUtf8(QJsonDocument(loaded.resolved).toJson(QJsonDocument::Indented));
     }
+    if (!json) writeErr(status);
     writeErr(costsText(costs, availableMemory()));
     if (json) {
       writeJson(QJsonObject{{QStringLiteral("studies"), resolved}, {QStringLiteral("costs"), costsJson(costs)}});

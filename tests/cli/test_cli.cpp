@@ -116,6 +116,61 @@ TEST(Cli, CommandsThatDrawNothingNeedNoDisplayPlatform) {
   EXPECT_NE(withoutPlatform({QStringLiteral("run"), QStringLiteral("paper-nominal")}), 0);  // it draws: the platform is needed
 }
 
+TEST(Cli, ABareKoopinvPrintsTheHelpAndHelpOfACommandIsItsHelp) {
+  const Outcome bare = koopinv({});
+  EXPECT_EQ(bare.exitCode, 2);
+  EXPECT_TRUE(bare.out.isEmpty());
+  const Outcome help = koopinv({QStringLiteral("--help")});
+  ASSERT_EQ(help.exitCode, 0);
+  EXPECT_EQ(bare.err, "koopinv: error: expected a command\n\n" + help.out);
+  EXPECT_EQ(koopinv({QStringLiteral("help")}).out, help.out);
+  for (const char* command : {"run", "runs", "report", "compare", "db", "studies", "design", "simulate-rig", "identify", "feedforward"}) {
+    const Outcome viaHelp = koopinv({QStringLiteral("help"), QString::fromLatin1(command)});
+    const Outcome viaOption = koopinv({QString::fromLatin1(command), QStringLiteral("--help")});
+    EXPECT_EQ(viaHelp.exitCode, 0) << command;
+    EXPECT_EQ(viaHelp.out, viaOption.out) << command;
+    EXPECT_TRUE(viaHelp.out.startsWith("Usage: koopinv " + QByteArray(command))) << command << ": " << viaHelp.out.toStdString();
+  }
+  const Outcome unknown = koopinv({QStringLiteral("help"), QStringLiteral("fly")});
+  EXPECT_EQ(unknown.exitCode, 2);
+  EXPECT_TRUE(unknown.err.contains("help: unknown command 'fly' (expected run, runs, report, compare, db, studies, design, simulate-rig, "
+                                   "identify or feedforward)"))
+      << unknown.err.toStdString();
+}
+
+TEST(Cli, CheckWritesTheResolvedStudyAloneOnStdoutAStudyFileThatReplaysTheRun) {
+  const Outcome check = koopinv({QStringLiteral("run"), QStringLiteral("paper-nominal"), QStringLiteral("--check")});
+  ASSERT_EQ(check.exitCode, 0) << check.err.toStdString();
+  EXPECT_TRUE(check.err.contains("paper-nominal (built-in): valid, 1 case(s)\n")) << check.err.toStdString();
+  EXPECT_TRUE(check.err.contains("cost (")) << check.err.toStdString();
+  QJsonParseError error;
+  const QJsonDocument document = QJsonDocument::fromJson(check.out, &error);
+  ASSERT_EQ(error.error, QJsonParseError::NoError) << "stdout is not one JSON document: " << check.out.left(200).toStdString();
+  ASSERT_TRUE(document.isObject());
+  const QString file = testDirectory().filePath(QStringLiteral("resolved-paper-nominal.json"));
+  QFile out(file);
+  ASSERT_TRUE(out.open(QIODevice::WriteOnly));
+  out.write(check.out);
+  out.close();
+  const auto kOf = [](const Outcome& run) -> QJsonValue {
+    EXPECT_EQ(run.exitCode, 0) << run.err.toStdString();
+    const QJsonObject document = parseObject(run.out);
+    const QJsonArray runs = document.value(QStringLiteral("runs")).toArray();
+    if (runs.isEmpty()) return QJsonValue();
+    const QJsonArray cases = runs.first().toObject().value(QStringLiteral("cases")).toArray();
+    if (cases.isEmpty()) return QJsonValue();
+    return cases.first().toObject().value(QStringLiteral("K"));
+  };
+  const QJsonValue replayed = kOf(koopinv({QStringLiteral("run"), file, QStringLiteral("--no-store"), QStringLiteral("--json")}));
+  const QJsonValue original = kOf(koopinv({QStringLiteral("run"), QStringLiteral("paper-nominal"), QStringLiteral("--no-store"), QStringLiteral("--json")}));
+  ASSERT_TRUE(original.isArray());
+  EXPECT_EQ(replayed, original);
+  // Several studies: their documents in order, and nothing else.
+  const Outcome three = koopinv({QStringLiteral("run"), QStringLiteral("paper"), QStringLiteral("--check")});
+  ASSERT_EQ(three.exitCode, 0);
+  EXPECT_EQ(three.out.count("\n{\n") + (three.out.startsWith("{\n") ? 1 : 0), 3) << three.out.left(300).toStdString();
+}
+
 TEST(Cli, StudiesListsTheBuiltInStudiesAndShowPrintsTheFile) {
   const Outcome list = koopinv({QStringLiteral("studies"), QStringLiteral("--json")});
   ASSERT_EQ(list.exitCode, 0);
