@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <optional>
+#include <utility>
 
 #include <QFileInfo>
 #include <QJsonArray>
@@ -36,6 +37,51 @@ void addUnique(std::vector<std::string>& list, const std::string& item) {
   if (std::find(list.begin(), list.end(), item) == list.end()) list.push_back(item);
 }
 
+/// 1-based line and column of byte `offset` of `text` (the column counts bytes).
+std::pair<int, int> lineAndColumn(const QByteArray& text, qsizetype offset) {
+  int line = 1, column = 1;
+  for (qsizetype i = 0; i < std::min(offset, text.size()); ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+  return {line, column};
+}
+
+/// Qt's parse error as a line and column, with the usual cause: Qt notices a missing comma only
+/// at the next member, on the next line, so when the token it stopped at follows a line break,
+/// the end of the line before is named.
+QString jsonErrorText(const QByteArray& json, const QJsonParseError& error) {
+  const qsizetype at = std::clamp<qsizetype>(error.offset, 0, json.size());
+  const auto [line, column] = lineAndColumn(json, at);
+  QString text = QStringLiteral("not valid JSON at line %1, column %2: %3").arg(line).arg(column).arg(error.errorString());
+  const auto space = [&](qsizetype i) { return json[i] == ' ' || json[i] == '\t' || json[i] == '\r' || json[i] == '\n'; };
+  qsizetype start = at;  // the start of the token Qt stopped in or after
+  while (start > 0 && !space(start - 1)) --start;
+  qsizetype before = start;  // just after the token before it
+  while (before > 0 && space(before - 1)) --before;
+  const int previousLine = lineAndColumn(json, before).first;
+  switch (error.error) {
+    case QJsonParseError::UnterminatedObject:
+    case QJsonParseError::UnterminatedArray:
+    case QJsonParseError::MissingValueSeparator:
+      if (at < json.size() && previousLine < lineAndColumn(json, start).first)
+        text += QStringLiteral(" (a missing comma at the end of line %1?)").arg(previousLine);
+      else if (at >= json.size())
+        text += QStringLiteral(" (a missing } or ] at the end?)");
+      break;
+    case QJsonParseError::MissingObject:
+      text += QStringLiteral(" (a comma after the last member?)");
+      break;
+    default:
+      break;
+  }
+  return text;
+}
+
 }  // namespace
 
 Reference parseReference(const QJsonValue& value, int relativeDegree, const QString& path) {
@@ -45,10 +91,7 @@ Reference parseReference(const QJsonValue& value, int relativeDegree, const QStr
 LoadedStudy parseStudy(const QByteArray& json, const QString& source) {
   QJsonParseError parseError;
   const QJsonDocument document = QJsonDocument::fromJson(json, &parseError);
-  if (parseError.error != QJsonParseError::NoError)
-    throw InputError(source, QStringLiteral("not valid JSON at offset %1: %2")
-                                 .arg(parseError.offset)
-                                 .arg(parseError.errorString()));
+  if (parseError.error != QJsonParseError::NoError) throw InputError(source, jsonErrorText(json, parseError));
   if (!document.isObject())
     throw InputError(source,
                      QStringLiteral("expected a JSON object at the top level, got an array"));

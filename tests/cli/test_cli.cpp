@@ -390,7 +390,7 @@ const std::vector<BadInput>& badInputs() {
          file.write("{\"name\": ");
          return QStringList{QStringLiteral("run"), path};
        },
-       "not valid JSON at offset"},
+       "not valid JSON at line 1, column"},
       {"negative sample count", [](const QTemporaryDir& dir) {
          return withStudy(dir, [](QJsonObject& s) { setPath(s, {QStringLiteral("identification"), QStringLiteral("samples"), QStringLiteral("count")}, -3); });
        },

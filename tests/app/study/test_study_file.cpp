@@ -194,10 +194,13 @@ TEST(BadStudyFile, DefaultWindowIsEmpty) {
 
 TEST(BadStudyFile, InvalidJson) {
   EXPECT_EQ(errorOf(R"({"name": "x",})"),
-            "test.json: not valid JSON at offset 14: object is missing after a comma");
-  EXPECT_EQ(errorOf(""), "test.json: not valid JSON at offset 0: illegal value");
-  EXPECT_EQ(errorOf(R"({"seed": 1e999})"),
-            "test.json: not valid JSON at offset 14: illegal number");
+            "test.json: not valid JSON at line 1, column 15: object is missing after a comma (a comma after the last member?)");
+  EXPECT_EQ(errorOf(""), "test.json: not valid JSON at line 1, column 1: illegal value");
+  EXPECT_EQ(errorOf(R"({"seed": 1e999})"), "test.json: not valid JSON at line 1, column 15: illegal number");
+  // A missing comma is noticed at the next member, on the next line: the line before is named.
+  EXPECT_EQ(errorOf("{\n  \"name\": \"x\",\n  \"seed\": 3\n  \"plant\": {}\n}\n"),
+            "test.json: not valid JSON at line 4, column 4: unterminated object (a missing comma at the end of line 3?)");
+  EXPECT_EQ(errorOf("{\n  \"name\": \"x\"\n"), "test.json: not valid JSON at line 3, column 1: unterminated object (a missing } or ] at the end?)");
 }
 
 TEST(BadStudyFile, TopLevelNotAnObject) {
