@@ -67,13 +67,28 @@ QString sha256Hex(const QByteArray& bytes) {
   return QString::fromLatin1(QCryptographicHash::hash(bytes, QCryptographicHash::Sha256).toHex());
 }
 
-FolderWriter::FolderWriter(const QString& path, const QString& option) : path_(QDir::cleanPath(path)) {
+namespace {
+
+QString systemReason() { return QString::fromLocal8Bit(std::strerror(errno)); }
+
+/// The hidden sibling of `path` (an absolute, clean path): ".<name>.<tag>-<pid>" beside it.
+QString hiddenSibling(const QString& path, const char* tag) {
+  const QFileInfo info(path);
+  return QDir(info.absolutePath()).filePath(QStringLiteral(".%1.%2-%3").arg(info.fileName(), QString::fromLatin1(tag)).arg(::getpid()));
+}
+
+}  // namespace
+
+FolderWriter::FolderWriter(const QString& path, const QString& option, Existing existing)
+    : path_(QDir::cleanPath(path)), existing_(existing) {
   const QFileInfo info(path_);
-  if (info.exists() && !(info.isDir() && QDir(path_).isEmpty(QDir::AllEntries | QDir::NoDotAndDotDot | QDir::Hidden)))
+  if (existing_ == Existing::refuse && info.exists() &&
+      !(info.isDir() && QDir(path_).isEmpty(QDir::AllEntries | QDir::NoDotAndDotDot | QDir::Hidden)))
     throw InputError(option, QStringLiteral("expected a new or empty folder, got '%1', which exists: nothing is overwritten").arg(path));
   const QFileInfo parent(info.absolutePath());
-  if (!parent.isDir()) throw InputError(option, QStringLiteral("the folder '%1' does not exist").arg(info.absolutePath()));
-  staging_ = QDir(info.absolutePath()).filePath(QStringLiteral(".%1.partial-%2").arg(info.fileName()).arg(::getpid()));
+  if (!parent.isDir())
+    throw InputError(option, QStringLiteral("the folder '%1' does not exist").arg(info.absolutePath()));
+  staging_ = hiddenSibling(path_, "partial");
   QDir(staging_).removeRecursively();
   if (!QDir().mkpath(staging_)) throw InputError(option, QStringLiteral("cannot create a folder in '%1'").arg(info.absolutePath()));
 }
@@ -87,10 +102,22 @@ void FolderWriter::write(const QString& name, const QByteArray& bytes) {
 }
 
 void FolderWriter::commit() {
+  const QByteArray from = QFile::encodeName(staging_), to = QFile::encodeName(path_);
+  QByteArray aside;
+  if (existing_ == Existing::replace && QFileInfo::exists(path_)) {
+    aside = QFile::encodeName(hiddenSibling(path_, "replaced"));
+    QDir(QFile::decodeName(aside)).removeRecursively();
+    if (std::rename(to.constData(), aside.constData()) != 0)
+      throw InputError(path_, QStringLiteral("cannot move the old folder aside to replace it (%1)").arg(systemReason()));
+  }
   // rename(2) replaces an empty folder in one step, so the user's empty folder is never lost.
-  if (std::rename(QFile::encodeName(staging_).constData(), QFile::encodeName(path_).constData()) != 0)
-    throw InputError(path_, QStringLiteral("cannot move the finished folder into place (%1)").arg(QString::fromLocal8Bit(std::strerror(errno))));
+  if (std::rename(from.constData(), to.constData()) != 0) {
+    const QString reason = systemReason();
+    if (!aside.isEmpty()) std::rename(aside.constData(), to.constData());  // the old one back
+    throw InputError(path_, QStringLiteral("cannot move the finished folder into place (%1)").arg(reason));
+  }
   committed_ = true;
+  if (!aside.isEmpty()) QDir(QFile::decodeName(aside)).removeRecursively();
 }
 
 }  // namespace koopinv

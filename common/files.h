@@ -52,23 +52,29 @@ void writeWholeFile(const QString& path, const QByteArray& bytes, const QString&
 QString sha256Hex(const QByteArray& bytes);
 
 /// A folder written whole or not at all: the files go into a hidden sibling that is renamed to
-/// `path` at commit(); a writer destroyed before commit() removes it. `path` must not exist, or
-/// be an empty folder (rename(2) replaces an empty folder in one step, so it is never lost).
-/// Refusals are InputErrors on `option`, the option that named the folder.
+/// `path` at commit(); a writer destroyed before commit() removes it. With Existing::refuse,
+/// `path` must not exist, or be an empty folder (rename(2) replaces an empty folder in one step,
+/// so it is never lost); with Existing::replace, a folder at `path` is replaced whole at commit():
+/// moved aside, the new one renamed into place, the old one removed (and put back if the rename
+/// fails). Refusals are InputErrors on `option`, the option that named the folder.
 class FolderWriter {
  public:
-  FolderWriter(const QString& path, const QString& option);
+  enum class Existing { refuse, replace };
+  FolderWriter(const QString& path, const QString& option, Existing existing = Existing::refuse);
   ~FolderWriter();
   FolderWriter(const FolderWriter&) = delete;
   FolderWriter& operator=(const FolderWriter&) = delete;
 
   /// Writes the file `name` of the folder.
   void write(const QString& name, const QByteArray& bytes);
+  /// The hidden folder the files go into, for a writer of its own (a report's renderer).
+  const QString& staging() const { return staging_; }
   /// Moves the finished folder into place.
   void commit();
 
  private:
   QString path_, staging_;
+  Existing existing_;
   bool committed_ = false;
 };
 

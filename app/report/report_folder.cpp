@@ -2,9 +2,7 @@
 #include "app/report/report_folder.h"
 
 #include <cerrno>
-#include <cstdio>
 #include <cstring>
-#include <exception>
 
 #include <QByteArray>
 #include <QDir>
@@ -14,17 +12,12 @@
 #include <unistd.h>
 
 #include "common/errors.h"
+#include "common/files.h"
 
 namespace koopinv::app {
 namespace {
 
 QString systemReason(int error) { return QString::fromLocal8Bit(std::strerror(error)); }
-
-/// A sibling of `folder`: its parent, "." + its name + `tag` + the process id.
-QString hiddenSibling(const QString& folder, const char* tag) {
-  const QFileInfo info(folder);
-  return info.dir().filePath(QStringLiteral(".%1.%2-%3").arg(info.fileName(), QString::fromLatin1(tag)).arg(getpid()));
-}
 
 }  // namespace
 
@@ -64,37 +57,14 @@ QString reportFolder(const QString& out, const QString& stem, bool force) {
 }
 
 QStringList publishReportFolder(const QString& folder, bool force, const std::function<QStringList(const QString&)>& draw) {
-  const QString staging = hiddenSibling(folder, "partial");
-  QDir(staging).removeRecursively();  // left by a process of the same id that was killed
-  QStringList files;
-  try {
-    if (!QDir().mkpath(staging))
-      throw InputError(QFileInfo(folder).path(), QStringLiteral("cannot create the folder '%1'").arg(staging));
-    files = draw(staging);
-  } catch (...) {
-    QDir(staging).removeRecursively();
-    throw;
-  }
-  const QByteArray from = staging.toLocal8Bit(), to = folder.toLocal8Bit();
-  QString replaced;
-  if (force && QFileInfo::exists(folder)) {
-    replaced = hiddenSibling(folder, "replaced");
-    QDir(replaced).removeRecursively();
-    if (std::rename(to.constData(), replaced.toLocal8Bit().constData()) != 0) {
-      const int error = errno;
-      QDir(staging).removeRecursively();
-      throw InputError(folder, QStringLiteral("cannot move the old report folder aside to replace it: %1").arg(systemReason(error)));
-    }
-  }
-  if (std::rename(from.constData(), to.constData()) != 0) {
-    const int error = errno;
-    if (!replaced.isEmpty()) std::rename(replaced.toLocal8Bit().constData(), to.constData());  // the old one back
-    QDir(staging).removeRecursively();
-    throw InputError(folder, QStringLiteral("cannot move the finished report into place: %1").arg(systemReason(error)));
-  }
-  if (!replaced.isEmpty()) QDir(replaced).removeRecursively();
+  // checkReportParent found that OUT can be made; the report's own folder is made by the writer.
+  const QString out = QFileInfo(folder).absolutePath();
+  if (!QDir().mkpath(out)) throw InputError(QStringLiteral("--out"), QStringLiteral("cannot create the folder '%1'").arg(out));
+  FolderWriter writer(folder, QStringLiteral("--out"), force ? FolderWriter::Existing::replace : FolderWriter::Existing::refuse);
+  QStringList files = draw(writer.staging());
+  writer.commit();
   for (QString& file : files)
-    if (file.startsWith(staging)) file = folder + file.mid(staging.size());
+    if (file.startsWith(writer.staging())) file = folder + file.mid(writer.staging().size());
   return files;
 }
 

@@ -29,10 +29,11 @@ void checkReportParent(const QString& option, const QString& out);
 /// `force`, else out/stem~2, out/stem~3, ... the first that does not exist.
 QString reportFolder(const QString& out, const QString& stem, bool force);
 
-/// Runs `draw` on a fresh hidden folder beside `folder` and moves the result to `folder` (which
-/// exists only with `force`: then it is replaced). Returns what `draw` returned, its paths
-/// rewritten from the hidden folder to `folder`. On any failure the hidden folder is removed and
-/// `folder` is left as it was. Throws InputError when the folder cannot be moved into place.
+/// Runs `draw` on the hidden folder of a FolderWriter (common/files.h) for `folder` and commits
+/// it: `folder` exists only with `force`, and is then replaced whole. Returns what `draw`
+/// returned, its paths rewritten from the hidden folder to `folder`. On any failure the hidden
+/// folder is removed and `folder` is left as it was. Throws InputError when the folder cannot be
+/// moved into place.
 QStringList publishReportFolder(const QString& folder, bool force, const std::function<QStringList(const QString&)>& draw);
 
 }  // namespace koopinv::app

@@ -97,6 +97,24 @@ TEST(Files, AFolderAppearsWholeAtCommitAndNotAtAllWithout) {
             QStringLiteral("--out: the folder '%1' does not exist").arg(dir.filePath(QStringLiteral("x"))));
 }
 
+TEST(Files, AReplacingFolderWriterReplacesTheFolderWholeAtCommitAndLeavesItWithout) {
+  const QTemporaryDir dir;
+  const QString out = dir.filePath(QStringLiteral("report"));
+  ASSERT_TRUE(QDir().mkpath(out));
+  writeFileAtomically(QDir(out).filePath(QStringLiteral("old.txt")), "old");
+  {
+    FolderWriter folder(out, QStringLiteral("--out"), FolderWriter::Existing::replace);
+    writeFileAtomically(QDir(folder.staging()).filePath(QStringLiteral("new.txt")), "new");  // a writer of its own
+  }  // destroyed without commit: the old folder as it was
+  EXPECT_EQ(QDir(out).entryList(QDir::Files), QStringList{QStringLiteral("old.txt")});
+  FolderWriter folder(out, QStringLiteral("--out"), FolderWriter::Existing::replace);
+  folder.write(QStringLiteral("new.txt"), "new");
+  folder.commit();
+  EXPECT_EQ(QDir(out).entryList(QDir::Files), QStringList{QStringLiteral("new.txt")});
+  EXPECT_EQ(QDir(dir.path()).entryList(QDir::AllEntries | QDir::NoDotAndDotDot | QDir::Hidden), QStringList{QStringLiteral("report")})
+      << "a hidden folder was left";
+}
+
 TEST(Files, Sha256IsTheStandardDigestInLowerCaseHex) {
   // FIPS 180-2, appendix B.1: SHA-256("abc").
   EXPECT_EQ(sha256Hex("abc"), QStringLiteral("ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad"));
