@@ -62,15 +62,33 @@ Eigen::MatrixXd basisOnSamples(const Eigen::Ref<const Eigen::MatrixXd>& samples,
 /// Eq. (9) on the grid: u_k = <K, Phi(t_k)>, one value per column of `basis` (a row).
 Eigen::RowVectorXd operatorInput(const Eigen::Ref<const Eigen::VectorXd>& K, const Eigen::Ref<const Eigen::MatrixXd>& basis);
 
+/// y_d and its derivatives on a stretch of the grid: values(i, k - lo) is y_d^(i)(k step).
+struct GridReference {
+  Eigen::MatrixXd values;
+  Eigen::Index lo = 0;
+};
+
+/// What operatorInputOnGrid reads of the reference: y_d and its derivatives 1..r on the grid
+/// points k = -N dtSteps .. last + (N-1) dtSteps (referenceOnGrid). Row 0 on 0..last is the
+/// y_d a tracking run is measured against, so a case evaluates its test reference once.
+GridReference operatorReference(const Reference& reference, const OperatorShape& shape, double step,
+                                Eigen::Index dtSteps, Eigen::Index last);
+
 /// Eq. (9) on the grid k = 0..last without the whole basis: operatorInput(K, basisOnGrid(reference,
 /// shape, step, dtSteps, last)) bit for bit, with Phi formed `chunkColumns` grid points at a time
 /// (0: as many as fit in about 4 MB, at least 8). Each u_k is the same dot product of K with the
 /// same column, whichever chunk holds it (Eigen's matrix-vector kernel reduces every column alone;
 /// a chunk never holds a single column unless the grid does, which Eigen would reduce otherwise).
-/// Memory: y_d on the shifted grid (last + 2N dtSteps + 1 values), one chunk and u.
+/// Memory: y_d and its derivatives on the shifted grid ((r + 1) (last + 2N dtSteps) values), one
+/// chunk and u.
 Eigen::RowVectorXd operatorInputOnGrid(const Eigen::Ref<const Eigen::VectorXd>& K, const Reference& reference,
                                        const OperatorShape& shape, double step, Eigen::Index dtSteps,
                                        Eigen::Index last, Eigen::Index chunkColumns = 0);
+
+/// The same from `values` = operatorReference(reference, shape, step, dtSteps, last).
+Eigen::RowVectorXd operatorInputOnGrid(const Eigen::Ref<const Eigen::VectorXd>& K, const GridReference& values,
+                                       const OperatorShape& shape, Eigen::Index dtSteps, Eigen::Index last,
+                                       Eigen::Index chunkColumns = 0);
 
 /// The grid points per chunk operatorInputOnGrid uses for chunkColumns = 0: about 4 MB of Phi,
 /// a multiple of 8, at least 8.

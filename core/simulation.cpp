@@ -7,6 +7,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <utility>
 
 #include <unsupported/Eigen/MatrixFunctions>
@@ -164,6 +165,31 @@ struct Coefficients<0> {
   const double *phi, *drive, *gw;
   explicit Coefficients(const StepLoop& s) : phi(s.phi), drive(s.drive), gw(s.gw) {}
 };
+
+/// The order N of Coefficients<N>.
+template <class C>
+struct OrderOf;
+template <int N>
+struct OrderOf<Coefficients<N>> {
+  static constexpr int value = N;
+};
+
+/// f(Coefficients<N>(s)) with N = s.n for the small orders (those advanceRangeOfOrder fixes
+/// when compiling), N = 0 (the order known at run time) for the others.
+template <class F>
+void withOrderCoefficients(const StepLoop& s, F&& f) {
+  switch (s.n) {
+    case 1: return f(Coefficients<1>(s));
+    case 2: return f(Coefficients<2>(s));
+    case 3: return f(Coefficients<3>(s));
+    case 4: return f(Coefficients<4>(s));
+    case 5: return f(Coefficients<5>(s));
+    case 6: return f(Coefficients<6>(s));
+    case 7: return f(Coefficients<7>(s));
+    case 8: return f(Coefficients<8>(s));
+    default: return f(Coefficients<0>(s));
+  }
+}
 
 /// xi_(k+1) of V experiments, the lanes of one vector (simulation.h, the order of the sums): u,
 /// xiW (the variates), cur, next point to the first of them, m apart from one state component
@@ -397,14 +423,14 @@ BatchResult simulateBatch(const Plant& plant, const Discretisation& disc,
 
   // The output y = C x + h at grid index k, recorded and checked; false when it diverged.
   Eigen::Index next = 0;  // next recorded index
-  const auto output = [&](Eigen::Index k) {
+  const auto output = [&](Eigen::Index k, const double* state) {
     const bool record = next < R && request.recordAt[static_cast<std::size_t>(next)] == k;
     if (!record && !checkDivergence) return true;
     const std::uint64_t draw = static_cast<std::uint64_t>(k / holdSteps);
     for (Eigen::Index j = 0; j < m; ++j) {
       const double u = U(j, k);
       double y = feedthrough * u;
-      for (Eigen::Index l = 0; l < n; ++l) y += plant.C(l) * s.cur[l * m + j];
+      for (Eigen::Index l = 0; l < n; ++l) y += plant.C(l) * state[l * m + j];
       double measured = y;
       if (dist.h != 0.0) {
         const double xi = uniformVariate(request.streams[static_cast<std::size_t>(j)], Channel::measurement, draw);
@@ -425,16 +451,35 @@ BatchResult simulateBatch(const Plant& plant, const Discretisation& disc,
     return true;
   };
 
-  if (m == 1) {  // one experiment (tracking, the rig): no lanes to fill, one step at a time
-    const Coefficients<0> c(s);
-    for (Eigen::Index k = 0; output(k) && k < last; ++k) {
-      const double xiW = withW ? uniformVariate(s.keys[0], Channel::process, static_cast<std::uint64_t>(k / holdSteps)) : 0.0;
-      if (withW) {
-        advanceLanes<1, 0, true>(c, n, 1, s.aw, s.U + k, &xiW, s.cur, s.next);
-      } else {
-        advanceLanes<1, 0, false>(c, n, 1, s.aw, s.U + k, nullptr, s.cur, s.next);
+  if (m == 1) {
+    // One experiment (tracking, the rig): no lanes to fill, one step at a time. Each step waits
+    // for the one before, so for the small orders the state is kept in local arrays (registers)
+    // rather than in the buffers, whose pointers the output would reload.
+    const auto steps = [&](const auto& c, auto disturbed) {
+      constexpr int N = OrderOf<std::decay_t<decltype(c)>>::value;
+      constexpr bool W = decltype(disturbed)::value;
+      double local[2][N > 0 ? N : 1];
+      double* cur = s.cur;
+      double* nxt = s.next;
+      if constexpr (N > 0) {
+        std::copy(s.cur, s.cur + N, local[0]);
+        cur = local[0];
+        nxt = local[1];
       }
-      std::swap(s.cur, s.next);
+      for (Eigen::Index k = 0; output(k, cur) && k < last; ++k) {
+        if constexpr (W) {
+          const double xiW = uniformVariate(s.keys[0], Channel::process, static_cast<std::uint64_t>(k / holdSteps));
+          advanceLanes<1, N, true>(c, n, 1, s.aw, s.U + k, &xiW, cur, nxt);
+        } else {
+          advanceLanes<1, N, false>(c, n, 1, s.aw, s.U + k, nullptr, cur, nxt);
+        }
+        std::swap(cur, nxt);
+      }
+    };
+    if (withW) {
+      withOrderCoefficients(s, [&](const auto& c) { steps(c, std::true_type{}); });
+    } else {
+      withOrderCoefficients(s, [&](const auto& c) { steps(c, std::false_type{}); });
     }
     return result;
   }
@@ -442,7 +487,7 @@ BatchResult simulateBatch(const Plant& plant, const Discretisation& disc,
   // Ranges of steps end where an output is needed (every step when divergence is checked) and
   // when the variates of a range would outgrow their buffer.
   Eigen::Index k = 0;
-  while (output(k) && k < last) {
+  while (output(k, s.cur) && k < last) {
     Eigen::Index end = std::min(last, k + rangeSteps);
     if (checkDivergence) end = k + 1;
     if (next < R) end = std::min(end, request.recordAt[static_cast<std::size_t>(next)]);

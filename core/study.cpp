@@ -259,14 +259,16 @@ std::vector<CaseResult> finishCase(const CaseSpec& spec, std::uint64_t seed, con
     tracking.hold = spec.simulation.trackWith;
     const std::uint64_t stream = streamKey(seed, Phase::tracking, 0, static_cast<std::uint64_t>(q));
     switch (spec.method) {
-      case Method::koopman:
+      case Method::koopman: {
         // Eq. (9), Phi formed a chunk of grid points at a time: the numbers of trackReference
-        // with the whole basis.
-        result.tracking = trackInput(spec.plant, trackWith, test.reference,
-                                     operatorInputOnGrid(fit.K, test.reference, shape, step, plan.dtSteps,
-                                                         horizonSteps, options.inputChunk),
+        // with the whole basis. The test reference is evaluated once, for Phi and for y_d.
+        const GridReference values = operatorReference(test.reference, shape, step, plan.dtSteps, horizonSteps);
+        result.tracking = trackInput(spec.plant, trackWith, values.values.row(0).segment(-values.lo, horizonSteps + 1),
+                                     operatorInputOnGrid(fit.K, values, shape, plan.dtSteps, horizonSteps,
+                                                         options.inputChunk),
                                      tracking, stream);
         break;
+      }
       case Method::stable_inverse:
         result.tracking = trackInput(spec.plant, trackWith, test.reference,
                                      stableInverseInput(spec.plant, spec.relativeDegree, test.reference, step, horizonSteps),

@@ -21,15 +21,24 @@ Tracking trackReference(const Plant& plant, const Discretisation& disc,
 Tracking trackInput(const Plant& plant, const Discretisation& disc, const Reference& reference,
                     const Eigen::Ref<const Eigen::RowVectorXd>& input, const TrackingPlan& plan,
                     std::uint64_t stream) {
+  if (plan.horizonSteps < 0) throw std::invalid_argument("trackInput: negative horizon");
+  return trackInput(plant, disc, Eigen::RowVectorXd(referenceOnGrid(reference, plan.step, 0, plan.horizonSteps, 0)),
+                    input, plan, stream);
+}
+
+Tracking trackInput(const Plant& plant, const Discretisation& disc, const Eigen::Ref<const Eigen::RowVectorXd>& desired,
+                    const Eigen::Ref<const Eigen::RowVectorXd>& input, const TrackingPlan& plan,
+                    std::uint64_t stream) {
   const Eigen::Index steps = plan.horizonSteps;
   if (input.size() <= steps) throw std::invalid_argument("trackInput: the input is shorter than the horizon");
+  if (desired.size() != steps + 1) throw std::invalid_argument("trackInput: y_d does not cover the horizon");
   if (disc.hold != plan.hold || disc.step != plan.step)
     throw std::invalid_argument("trackInput: the discretisation does not match the plan");
   const Eigen::RowVectorXd u = input.head(steps + 1);
 
   Eigen::RowVectorXd t(steps + 1);
   for (Eigen::Index k = 0; k <= steps; ++k) t(k) = static_cast<double>(k) * plan.step;
-  const Eigen::RowVectorXd yd = referenceOnGrid(reference, plan.step, 0, steps, 0);
+  const Eigen::RowVectorXd& yd = desired;
   const double scale = yd.cwiseAbs().maxCoeff();
 
   const BatchResult sim = simulateInput(plant, disc, u, plan.disturbance, stream,

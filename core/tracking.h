@@ -107,6 +107,12 @@ Tracking trackInput(const Plant& plant, const Discretisation& discretisation,
                     const Reference& reference, const Eigen::Ref<const Eigen::RowVectorXd>& u,
                     const TrackingPlan& plan, std::uint64_t stream);
 
+/// The same with y_d on the grid 0..plan.horizonSteps given (`desired`: the reference's values
+/// as referenceOnGrid gives them), for a caller that has evaluated the reference already.
+Tracking trackInput(const Plant& plant, const Discretisation& discretisation,
+                    const Eigen::Ref<const Eigen::RowVectorXd>& desired, const Eigen::Ref<const Eigen::RowVectorXd>& u,
+                    const TrackingPlan& plan, std::uint64_t stream);
+
 /// The metrics of the table above from series on the grid.
 TrackingMetrics trackingMetrics(const Tracking& tracking, Eigen::Index windowBegin,
                                 Eigen::Index windowEnd,
