@@ -20,9 +20,9 @@
 /// loop drawing for many streams at once (uniformVariates) runs in vector registers; the numbers
 /// are those of the formula above, bit for bit.
 
-#include <bit>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 
 namespace koopinv {
 
@@ -34,11 +34,18 @@ enum class Channel : std::uint64_t { process = 0, measurement = 1 };  // w and h
 namespace detail {
 inline constexpr std::uint64_t kGamma = 0x9E3779B97F4A7C15ULL;  // SplitMix64's increment
 
-/// SplitMix64's output function (Steele, Lea and Flood 2014).
-[[gnu::always_inline]] constexpr std::uint64_t mix(std::uint64_t z) {
+/// SplitMix64's output function (Steele, Lea and Flood 2014), for a std::uint64_t or lane by
+/// lane for a vector of them (GCC's vector extension).
+/// In place, so that a vector is never passed by value (whose ABI depends on the instruction set).
+template <class U>
+[[gnu::always_inline]] constexpr void mixInPlace(U& z) {
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
+  z = z ^ (z >> 31);
+}
+[[gnu::always_inline]] constexpr std::uint64_t mix(std::uint64_t z) {
+  mixInPlace(z);
+  return z;
 }
 }  // namespace detail
 
@@ -52,25 +59,50 @@ std::uint64_t streamKey(std::uint64_t seed, Phase phase, std::uint64_t repetitio
 /// exact; their difference f 2^-52 - (1 - s) is a multiple of 2^-52 in [-1, 1) and so exact
 /// too: the same number, bit for bit (+0 for t = 2^52, as the formula gives), with integer
 /// masks and one subtraction instead of a conversion, which baseline x86-64 cannot vectorise.
+/// D is double and U std::uint64_t, or vectors of as many lanes of each (GCC's vector
+/// extension): the same operations lane by lane, the result in `out`.
+template <class D, class U>
+[[gnu::always_inline]] inline void uniformFromBitsOf(const U& bits, D& out) {
+  static_assert(sizeof(D) == sizeof(U));
+  const U t = bits >> 11;
+  const U onePlusF = 0x3FF0000000000000ULL | (t & 0x000FFFFFFFFFFFFFULL);
+  const U twoMinusS = 0x4000000000000000ULL - (t & 0x0010000000000000ULL);
+  D a, b;
+  std::memcpy(&a, &onePlusF, sizeof a);
+  std::memcpy(&b, &twoMinusS, sizeof b);
+  out = a - b;
+}
 [[gnu::always_inline]] inline double uniformFromBits(std::uint64_t bits) {
-  const std::uint64_t t = bits >> 11;
-  const double onePlusF = std::bit_cast<double>(0x3FF0000000000000ULL | (t & 0x000FFFFFFFFFFFFFULL));
-  const double twoMinusS = std::bit_cast<double>(0x4000000000000000ULL - (t & 0x0010000000000000ULL));
-  return onePlusF - twoMinusS;
+  double xi;
+  uniformFromBitsOf(bits, xi);
+  return xi;
+}
+
+/// What draw `draw` of `channel` adds to a stream's key before mixing: the same for every stream.
+[[gnu::always_inline]] constexpr std::uint64_t drawIncrement(Channel channel, std::uint64_t draw) {
+  return (2 * draw + static_cast<std::uint64_t>(channel) + 1) * detail::kGamma;
 }
 
 /// Draw `draw` of `channel` of the stream `key`, uniform on [-1, 1). Inline: it runs once per
 /// experiment and step.
 [[gnu::always_inline]] inline double uniformVariate(std::uint64_t key, Channel channel, std::uint64_t draw) {
-  const std::uint64_t n = 2 * draw + static_cast<std::uint64_t>(channel) + 1;
-  return uniformFromBits(detail::mix(key + n * detail::kGamma));
+  return uniformFromBits(detail::mix(key + drawIncrement(channel, draw)));
+}
+
+/// uniformVariate of the lanes of a vector of keys (GCC's vector extension, or a plain
+/// std::uint64_t), for a loop that draws as it steps.
+template <class D, class U>
+[[gnu::always_inline]] inline void uniformVariateLanes(const U& keys, std::uint64_t increment, D& out) {
+  U bits = keys + increment;
+  detail::mixInPlace(bits);
+  uniformFromBitsOf(bits, out);
 }
 
 /// out[i] = uniformVariate(keys[i], channel, draw) for i < count: the draws of many streams at
 /// once, in a loop the compiler vectorises (the increment n kGamma is the same for all).
 [[gnu::always_inline]] inline void uniformVariates(const std::uint64_t* keys, std::size_t count, Channel channel,
                                                    std::uint64_t draw, double* out) {
-  const std::uint64_t increment = (2 * draw + static_cast<std::uint64_t>(channel) + 1) * detail::kGamma;
+  const std::uint64_t increment = drawIncrement(channel, draw);
   for (std::size_t i = 0; i < count; ++i) out[i] = uniformFromBits(detail::mix(keys[i] + increment));
 }
 

@@ -113,11 +113,10 @@ struct StepLoop {
   const double* U = nullptr;      ///< u_k of experiment j at k m + j
   double* cur = nullptr;          ///< xi_k
   double* next = nullptr;         ///< xi_(k+1)
-  // The process variates (a_w != 0 only).
+  // The process variates (a_w != 0 only), drawn as the loop steps: a variate is a function of
+  // its key and draw, so a held draw is drawn again rather than stored.
   const std::uint64_t* keys = nullptr;  ///< m stream keys
   Eigen::Index holdSteps = 1;
-  double* xi = nullptr;           ///< the variates of a range of steps, row s (step k0 + s) at s m
-  double* held = nullptr;         ///< m, the variates of the last draw
 };
 
 /// V doubles in one vector register, as GCC's vector extension (V = 1: a plain double), and the
@@ -192,21 +191,27 @@ void withOrderCoefficients(const StepLoop& s, F&& f) {
 }
 
 /// xi_(k+1) of V experiments, the lanes of one vector (simulation.h, the order of the sums): u,
-/// xiW (the variates), cur, next point to the first of them, m apart from one state component
-/// to the next. N > 0 is the plant's order known when compiling (the loops unrolled), N = 0 one
-/// known at run time (n).
+/// keys (their streams), cur, next point to the first of them, m apart from one state component
+/// to the next; `increment` names the step's draw of the process variates (drawIncrement), which
+/// are drawn here, in integer lanes, while the floating-point lanes do the sums. N > 0 is the
+/// plant's order known when compiling (the loops unrolled), N = 0 one known at run time (n).
 template <int V, int N, bool withW>
 [[gnu::always_inline]] inline void advanceLanes(const Coefficients<N>& c, Eigen::Index n, Eigen::Index m, double aw,
-                                                const double* __restrict u, const double* __restrict xiW,
-                                                const double* __restrict cur, double* __restrict next) {
+                                                const double* __restrict u, const std::uint64_t* __restrict keys,
+                                                std::uint64_t increment, const double* __restrict cur,
+                                                double* __restrict next) {
   using D = typename Lanes<V>::D;
+  using I = typename Lanes<V>::I;
   if constexpr (N > 0) n = N;
   D uv, w;
   load(uv, u);
   if constexpr (withW) {
-    D a = uv, xi;
+    I key;
+    std::memcpy(&key, keys, sizeof key);
+    D xi;
+    uniformVariateLanes(key, increment, xi);
+    D a = uv;
     absolute<V>(a);
-    load(xi, xiW);
     w = aw * (a * xi);
   }
   // Component i of xi_(k+1): its sum in the order of simulation.h.
@@ -249,52 +254,40 @@ template <int V, int N, bool withW>
 /// One step of all m experiments, V at a time (m >= V); the last block ends at experiment m.
 template <int V, int N, bool withW>
 [[gnu::always_inline]] inline void advanceBlocks(const Coefficients<N>& c, Eigen::Index n, Eigen::Index m, double aw,
-                                                 const double* u, const double* xiW, const double* cur, double* next) {
+                                                 const double* u, const std::uint64_t* keys, std::uint64_t increment,
+                                                 const double* cur, double* next) {
   const auto lanes = [&](Eigen::Index j) {
-    advanceLanes<V, N, withW>(c, n, m, aw, u + j, withW ? xiW + j : nullptr, cur + j, next + j);
+    advanceLanes<V, N, withW>(c, n, m, aw, u + j, keys + j, increment, cur + j, next + j);
   };
   Eigen::Index j = 0;
   for (; j + V <= m; j += V) lanes(j);
   if (j < m) lanes(m - V);
 }
 
-/// The process variates of steps k0..k1-1 into s.xi: drawn where k is a multiple of holdSteps,
-/// else those of the last draw (held).
-[[gnu::always_inline]] inline void drawProcessVariates(StepLoop& s, Eigen::Index k0, Eigen::Index k1) {
-  const std::size_t m = static_cast<std::size_t>(s.m);
-  for (Eigen::Index k = k0; k < k1; ++k) {
-    double* row = s.xi + static_cast<std::size_t>(k - k0) * m;
-    if (k % s.holdSteps == 0) {
-      uniformVariates(s.keys, m, Channel::process, static_cast<std::uint64_t>(k / s.holdSteps), row);
-      if (s.holdSteps > 1) std::copy(row, row + m, s.held);
-    } else {
-      std::copy(s.held, s.held + m, row);
-    }
-  }
-}
-
 /// Steps k0..k1-1: xi_(k0) in s.cur to xi_(k1) in s.cur, in blocks of one vector of V lanes
 /// (measured as fast as, or faster than, blocks of two to four vectors).
 template <int V, int N, bool withW>
 [[gnu::always_inline]] inline void advanceRange(StepLoop& s, Eigen::Index k0, Eigen::Index k1) {
-  if constexpr (withW) drawProcessVariates(s, k0, k1);
   const Eigen::Index n = s.n, m = s.m;
   const double aw = s.aw;
+  const std::uint64_t* keys = s.keys;
   double* cur = s.cur;
   double* next = s.next;
   const auto steps = [&](const auto& c, auto advance) {
     for (Eigen::Index k = k0; k < k1; ++k) {
-      advance(c, s.U + k * m, withW ? s.xi + (k - k0) * m : nullptr, cur, next);
+      const std::uint64_t increment =
+          withW ? drawIncrement(Channel::process, static_cast<std::uint64_t>(k / s.holdSteps)) : 0;
+      advance(c, s.U + k * m, increment, cur, next);
       std::swap(cur, next);
     }
   };
   if (m >= V) {
-    steps(Coefficients<N>(s), [&](const Coefficients<N>& c, const double* u, const double* xiW, const double* x, double* xn) {
-      advanceBlocks<V, N, withW>(c, n, m, aw, u, xiW, x, xn);
+    steps(Coefficients<N>(s), [&](const Coefficients<N>& c, const double* u, std::uint64_t increment, const double* x, double* xn) {
+      advanceBlocks<V, N, withW>(c, n, m, aw, u, keys, increment, x, xn);
     });
   } else {  // fewer experiments than lanes (the shifted design's 1 + r): two at a time
-    steps(Coefficients<0>(s), [&](const Coefficients<0>& c, const double* u, const double* xiW, const double* x, double* xn) {
-      advanceBlocks<2, 0, withW>(c, n, m, aw, u, xiW, x, xn);
+    steps(Coefficients<0>(s), [&](const Coefficients<0>& c, const double* u, std::uint64_t increment, const double* x, double* xn) {
+      advanceBlocks<2, 0, withW>(c, n, m, aw, u, keys, increment, x, xn);
     });
   }
   s.cur = cur;
@@ -355,8 +348,6 @@ InstructionSet chosenInstructionSet(const std::optional<InstructionSet>& asked) 
   return *asked;
 }
 
-/// The variates of a range of steps take about 16 KB.
-constexpr Eigen::Index kVariateDoubles = 2048;
 
 }  // namespace
 
@@ -402,9 +393,6 @@ BatchResult simulateBatch(const Plant& plant, const Discretisation& disc,
   for (Eigen::Index j = 0; j < m; ++j)
     X.row(j) = (plant.x0 - disc.inputNext * U(j, 0)).transpose();
   Eigen::MatrixXd Xn(m, n);
-  const Eigen::Index rangeSteps = std::max<Eigen::Index>(1, kVariateDoubles / m);
-  std::vector<double> variates(withW ? static_cast<std::size_t>(rangeSteps * m) : 0);
-  std::vector<double> held(withW && holdSteps > 1 ? static_cast<std::size_t>(m) : 0);
 
   StepLoop s;
   s.n = n;
@@ -418,8 +406,6 @@ BatchResult simulateBatch(const Plant& plant, const Discretisation& disc,
   s.next = Xn.data();
   s.keys = request.streams.data();
   s.holdSteps = holdSteps;
-  s.xi = variates.data();
-  s.held = held.data();
 
   // The output y = C x + h at grid index k, recorded and checked; false when it diverged.
   Eigen::Index next = 0;  // next recorded index
@@ -467,12 +453,9 @@ BatchResult simulateBatch(const Plant& plant, const Discretisation& disc,
         nxt = local[1];
       }
       for (Eigen::Index k = 0; output(k, cur) && k < last; ++k) {
-        if constexpr (W) {
-          const double xiW = uniformVariate(s.keys[0], Channel::process, static_cast<std::uint64_t>(k / holdSteps));
-          advanceLanes<1, N, true>(c, n, 1, s.aw, s.U + k, &xiW, cur, nxt);
-        } else {
-          advanceLanes<1, N, false>(c, n, 1, s.aw, s.U + k, nullptr, cur, nxt);
-        }
+        const std::uint64_t increment =
+            W ? drawIncrement(Channel::process, static_cast<std::uint64_t>(k / holdSteps)) : 0;
+        advanceLanes<1, N, W>(c, n, 1, s.aw, s.U + k, s.keys, increment, cur, nxt);
         std::swap(cur, nxt);
       }
     };
@@ -484,12 +467,10 @@ BatchResult simulateBatch(const Plant& plant, const Discretisation& disc,
     return result;
   }
 
-  // Ranges of steps end where an output is needed (every step when divergence is checked) and
-  // when the variates of a range would outgrow their buffer.
+  // Ranges of steps end where an output is needed (every step when divergence is checked).
   Eigen::Index k = 0;
   while (output(k, s.cur) && k < last) {
-    Eigen::Index end = std::min(last, k + rangeSteps);
-    if (checkDivergence) end = k + 1;
+    Eigen::Index end = checkDivergence ? k + 1 : last;
     if (next < R) end = std::min(end, request.recordAt[static_cast<std::size_t>(next)]);
     advance(s, k, end);
     k = end;
