@@ -15,6 +15,7 @@ add_library(koopinv_core STATIC
   differentiator.cpp
   work_pool.cpp
   cost.cpp
+  diagnostics.cpp
 )
 target_include_directories(koopinv_core PUBLIC ${CMAKE_SOURCE_DIR})
 # The work pool uses std::thread: Threads::Threads is the standard library's own.

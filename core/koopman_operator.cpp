@@ -86,13 +86,9 @@ Eigen::MatrixXd basisOnSamples(const Eigen::Ref<const Eigen::MatrixXd>& samples,
     if (k >= n) return order == 0 ? samples(0, n - 1) : 0.0;
     return samples(order, k);
   };
-  Eigen::MatrixXd basis(shape.size(), last - first + 1);
-  for (Eigen::Index k = first; k <= last; ++k) {
-    double* column = basis.col(k - first).data();
-    for (int i = 0; i < 2 * shape.N; ++i) column[i] = held(k - shape.shiftOf(i) * dtSteps, 0);
-    for (int order = 1; order <= shape.r; ++order) column[2 * shape.N + order - 1] = held(k, order);
-  }
-  return basis;
+  std::vector<Eigen::Index> steps(static_cast<std::size_t>(last - first + 1));
+  for (Eigen::Index k = first; k <= last; ++k) steps[static_cast<std::size_t>(k - first)] = k;
+  return basisAt(shape, dtSteps, steps, held);
 }
 
 Eigen::RowVectorXd operatorInput(const Eigen::Ref<const Eigen::VectorXd>& K, const Eigen::Ref<const Eigen::MatrixXd>& basis) {

@@ -18,6 +18,8 @@
 /// y_d(t + (N-1) dt)); i >= 2N is the derivative of order i - 2N + 1.
 /// On the grid t_k = k h with dt = s h, the shifted copy is evaluated at (k - d s) h.
 
+#include <vector>
+
 #include <Eigen/Dense>
 
 #include "core/reference.h"
@@ -58,6 +60,20 @@ Eigen::MatrixXd basisRowsOnGrid(const Reference& reference, const OperatorShape&
 /// way.
 Eigen::MatrixXd basisOnSamples(const Eigen::Ref<const Eigen::MatrixXd>& samples, const OperatorShape& shape,
                                Eigen::Index dtSteps, Eigen::Index first, Eigen::Index last);
+
+/// Phi at the grid points steps[c] (column c, in any order) from `yd(k, order)`, y_d^(order) at
+/// grid index k: entry i < 2N is yd(k - d_i dtSteps, 0), entry 2N + o - 1 is yd(k, o).
+template <class YdAt>
+Eigen::MatrixXd basisAt(const OperatorShape& shape, Eigen::Index dtSteps, const std::vector<Eigen::Index>& steps,
+                        YdAt yd) {
+  Eigen::MatrixXd basis(shape.size(), static_cast<Eigen::Index>(steps.size()));
+  for (Eigen::Index c = 0; c < basis.cols(); ++c) {
+    const Eigen::Index k = steps[static_cast<std::size_t>(c)];
+    for (int i = 0; i < 2 * shape.N; ++i) basis(i, c) = yd(k - shape.shiftOf(i) * dtSteps, 0);
+    for (int order = 1; order <= shape.r; ++order) basis(2 * shape.N + order - 1, c) = yd(k, order);
+  }
+  return basis;
+}
 
 /// Eq. (9) on the grid: u_k = <K, Phi(t_k)>, one value per column of `basis` (a row).
 Eigen::RowVectorXd operatorInput(const Eigen::Ref<const Eigen::VectorXd>& K, const Eigen::Ref<const Eigen::MatrixXd>& basis);

@@ -28,7 +28,8 @@ OperatorFit fitOperator(const Eigen::Ref<const Eigen::MatrixXd>& O, const Eigen:
   const int rank = fit.rank;
   const Eigen::VectorXd projected = svd.matrixV().leftCols(rank).transpose() * Od.transpose();
   const Eigen::VectorXd scaled = projected.cwiseQuotient(fit.singularValues.head(rank));
-  fit.K = svd.matrixU().leftCols(rank) * scaled;
+  fit.directions = svd.matrixU().leftCols(rank);
+  fit.K = fit.directions * scaled;
   fit.residual = (Od - fit.K.transpose() * O).norm();
   return fit;
 }

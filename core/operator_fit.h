@@ -46,6 +46,7 @@ struct OperatorFit {
   int rank = 0;                    ///< k, the number of singular values kept
   double threshold = 0.0;          ///< tau, the relative threshold used
   double residual = 0.0;           ///< ||O_d - K^T O||_2
+  Eigen::MatrixXd directions;      ///< p x k: U_k, the left singular vectors of the kept s_i
   double lambda = 0.0;             ///< ridge lambda relative to s_1^2; 0 without regularisation
   RegularisationPath path;         ///< the ridge trade-off; empty without regularisation
 };

@@ -275,6 +275,7 @@ OperatorFit ridgeFit(const Eigen::Ref<const Eigen::MatrixXd>& O, const Eigen::Re
   }
 
   // Eq. (28) with the ridge term: K = U_k diag(s_i / (s_i^2 + lambda s_1^2)) V_k^T O_d^T.
+  fit.directions = all.U;
   fit.K = all.U * filteredCoefficients(all, fit.lambda);
   fit.residual = (Od - fit.K.transpose() * O).norm();
   return fit;

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "core/study.h"
 
+#include "core/diagnostics.h"
 #include "core/model_inverse.h"
 #include "core/number_text.h"
 #include "core/random_stream.h"
@@ -227,8 +228,10 @@ std::vector<CaseResult> finishCase(const CaseSpec& spec, std::uint64_t seed, con
   const Discretisation trackWith = discretise(spec.plant, step, spec.simulation.trackWith);
   OperatorFit fit;
   int experiments = 0;
+  IdentificationDiagnosis diagnosis;
   if (spec.method == Method::koopman) {
     fit = identifyOperator(spec, plan, *O);
+    diagnosis = diagnoseIdentification(spec, plan, *O, fit);
     O->resize(0, 0);
     experiments = plan.repetitions * plan.experiments();
   }
@@ -267,6 +270,9 @@ std::vector<CaseResult> finishCase(const CaseSpec& spec, std::uint64_t seed, con
                                      operatorInputOnGrid(fit.K, values, shape, plan.dtSteps, horizonSteps,
                                                          options.inputChunk),
                                      tracking, stream);
+        result.warnings = diagnosis.warnings;
+        for (Warning& w : diagnoseEntry(plan, fit, diagnosis, values, tracking.windowBegin, tracking.windowEnd).warnings)
+          result.warnings.push_back(std::move(w));
         break;
       }
       case Method::stable_inverse:
@@ -280,6 +286,7 @@ std::vector<CaseResult> finishCase(const CaseSpec& spec, std::uint64_t seed, con
                                      tracking, stream);
         break;
     }
+    for (Warning& w : trackingDisturbanceWarnings(spec, result.tracking.yClean)) result.warnings.push_back(std::move(w));
     result.status = result.tracking.diverged ? CaseStatus::diverged : CaseStatus::ok;
   });
   return entries;

@@ -42,6 +42,7 @@
 #include "core/regularisation.h"
 #include "core/simulation.h"
 #include "core/tracking.h"
+#include "core/warning.h"
 #include "core/work_pool.h"
 
 namespace koopinv {
@@ -161,6 +162,7 @@ struct CaseResult {
   OperatorFit fit;
   Tracking tracking;
   int experiments = 0;  ///< plant experiments the identification took (M per repetition count)
+  std::vector<Warning> warnings;  ///< the case's and this entry's (diagnostics.h), in that order
 };
 
 /// Validates the grid relations of a case: dt, the hold of an active disturbance, the sample

@@ -6,8 +6,9 @@ namespace koopinv::app {
 
 enum ExitCode : int {
   kSuccess = 0,
-  /// Differences found (compare, runs diff).
+  /// Differences found (compare, runs diff); run --strict: warnings (the runs are stored).
   kDifferences = 1,
+  kWarnings = 1,
   /// The input or the environment cannot be used. Nothing was done, except that runs completed
   /// before the problem are kept (and listed).
   kInvalidInput = 2,

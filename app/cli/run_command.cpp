@@ -36,7 +36,7 @@ namespace {
 const QString kRunUsage = QStringLiteral(
     "Usage: koopinv run [STUDY...] [--seed N | --seeds A-B] [--threads N] [--check] [--json | --jsonl]\n"
     "                   [--db PATH | --no-store] [--out DIR [--force] | --no-report] [--resume]\n"
-    "                   [--shard I/N] [--allow-large]\n"
+    "                   [--shard I/N] [--allow-large] [--strict]\n"
     "\n"
     "STUDY is a built-in study name (koopinv studies) or a study file path; default: paper\n"
     "(paper-nominal, paper-disturbed and paper-monte-carlo). One run per study and seed; each\n"
@@ -60,11 +60,13 @@ const QString kRunUsage = QStringLiteral(
     "  --shard I/N    compute shard I of N of the work into the shard database --db PATH;\n"
     "                 koopinv db merge assembles the shards into complete runs\n"
     "  --allow-large  run even when a run's memory estimate exceeds half of this machine's memory\n"
+    "  --strict       exit 1 when a result has warnings (docs/diagnostics.md); the runs are\n"
+    "                 computed, stored and reported as usual\n"
     "  -h, --help     this help\n"
     "\n"
-    "Exit codes: 0 success, 2 the input or the environment cannot be used (runs completed\n"
-    "before the problem are kept), 3 internal failure, 130 / 143 interrupted by SIGINT / SIGTERM\n"
-    "(completed runs are kept; --resume continues).\n");
+    "Exit codes: 0 success, 1 warnings with --strict (the runs are kept), 2 the input or the\n"
+    "environment cannot be used (runs completed before the problem are kept), 3 internal failure,\n"
+    "130 / 143 interrupted by SIGINT / SIGTERM (completed runs are kept; --resume continues).\n");
 
 int threadOption(const QCommandLineParser& parser) {
   if (!parser.isSet(QStringLiteral("threads"))) {
@@ -219,9 +221,11 @@ int runCommand(const QStringList& arguments) {
   parser.addOption({QStringLiteral("resume"), QStringLiteral("skip the runs stored already")});
   parser.addOption({QStringLiteral("shard"), QStringLiteral("shard I of N"), QStringLiteral("I/N")});
   parser.addOption({QStringLiteral("allow-large"), QStringLiteral("run large studies")});
+  parser.addOption({QStringLiteral("strict"), QStringLiteral("exit 1 on warnings")});
   addDatabaseOption(parser);
   if (parseOrHelp(parser, arguments, kRunUsage)) return kSuccess;
   const bool json = parser.isSet(QStringLiteral("json"));
+  const bool strict = parser.isSet(QStringLiteral("strict"));
   const bool jsonl = parser.isSet(QStringLiteral("jsonl"));
   if (json && jsonl) throw UsageError{QStringLiteral("--json and --jsonl: expected one of them, got both")};
   const std::optional<std::vector<std::uint64_t>> seeds = seedOption(parser);
@@ -325,6 +329,7 @@ int runCommand(const QStringList& arguments) {
   QJsonArray documents;
   double seconds = 0.0;
   std::size_t entries = 0, done = 0;
+  int warningTotal = 0;
   // Each run is stored in one transaction as soon as it is complete, then printed.
   const CompletedCallback completed = [&](RunResult&& run) {
     std::optional<std::int64_t> id;
@@ -335,6 +340,8 @@ int runCommand(const QStringList& arguments) {
       stored.push_back(storedLine(*run.study, run.seed, shard.active(), *id));
     }
     ++done;
+    warningTotal += warningCount(run);
+    writeErr(warningsText(run));
     seconds += run.computeSeconds;
     entries += run.cases.size();
     if (json || jsonl) {
@@ -420,6 +427,12 @@ int runCommand(const QStringList& arguments) {
     std::sort(shown.begin(), shown.end());
     const QString path = renderStoredReport(*database, shown, out, reports::FigureFormats::all, force);
     writeErr(QStringLiteral("koopinv: report: %1\n").arg(path));
+  }
+  if (strict && warningTotal > 0) {
+    writeErr(QStringLiteral("koopinv: --strict: %1 warning(s) above; the runs were computed%2\n")
+                 .arg(warningTotal)
+                 .arg(database ? QStringLiteral(" and stored") : QString()));
+    return kWarnings;
   }
   return kSuccess;
 }

@@ -74,6 +74,7 @@ QJsonObject storedRunJson(const StoredRun& run) {
   QJsonArray cases;
   for (const StoredCase& c : run.cases) {
     QJsonObject json = caseJson(c.result);
+    if (!c.diagnosed) json[QStringLiteral("warnings")] = QJsonValue();  // stored before warnings were computed
     json[QStringLiteral("overrides")] = c.overrides;
     cases.append(json);
   }
@@ -201,6 +202,9 @@ int showCommand(const QStringList& arguments) {
     } else {
       text += QStringLiteral("    diverged at t = %1\n").arg(r.tracking.divergedAt);
     }
+    if (!c.diagnosed) text += QStringLiteral("    warnings: not computed (stored in a database of schema 3 or older, before koopinv computed them)\n");
+    for (const Warning& w : r.warnings)
+      text += QStringLiteral("    warning [%1]: %2\n").arg(QString::fromStdString(w.code), QString::fromStdString(w.message));
   }
   text += QStringLiteral("  study document: %1\n").arg(QString::fromUtf8(QJsonDocument(run.document).toJson(QJsonDocument::Compact)));
   writeOut(text);

@@ -50,6 +50,11 @@ QJsonObject caseJson(const CaseResult& result) {
   c[QStringLiteral("experiments")] = result.experiments;
   c[QStringLiteral("diverged_at")] =
       result.tracking.diverged ? QJsonValue(result.tracking.divergedAt) : QJsonValue();
+  QJsonArray warnings;
+  for (const Warning& w : result.warnings)
+    warnings.append(QJsonObject{{QStringLiteral("code"), QString::fromStdString(w.code)},
+                                {QStringLiteral("message"), QString::fromStdString(w.message)}});
+  c[QStringLiteral("warnings")] = warnings;
   if (result.tracking.metrics) {
     const TrackingMetrics& m = *result.tracking.metrics;
     QJsonObject metrics;
@@ -70,6 +75,23 @@ QJsonObject runJson(const RunResult& run) {
   for (const CaseResult& c : run.cases) cases.append(caseJson(c));
   r[QStringLiteral("cases")] = cases;
   return r;
+}
+
+int warningCount(const RunResult& run) {
+  int count = 0;
+  for (const CaseResult& c : run.cases) count += static_cast<int>(c.warnings.size());
+  return count;
+}
+
+QString warningsText(const RunResult& run) {
+  QString out;
+  for (const CaseResult& c : run.cases)
+    for (const Warning& w : c.warnings)
+      out += QStringLiteral("koopinv: warning: %1 seed %2, %3: %4 [%5]\n")
+                 .arg(QString::fromStdString(run.study->study.name))
+                 .arg(run.seed)
+                 .arg(QString::fromStdString(c.label), QString::fromStdString(w.message), QString::fromStdString(w.code));
+  return out;
 }
 
 QString plantSummary(const PlantProperties& p) {

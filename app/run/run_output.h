@@ -6,7 +6,7 @@
 ///     {"runs": [{"study", "seed", "status", "cases": [{"label", "method", "status", "K",
 ///       "rank", "threshold", "singular_values", "residual", "experiments", "diverged_at",
 ///       "metrics": {"max_abs_error", "rms_error", "clean_max_abs_error", "clean_rms_error",
-///       "sample_max_abs_error"}}]}]}
+///       "sample_max_abs_error"}, "warnings": [{"code", "message"}]}]}]}
 ///
 /// Values that do not apply are null (metrics of a diverged case, a sample metric without
 /// sample times in the window).
@@ -21,6 +21,11 @@ namespace koopinv::app {
 
 QJsonObject caseJson(const CaseResult& result);
 QJsonObject runJson(const RunResult& run);
+
+/// The warnings of a run's entries (core/diagnostics.h), one line each for stderr:
+/// "koopinv: warning: <study> seed <s>, <entry>: <message> [<code>]".
+QString warningsText(const RunResult& run);
+int warningCount(const RunResult& run);
 
 /// The readable summary of a run: plant properties, rank and singular values, metrics.
 QString runSummary(const RunResult& run);

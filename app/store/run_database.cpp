@@ -194,6 +194,8 @@ std::int64_t RunDatabase::insertRun(const StoredRun& run, const std::vector<std:
       "threshold, residual, K, singular_values, diverged_at, case_label, reference, design, lambda) "
       "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17)");
   Statement insertMetric = db.prepare("INSERT INTO metrics (run_id, case_id, name, value) VALUES (?1, ?2, ?3, ?4)");
+  Statement insertWarning = db.prepare("INSERT INTO warnings (case_id, position, code, message) VALUES (?1, ?2, ?3, ?4)");
+  Statement markUndiagnosed = db.prepare("UPDATE cases SET diagnosed = 0 WHERE id = ?1");
   Statement insertSeries = db.prepare("INSERT INTO series (case_id, name, count, data) VALUES (?1, ?2, ?3, ?4)");
   for (std::size_t i = 0; i < run.cases.size(); ++i) {
     const CaseResult& c = run.cases[i].result;
@@ -233,6 +235,18 @@ std::int64_t RunDatabase::insertRun(const StoredRun& run, const std::vector<std:
     }
     insertCase.run();
     const std::int64_t caseId = db.lastInsertId();
+    if (!run.cases[i].diagnosed) {
+      markUndiagnosed.reset();
+      markUndiagnosed.bind(1, caseId).run();
+    }
+    for (std::size_t w = 0; w < c.warnings.size(); ++w) {
+      insertWarning.reset();
+      insertWarning.bind(1, caseId)
+          .bind(2, static_cast<std::int64_t>(w))
+          .bind(3, QString::fromStdString(c.warnings[w].code))
+          .bind(4, QString::fromStdString(c.warnings[w].message))
+          .run();
+    }
     for (const MetricField& field : kTrackingMetrics) {
       insertMetric.reset();
       insertMetric.bind(1, runId).bind(2, caseId).bind(3, QLatin1String(field.name));
@@ -370,10 +384,11 @@ StoredRun RunDatabase::loadStored(std::int64_t id, bool withSeries, std::vector<
 
   Statement cases = db.prepare(
       "SELECT id, label, overrides, method, status, experiments, rank, threshold, residual, K, "
-      "singular_values, diverged_at, case_label, reference, design, lambda, position FROM cases "
+      "singular_values, diverged_at, case_label, reference, design, lambda, position, diagnosed FROM cases "
       "WHERE run_id = ?1 ORDER BY position");
   cases.bind(1, id);
   Statement metrics = db.prepare("SELECT name, value FROM metrics WHERE case_id = ?1");
+  Statement warnings = db.prepare("SELECT code, message FROM warnings WHERE case_id = ?1 ORDER BY position");
   Statement series = db.prepare("SELECT name, count, data FROM series WHERE case_id = ?1");
   while (cases.step()) {
     StoredCase stored;
@@ -405,6 +420,10 @@ StoredRun RunDatabase::loadStored(std::int64_t id, bool withSeries, std::vector<
     }
     c.tracking.diverged = c.status == CaseStatus::diverged;
     if (c.tracking.diverged) c.tracking.divergedAt = cases.real(11);
+    stored.diagnosed = cases.integer(17) != 0;
+    warnings.reset();
+    warnings.bind(1, caseId);
+    while (warnings.step()) c.warnings.push_back({warnings.text(0).toStdString(), warnings.text(1).toStdString()});
 
     metrics.reset();
     metrics.bind(1, caseId);

@@ -82,7 +82,7 @@ struct PartListing {
 
 class RunDatabase {
  public:
-  static constexpr int kSchemaVersion = 3;
+  static constexpr int kSchemaVersion = 4;
   static constexpr std::int32_t kApplicationId = 0x4B4F4F50;  ///< "KOOP"
 
   enum class Access {

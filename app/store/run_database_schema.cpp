@@ -60,8 +60,17 @@ CREATE TABLE cases (
   reference       TEXT,               -- the test reference's label; NULL for the default
   design          TEXT,               -- per-basis | shifted; NULL for a baseline
   lambda          REAL,               -- ridge lambda relative to s_1^2; NULL without ridge
+  diagnosed       INTEGER NOT NULL DEFAULT 1,  -- 0: stored before the warnings were computed (schema < 4)
   UNIQUE (run_id, position),
   UNIQUE (run_id, label)
+);
+CREATE TABLE warnings (
+  case_id         INTEGER NOT NULL REFERENCES cases (id) ON DELETE CASCADE,
+  position        INTEGER NOT NULL,   -- order among the entry's warnings
+  code            TEXT    NOT NULL,   -- outputs-zero | rank-below-basis | large-residual | samples-in-transient |
+                                      -- disturbance-no-effect | outside-training | ill-determined
+  message         TEXT    NOT NULL,   -- what was found and what to change
+  PRIMARY KEY (case_id, position)
 );
 CREATE TABLE metrics (
   run_id          INTEGER NOT NULL REFERENCES runs (id) ON DELETE CASCADE,
@@ -107,6 +116,19 @@ ALTER TABLE runs ADD COLUMN measurement TEXT;
 /// From schema version 2: the runs assembled from shards, and the parts of a sharded study
 /// (kPartsTable). The runs of version 2 were computed in one process.
 constexpr const char* kMigrationTo3 = "ALTER TABLE runs ADD COLUMN merged_from INTEGER;";
+
+/// From schema version 3: each entry's warnings (core/diagnostics.h). The entries of version 3
+/// were stored without them: diagnosed 0, "not computed" rather than "none".
+constexpr const char* kMigrationTo4 = R"sql(
+ALTER TABLE cases ADD COLUMN diagnosed INTEGER NOT NULL DEFAULT 0;
+CREATE TABLE warnings (
+  case_id         INTEGER NOT NULL REFERENCES cases (id) ON DELETE CASCADE,
+  position        INTEGER NOT NULL,
+  code            TEXT    NOT NULL,
+  message         TEXT    NOT NULL,
+  PRIMARY KEY (case_id, position)
+);
+)sql";
 
 /// A database problem the user can act on: InputError (exit code 2) naming the file.
 [[noreturn]] void refuse(const QString& path, const QString& reason) { throw InputError(path, reason); }
@@ -213,6 +235,7 @@ void RunDatabase::prepareSchema(Access access) {
       db.execute(kMigrationTo3);
       db.execute(kPartsTable);
     }
+    if (version <= 3) db.execute(kMigrationTo4);
     db.execute(("PRAGMA user_version = " + std::to_string(kSchemaVersion)).c_str());
     transaction.commit();
   }

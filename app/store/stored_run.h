@@ -27,6 +27,9 @@ RunProvenance currentProvenance();
 struct StoredCase {
   QJsonObject overrides;  ///< the case as written in the study's "cases"
   CaseResult result;      ///< series are empty when loaded without them
+  /// false for an entry stored before koopinv computed warnings (schema < 4): its warnings are
+  /// unknown, not none.
+  bool diagnosed = true;
 };
 
 /// A run as stored. Plain value.

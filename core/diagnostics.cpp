@@ -1,0 +1,244 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "core/diagnostics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <map>
+#include <string>
+
+#include <Eigen/SVD>
+
+#include "core/number_text.h"
+#include "core/operator_fit.h"
+#include "core/plant.h"
+
+namespace koopinv {
+namespace {
+
+/// A number as the messages print it: 4 significant digits.
+std::string num(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.4g", value);
+  return text;
+}
+
+/// The training reference's basis at the sample times, from y_d at exactly the grid points it
+/// reads (a sample's shifted copies and its derivatives), each evaluated once.
+Eigen::MatrixXd trainingBasisAtSamples(const Reference& training, const ExperimentPlan& plan) {
+  std::map<std::pair<Eigen::Index, int>, double> cache;
+  const auto yd = [&](Eigen::Index k, int order) {
+    const auto [it, fresh] = cache.try_emplace({k, order}, 0.0);
+    if (fresh) it->second = referenceValue(training, static_cast<double>(k) * plan.step, order);
+    return it->second;
+  };
+  return basisAt(plan.shape, plan.dtSteps, plan.sampleSteps, yd);
+}
+
+/// The slowest decay rate sigma = min -Re(lambda) of the plant's poles, and that pole; sigma <= 0
+/// when a pole is not in the open left half plane.
+std::pair<double, std::complex<double>> slowestPole(const Plant& plant) {
+  const Eigen::VectorXcd poles = plant.A.eigenvalues();
+  std::complex<double> slowest = poles.size() > 0 ? poles(0) : std::complex<double>(-1.0, 0.0);
+  for (Eigen::Index i = 1; i < poles.size(); ++i)
+    if (poles(i).real() > slowest.real()) slowest = poles(i);
+  return {-slowest.real(), slowest};
+}
+
+/// Whether y_d and all its derivatives are zero at every time up to t: a plant at rest driven by
+/// it has no start transient (it responds as if the input had always been zero before).
+bool restsUntil(const Reference& reference, double t) {
+  if (reference.kind == ReferenceKind::smooth_step) return reference.from == 0.0 && t <= reference.start;
+  for (const SineComponent& c : reference.components)
+    if (c.amplitude != 0.0) return false;
+  return true;
+}
+
+std::string field(const char* path, double value) { return std::string(path) + " = " + num(value); }
+
+}  // namespace
+
+IdentificationDiagnosis diagnoseIdentification(const CaseSpec& spec, const ExperimentPlan& plan,
+                                               const Eigen::Ref<const Eigen::MatrixXd>& O, const OperatorFit& fit,
+                                               bool plantKnown) {
+  IdentificationDiagnosis d;
+  const Reference& training = trainingReference(spec);
+  const IdentificationSpec& id = spec.identification;
+  const OperatorShape& shape = plan.shape;
+  const double dt = static_cast<double>(plan.dtSteps) * plan.step;
+  const double first = static_cast<double>(plan.sampleSteps.front()) * plan.step;
+  const double last = static_cast<double>(plan.sampleSteps.back()) * plan.step;
+
+  const Eigen::MatrixXd basis = trainingBasisAtSamples(training, plan);
+  if (basis.size() > 0) {
+    Eigen::BDCSVD<Eigen::MatrixXd> svd(basis, Eigen::ComputeThinU);
+    d.basisRank = keptRank(svd.singularValues(), id.rankThreshold);
+    d.span = svd.matrixU().leftCols(d.basisRank);
+  }
+  const Eigen::RowVectorXd Od = desiredOutputs(training, plan);
+  const double odNorm = Od.norm();
+  d.relativeResidual = odNorm > 0.0 ? fit.residual / odNorm : 0.0;
+  const bool noiseFree = !plan.disturbance.active();
+  const bool zero = O.size() == 0 || O.cwiseAbs().maxCoeff() == 0.0;
+
+  if (zero) {
+    if (d.basisRank == 0) {
+      d.warnings.push_back(
+          {"outputs-zero",
+           "O is zero and so is K: the training reference is zero at every time the basis reads at the sample "
+           "times (" + num(first - shape.N * dt) + " .. " + num(last + (shape.N - 1) * dt) +
+               " s, the samples and their shifts): it has not moved by then. Place the samples after it moves "
+               "(identification.samples.first, count) or use a reference that moves earlier"});
+    } else {
+      d.warnings.push_back(
+          {"outputs-zero",
+           "O is zero and so is K: the plant's output is zero at every sample time although the training "
+           "reference moves there; check the plant's C and B (plant) and the sample times (identification.samples)"});
+    }
+  } else if (fit.rank < d.basisRank && fit.directions.rows() == basis.rows()) {
+    // Directions of the basis that O does not show, weighted by the basis's energy in them: the
+    // weak tail a low-pass plant pushes below tau carries almost none and is not warned about.
+    const double total = basis.squaredNorm();
+    const double shown = (fit.directions.transpose() * basis).squaredNorm();
+    d.missing = total > 0.0 ? std::sqrt(std::max(0.0, 1.0 - shown / total)) : 0.0;
+    if (d.missing > DiagnosticThresholds::missing)
+      d.warnings.push_back(
+          {"rank-below-basis",
+           "O has rank " + std::to_string(fit.rank) + ", below the rank " + std::to_string(d.basisRank) +
+               " of the training reference's basis at the sample times (identification.rank_threshold = " +
+               num(id.rankThreshold) + "), and " + num(100.0 * d.missing) +
+               "% of that basis lies in directions O does not show (warned above " +
+               num(100.0 * DiagnosticThresholds::missing) +
+               "%): K is undetermined there. Take the samples after the start transient and where the "
+               "reference moves (identification.samples), or lower identification.rank_threshold"});
+  }
+  if (!zero && noiseFree && d.relativeResidual > DiagnosticThresholds::residual) {
+    d.warnings.push_back(
+        {"large-residual",
+         "the fit leaves a relative residual ||O_d - K^T O|| / ||O_d|| = " + num(d.relativeResidual) +
+             " on noise-free data (warned above " + num(DiagnosticThresholds::residual) +
+             "): no K reproduces y_d at the sample times, so the tracking error at them is of that order. "
+             "More shifts (operator.N), a longer preview (operator.dt), or samples after the start transient"});
+  }
+  if (plantKnown) {
+    const auto [sigma, pole] = slowestPole(spec.plant);
+    const bool shifted = plan.design == Design::shifted;
+    const double earliest = shifted ? first - shape.N * dt : first;
+    // The experiments start at rest when x0 = 0 and their inputs (the advanced copies of y_d at
+    // t = 0, or y_d itself for the shifted design) have not moved yet: no start transient.
+    const bool atRest = spec.plant.x0.cwiseAbs().maxCoeff() == 0.0 &&
+                        restsUntil(training, shifted ? 0.0 : (shape.N - 1) * dt);
+    if (sigma > 0.0 && !atRest) {
+      d.transient = std::exp(-sigma * std::max(0.0, earliest));
+      if (d.transient > DiagnosticThresholds::transient) {
+        const double wait = std::log(1.0 / DiagnosticThresholds::transient) / sigma;
+        const std::string change =
+            shifted ? "make t_1 - N dt at least " + num(wait) + " s (identification.samples.first >= " +
+                          num(wait + shape.N * dt) + ", identification.settle >= " + num(wait) + ")"
+                    : "start the samples at t >= " + num(wait) + " s (identification.samples.first)";
+        d.warnings.push_back(
+            {"samples-in-transient",
+             "the earliest reading, t = " + num(earliest) + " s, lies inside the plant's start transient: its "
+                 "slowest pole " + complexText(pole) + " decays as e^(-" + num(sigma) + " t), still " +
+                 num(d.transient) + " of its start there (warned above " + num(DiagnosticThresholds::transient) +
+                 "), and O holds it as if it were the steady response; " + change});
+      }
+    }
+    if (plan.disturbance.w > 0.0 && spec.plant.G.cwiseAbs().maxCoeff() == 0.0) {
+      d.warnings.push_back(
+          {"disturbance-no-effect",
+           field("identification.disturbance.w", plan.disturbance.w) +
+               " does nothing: the plant's disturbance input G is zero. Give plant.G (for a transfer function, "
+               "\"input\" puts the disturbance at the input), or set w to 0"});
+    }
+  }
+  if (plan.disturbance.h > 0.0 && zero) {
+    d.warnings.push_back(
+        {"disturbance-no-effect",
+         field("identification.disturbance.h", plan.disturbance.h) +
+             " does nothing: the output noise is h |C x| xi, and the output is zero at every sample time"});
+  }
+  return d;
+}
+
+EntryDiagnosis diagnoseEntry(const ExperimentPlan& plan, const OperatorFit& fit,
+                             const IdentificationDiagnosis& identification, const GridReference& values,
+                             Eigen::Index windowBegin, Eigen::Index windowEnd) {
+  EntryDiagnosis d;
+  if (fit.K.size() == 0 || windowEnd < windowBegin) return d;
+  // Phi_test on the window, at most kPoints grid points evenly spread: the basis is as smooth as
+  // the reference, and the measures are RMS over the window.
+  constexpr Eigen::Index kPoints = 2000;
+  const Eigen::Index count = windowEnd - windowBegin + 1;
+  const Eigen::Index stride = (count + kPoints - 1) / kPoints;
+  std::vector<Eigen::Index> steps;
+  for (Eigen::Index k = windowBegin; k <= windowEnd; k += stride) steps.push_back(k);
+  const Eigen::MatrixXd& v = values.values;
+  const Eigen::MatrixXd phi = basisAt(plan.shape, plan.dtSteps, steps, [&](Eigen::Index k, int order) {
+    return v(order, k - values.lo);
+  });
+  const double points = static_cast<double>(steps.size());
+  const double total = phi.squaredNorm();
+  if (!(total > 0.0)) return d;
+
+  const double inside = identification.span.cols() > 0 ? (identification.span.transpose() * phi).squaredNorm() : 0.0;
+  d.outside = std::sqrt(std::max(0.0, 1.0 - inside / total));
+  d.inputRms = (fit.K.transpose() * phi).norm() / std::sqrt(points);
+
+  // The error a relative perturbation of O of the residual's size puts into u through each kept
+  // direction: ||r|| times its gain (1 / s_i, or the ridge filter s_i / (s_i^2 + lambda s_1^2))
+  // times the RMS of the test basis along it.
+  const Eigen::Index kept = fit.directions.cols();
+  const double s1 = fit.singularValues.size() > 0 ? fit.singularValues(0) : 0.0;
+  double sum = 0.0;
+  if (kept > 0) {
+    const Eigen::MatrixXd along = fit.directions.transpose() * phi;  // k x points
+    for (Eigen::Index i = 0; i < kept; ++i) {
+      const double s = fit.singularValues(i);
+      const double gain = s / (s * s + fit.lambda * s1 * s1);
+      const double a = along.row(i).norm() / std::sqrt(points);
+      sum += (gain * a) * (gain * a);
+    }
+  }
+  d.predictedError = fit.residual * std::sqrt(sum);
+
+  if (d.outside > DiagnosticThresholds::outside) {
+    d.warnings.push_back(
+        {"outside-training",
+         "the test reference lies outside what the operator was trained on: " + num(100.0 * d.outside) +
+             "% of its basis over the window is outside the span of the training reference's basis at the sample "
+             "times (warned above " + num(100.0 * DiagnosticThresholds::outside) +
+             "%), where K was never fitted. Train on a reference rich enough for it (identification.reference, e.g. "
+             "a schroeder-multisine over the band it needs)"});
+  }
+  if (d.inputRms > 0.0 && d.predictedError > DiagnosticThresholds::illDetermined * d.inputRms) {
+    d.warnings.push_back(
+        {"ill-determined",
+         "K's coefficients are ill-determined for this reference: the weak singular directions of O it uses "
+         "(down to s = " + num(fit.singularValues(kept - 1)) + ", s_1 = " + num(s1) + ") amplify the fit's residual " +
+             num(fit.residual) + " into a predicted input error of " + num(d.predictedError) + ", " +
+             num(d.predictedError / d.inputRms) + " of RMS(u) (warned above " +
+             num(DiagnosticThresholds::illDetermined) +
+             "). Raise identification.rank_threshold, use ridge (identification.regularisation), or a coarser "
+             "operator.dt"});
+  }
+  return d;
+}
+
+std::vector<Warning> trackingDisturbanceWarnings(const CaseSpec& spec, const Eigen::Ref<const Eigen::RowVectorXd>& yClean) {
+  std::vector<Warning> warnings;
+  const Disturbance& dist = spec.tracking.disturbance;
+  if (dist.w > 0.0 && spec.plant.G.cwiseAbs().maxCoeff() == 0.0)
+    warnings.push_back({"disturbance-no-effect",
+                        field("tracking.disturbance.w", dist.w) +
+                            " does nothing: the plant's disturbance input G is zero. Give plant.G (for a transfer "
+                            "function, \"input\" puts the disturbance at the input), or set w to 0"});
+  if (dist.h > 0.0 && (yClean.size() == 0 || yClean.cwiseAbs().maxCoeff() == 0.0))
+    warnings.push_back({"disturbance-no-effect",
+                        field("tracking.disturbance.h", dist.h) +
+                            " does nothing: the output noise is h |C x| xi, and the output is zero over the horizon"});
+  return warnings;
+}
+
+}  // namespace koopinv
