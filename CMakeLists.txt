@@ -47,6 +47,8 @@ add_subdirectory(app)
 # through its RUNPATH, $ORIGIN/../lib/koopinv.
 install(TARGETS koopinv RUNTIME DESTINATION bin)
 install(TARGETS koopinv_render LIBRARY DESTINATION lib/koopinv)
+# The man page, the bash completion, the documentation (cmake/install.cmake).
+include(cmake/install.cmake)
 
 if(KOOPINV_BUILD_TESTS)
   enable_testing()
