@@ -47,8 +47,10 @@ add_subdirectory(app)
 # through its RUNPATH, $ORIGIN/../lib/koopinv.
 install(TARGETS koopinv RUNTIME DESTINATION bin)
 install(TARGETS koopinv_render LIBRARY DESTINATION lib/koopinv)
-# The man page, the bash completion, the documentation (cmake/install.cmake).
+# The man page, the bash completion, the documentation (cmake/install.cmake); make package's
+# Debian package of them all (cmake/debian_package.cmake).
 include(cmake/install.cmake)
+include(cmake/debian_package.cmake)
 
 if(KOOPINV_BUILD_TESTS)
   enable_testing()

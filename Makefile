@@ -7,21 +7,36 @@
 #   make bench-peers  install the peers' Debian packages, build koopinv, and time it against scipy's
 #                 lsim, a batched numpy recursion and Octave's lsim on the paper's study, as whole
 #                 processes (bench/peers/run.py; PEERS_FLAGS="--rounds 11 --doc docs/performance.md")
+#   make install  build koopinv with its man page and install it, its drawing module, the bash
+#                 completion and the documentation under PREFIX (default /usr/local), staged in
+#                 DESTDIR when given (cmake --install; docs/install.md)
+#   make package  build the Debian package $(BUILD_DIR)/koopinv_<version>_<arch>.deb (CPack), its
+#                 Depends found by dpkg-shlibdeps
 # SPDX-License-Identifier: GPL-3.0-or-later
 
 BUILD_DIR ?= build
 CMAKE_FLAGS ?=
 CTEST_FLAGS ?= --output-on-failure -j 2
 KOOPINV := $(BUILD_DIR)/bin/koopinv
+PREFIX ?= /usr/local
+DESTDIR ?=
 
 # The Debian 12 packages of the main job: building koopinv, running a study, rendering its report.
 PACKAGES := build-essential cmake pkg-config ninja-build git \
   qt6-base-dev libqt6sql6-sqlite libqcustomplot-dev libqcustomplot2.1-qt6 \
   libeigen3-dev libosmesa6-dev libsqlite3-dev zlib1g-dev fonts-dejavu-core libpoppler-qt6-dev
 
-# What building and running the tests and benchmarks adds: GoogleTest, Google Benchmark, and
-# poppler's tools, with which the tests rasterise and read the PDFs.
-BUILD_TEST_PACKAGES := libgtest-dev libgmock-dev libbenchmark-dev poppler-utils
+# What make install adds: help2man, which makes the man page from koopinv's help.
+INSTALL_PACKAGES := help2man
+
+# What make package adds: dpkg-shlibdeps (dpkg-dev) and file, with which CPack finds the Debian
+# packages the binary and its drawing module need. make report does not install them.
+PACKAGE_PACKAGES := $(INSTALL_PACKAGES) dpkg-dev file
+
+# What building and running the tests and benchmarks adds: GoogleTest, Google Benchmark,
+# poppler's tools, with which the tests rasterise and read the PDFs, and what make package needs
+# (the Debian package test, tests/package, builds one).
+BUILD_TEST_PACKAGES := libgtest-dev libgmock-dev libbenchmark-dev poppler-utils $(PACKAGE_PACKAGES)
 
 # What only the tests need, on top of PACKAGES: a private Slurm cluster for the sharded-run
 # test (tests/slurm), and python3 to compare its databases. make test installs them as root;
@@ -32,7 +47,8 @@ TEST_PACKAGES := slurm-wlm munge python3
 # GNU Octave with its control package.
 PEERS_PACKAGES := python3 python3-numpy python3-scipy octave octave-control
 
-.PHONY: all deps build-test-deps test-deps configure configure-report build report test bench clean
+.PHONY: all deps build-test-deps test-deps package-deps configure configure-report configure-install build \
+  report test bench install package clean
 
 all: build
 
@@ -64,6 +80,9 @@ deps:
 build-test-deps:
 	$(call install_missing,$(BUILD_TEST_PACKAGES),build-test-deps)
 
+package-deps:
+	$(call install_missing,$(PACKAGE_PACKAGES),package-deps)
+
 # Installed as root only: the Slurm test needs root and skips without it. The packages' own
 # services (munge, slurmctld, slurmd) are kept from starting while they install, so that no
 # system daemon is left running; the test starts its own on a private socket and ports.
@@ -85,14 +104,20 @@ test-deps:
 	  DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends $$missing; \
 	fi
 
-# The main job alone: no tests or benchmarks, so none of their packages is needed.
+# The main job alone: no tests or benchmarks, so none of their packages is needed; the man page
+# only when help2man happens to be installed.
 configure-report: deps
 	cmake -S . -B $(BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release \
-	  -DKOOPINV_BUILD_TESTS=OFF -DKOOPINV_BUILD_BENCH=OFF $(CMAKE_FLAGS)
+	  -DKOOPINV_BUILD_TESTS=OFF -DKOOPINV_BUILD_BENCH=OFF -DKOOPINV_MAN_PAGE=AUTO $(CMAKE_FLAGS)
+
+# What is installed and packaged: the main job and its man page.
+configure-install: deps package-deps
+	cmake -S . -B $(BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release \
+	  -DKOOPINV_BUILD_TESTS=OFF -DKOOPINV_BUILD_BENCH=OFF -DKOOPINV_MAN_PAGE=ON $(CMAKE_FLAGS)
 
 configure: deps build-test-deps
 	cmake -S . -B $(BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release \
-	  -DKOOPINV_BUILD_TESTS=ON -DKOOPINV_BUILD_BENCH=ON $(CMAKE_FLAGS)
+	  -DKOOPINV_BUILD_TESTS=ON -DKOOPINV_BUILD_BENCH=ON -DKOOPINV_MAN_PAGE=ON $(CMAKE_FLAGS)
 
 build: configure
 	cmake --build $(BUILD_DIR)
@@ -106,6 +131,15 @@ test: build test-deps
 
 bench: build
 	$(BUILD_DIR)/bin/koopinv-bench
+
+# cmake --install reads DESTDIR from the environment.
+install: configure-install
+	cmake --build $(BUILD_DIR)
+	DESTDIR="$(DESTDIR)" cmake --install $(BUILD_DIR) --prefix "$(PREFIX)"
+
+# CPack's DEB generator (cmake/debian_package.cmake); the package lands in $(BUILD_DIR).
+package: configure-install
+	cmake --build $(BUILD_DIR) --target package
 
 # Debian's own python3 (/usr/bin), whose numpy and scipy the packages install, whatever python3
 # comes first on PATH. The peers' figures are reported, not gated; a peer whose K disagrees with

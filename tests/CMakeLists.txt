@@ -1,5 +1,5 @@
 # The tests mirror the source tree: core/, common/, app/ (study/, store/, rig/), reports/ (surface/,
-# compare/), and cli/, the end-to-end tests of the real binary.
+# compare/), and cli/, the end-to-end tests of the real binary; package/ tests the Debian package.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -28,3 +28,4 @@ add_subdirectory(app)
 add_subdirectory(reports)
 add_subdirectory(cli)
 add_subdirectory(slurm)
+add_subdirectory(package)
