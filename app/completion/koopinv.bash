@@ -82,9 +82,9 @@ _koopinv_studies() {
 
 # The run ids of the database $2 (empty: koopinv's default), newest first.
 _koopinv_run_ids() {
-  local -a db=()
-  [[ -n $2 ]] && db=(--db "$2")
-  "$1" runs list "${db[@]}" --limit 1000 2>/dev/null | awk '$1 ~ /^[0-9]+$/ { print $1 }'
+  local -a db_option=()
+  [[ -n $2 ]] && db_option=(--db "$2")
+  "$1" runs list "${db_option[@]}" --limit 1000 2>/dev/null | awk '$1 ~ /^[0-9]+$/ { print $1 }'
 }
 
 # COMPREPLY from the words $2 (one a line) that start with $1.
@@ -110,6 +110,8 @@ _koopinv_reply_files() {
 _koopinv() {
   COMPREPLY=()
   local koopinv=${COMP_WORDS[0]} cur=${COMP_WORDS[COMP_CWORD]} prev=""
+  # A command typed as ~/bin/koopinv reaches us with its tilde unexpanded.
+  # shellcheck disable=SC2088
   [[ $koopinv == "~/"* ]] && koopinv=$HOME/${koopinv#"~/"}
   ((COMP_CWORD > 0)) && prev=${COMP_WORDS[COMP_CWORD - 1]}
   # --db=PATH: bash splits the word at "=".

@@ -52,7 +52,10 @@ T=$dir/root
 "$cpack" --config "$build_dir/CPackConfig.cmake" -B "$dir/package" >"$dir/cpack.log" 2>&1 ||
   { cat "$dir/cpack.log"; fail "cpack failed"; }
 debs=("$dir"/package/koopinv_*.deb)
-[ "${#debs[@]}" -eq 1 ] && [ -f "${debs[0]}" ] || { cat "$dir/cpack.log"; fail "cpack made no single koopinv_*.deb"; }
+if [ "${#debs[@]}" -ne 1 ] || [ ! -f "${debs[0]}" ]; then
+  cat "$dir/cpack.log"
+  fail "cpack made no single koopinv_*.deb"
+fi
 deb=${debs[0]}
 echo "package: $(basename "$deb"), $(stat -c %s "$deb") bytes"
 dpkg-deb -x "$deb" "$T" || fail "dpkg-deb -x $deb failed"
@@ -65,7 +68,7 @@ module=$T/usr/lib/koopinv/libkoopinv-render.so
 
 # ---- Depends: the package of each library, as the system resolves it.
 # The package names of Depends, one a line (alternatives "a | b" each).
-depends_names=$(tr ',|' '\n\n' <<<"$depends" | sed 's/^ *//; s/[ :].*//' | grep -v '^$')
+depends_names=$(tr ',|' '\n' <<<"$depends" | sed 's/^ *//; s/[ :].*//' | grep -v '^$')
 depends_on() { # PACKAGE: is it in Depends?
   grep -qxF -- "$1" <<<"$depends_names"
 }
@@ -93,7 +96,8 @@ osmesa=$(grep -ao 'libOSMesa\.so\.[0-9][0-9]*' "$module" | head -n 1)
 osmesa_path=$(/sbin/ldconfig -p | awk -v name="$osmesa" '$1 == name { print $NF; exit }')
 [ -n "$osmesa_path" ] || fail "$osmesa, which the module opens, is not in the linker's cache"
 osmesa_package=$(package_of "$osmesa_path")
-[ -n "$osmesa_package" ] && depends_on "$osmesa_package" ||
+[ -n "$osmesa_package" ] || fail "no Debian package holds $osmesa_path"
+depends_on "$osmesa_package" ||
   fail "the module opens $osmesa (package '${osmesa_package}'), missing from Depends: $depends"
 for pattern in libqt6core6 libqt6gui6 libqt6widgets6 'libosmesa[0-9]+' 'libpoppler-qt6-[0-9]+' 'libsqlite3-[0-9]+'; do
   grep -Eqx -- "$pattern" <<<"$depends_names" || fail "Depends lacks $pattern: $depends"
@@ -144,6 +148,7 @@ done
 completion=$T/usr/share/bash-completion/completions/koopinv
 [ -f "$completion" ] || fail "the package holds no usr/share/bash-completion/completions/koopinv"
 complete_words() { # WORD...: what completing the last word offers, one a line
+  # shellcheck disable=SC2016 # the script is the inner bash's
   (cd "$T" && "${user_env[@]}" bash --norc --noprofile -c '
     source "$1" || exit 1
     complete -p koopinv | grep -q -- "-F _koopinv" || { echo "no complete -F _koopinv koopinv" >&2; exit 1; }
@@ -156,7 +161,7 @@ expect_words() { # EXPECTED WORD...: completing WORD... offers exactly EXPECTED 
   local expected=$1 got
   shift
   got=$(complete_words "$@" | sort) || fail "completing 'koopinv $*' failed"
-  [ "$got" = "$expected" ] || fail "completing 'koopinv $*' offers [$(echo $got)], expected [$(echo $expected)]"
+  [ "$got" = "$expected" ] || fail "completing 'koopinv $*' offers [${got//$'\n'/ }], expected [${expected//$'\n'/ }]"
 }
 # The commands koopinv accepts, as its error for an unknown one names them, and help.
 accepted=$("$binary" help no-such-command 2>&1 | sed -n 's/.*(expected \(.*\))$/\1/p' | sed 's/ or /, /; s/, /\n/g')
