@@ -4,6 +4,7 @@
 /// as compact JSON text, and the leaves of a document by their JSON path (a.b[2].c).
 
 #include <cmath>
+#include <iterator>
 #include <utility>
 #include <vector>
 
@@ -12,6 +13,7 @@
 #include <QJsonObject>
 #include <QJsonValue>
 #include <QString>
+#include <QStringList>
 
 namespace koopinv {
 
@@ -34,6 +36,59 @@ inline QString shownJson(const QJsonValue& value, qsizetype longest = 0) {
 }
 
 namespace detail {
+inline bool isScalar(const QJsonValue& v) { return !v.isArray() && !v.isObject(); }
+
+inline bool allScalars(const QJsonArray& array) {
+  for (const QJsonValue v : array)
+    if (!isScalar(v)) return false;
+  return true;
+}
+
+/// An array of scalars on one line, ", " between its elements.
+inline QString scalarRow(const QJsonArray& array) {
+  QStringList parts;
+  for (const QJsonValue v : array) parts << compactJson(v);
+  return QLatin1Char('[') + parts.join(QStringLiteral(", ")) + QLatin1Char(']');
+}
+
+inline void writeReadable(const QJsonValue& value, int depth, QString& out) {
+  const QString inner(2 * (depth + 1), QLatin1Char(' '));
+  const QString outer(2 * depth, QLatin1Char(' '));
+  if (value.isObject()) {
+    const QJsonObject object = value.toObject();
+    if (object.isEmpty()) {
+      out += QStringLiteral("{}");
+      return;
+    }
+    out += QStringLiteral("{\n");
+    for (auto it = object.begin(); it != object.end(); ++it) {
+      out += inner + compactJson(it.key()) + QStringLiteral(": ");
+      writeReadable(it.value(), depth + 1, out);
+      out += std::next(it) == object.end() ? QStringLiteral("\n") : QStringLiteral(",\n");
+    }
+    out += outer + QLatin1Char('}');
+  } else if (value.isArray()) {
+    const QJsonArray array = value.toArray();
+    if (allScalars(array)) {  // a vector, or a matrix row: one line
+      out += scalarRow(array);
+      return;
+    }
+    out += QStringLiteral("[\n");
+    for (qsizetype i = 0; i < array.size(); ++i) {
+      out += inner;
+      if (array[i].isArray() && allScalars(array[i].toArray())) {
+        out += scalarRow(array[i].toArray());
+      } else {
+        writeReadable(array[i], depth + 1, out);
+      }
+      out += i + 1 == array.size() ? QStringLiteral("\n") : QStringLiteral(",\n");
+    }
+    out += outer + QLatin1Char(']');
+  } else {
+    out += compactJson(value);
+  }
+}
+
 inline void collectLeaves(const QJsonValue& value, const QString& path, bool intoArrays,
                           std::vector<std::pair<QString, QJsonValue>>& leaves) {
   if (value.isObject()) {
@@ -51,6 +106,15 @@ inline void collectLeaves(const QJsonValue& value, const QString& path, bool int
   leaves.emplace_back(path, value);
 }
 }  // namespace detail
+
+/// A document as a person reads it: indented by two spaces, every array of numbers or strings
+/// (a vector, a matrix row) on one line, so a matrix is one row per line. Reads back to the
+/// same value.
+inline QString readableJson(const QJsonValue& value) {
+  QString out;
+  detail::writeReadable(value, 0, out);
+  return out + QLatin1Char('\n');
+}
 
 /// The leaves of `value` by JSON path, in document order. Objects are always entered; arrays of
 /// objects or arrays (the cases, a matrix) only when `intoArrays`, otherwise they are leaves.

@@ -28,6 +28,7 @@
 #include "app/store/run_database.h"
 #include "app/study/builtin_studies.h"
 #include "app/study/study_file.h"
+#include "common/json_text.h"
 #include "common/version.h"
 
 namespace koopinv::app {
@@ -278,7 +279,7 @@ int runCommand(const QStringList& arguments) {
       status += QStringLiteral("%1 (%2): valid, %3 case(s)\n")
                     .arg(QString::fromStdString(loaded.study.name), loaded.source)
                     .arg(loaded.study.cases.size());
-      text += QString::fromUtf8(QJsonDocument(loaded.resolved).toJson(QJsonDocument::Indented));
+      text += readableJson(loaded.resolved);
     }
     if (!json) writeErr(status);
     writeErr(costsText(costs, availableMemory()));

@@ -25,13 +25,16 @@ namespace koopinv::app {
 namespace {
 
 const QString kRunsUsage = QStringLiteral(
-    "Usage: koopinv runs list [--study NAME] [--since DATE] [--limit N] [--json]\n"
-    "       koopinv runs show ID [--json]\n"
+    "Usage: koopinv runs list [--study NAME] [--since DATE] [--limit N] [--wide] [--json]\n"
+    "       koopinv runs show ID [--study | --json]\n"
     "       koopinv runs diff ID1 ID2 [--json]\n"
     "       koopinv runs export ID [--case LABEL] [--format csv|json] [-o FILE]\n"
     "       koopinv runs delete ID...\n"
     "\n"
     "Every command takes --db PATH (default: $KOOPINV_DB, else koopinv.sqlite here).\n"
+    "runs list keeps each line within 120 columns (the best and worst max_abs_error when the\n"
+    "cases do not fit; --wide: every case); runs show --study prints the resolved study, a study\n"
+    "file that replays the run (koopinv runs show ID --study > again.json; koopinv run again.json).\n"
     "DATE is 2026-12-01 or 2026-12-01T08:00:00 (UTC).\n");
 
 QString whenText(const QDateTime& time) {
@@ -91,12 +94,56 @@ QJsonObject storedRunJson(const StoredRun& run) {
   return json;
 }
 
+/// The width runs list keeps its lines within (without --wide).
+constexpr qsizetype kListWidth = 120;
+
+/// The cases' max_abs_error as runs list shows them in `width` characters (< 0: all of them):
+/// every case when they fit, else the count with the best and the worst.
+QString headlineText(const std::vector<std::pair<QString, double>>& headline, qsizetype width) {
+  QStringList all;
+  for (const auto& [label, value] : headline) all << QStringLiteral("%1 %2").arg(label, valueText(value));
+  const QString full = all.join(QStringLiteral(", "));
+  if (width < 0 || full.size() <= width) return full;
+  const std::pair<QString, double>* best = nullptr;
+  const std::pair<QString, double>* worst = nullptr;
+  int missing = 0;
+  for (const auto& entry : headline) {
+    if (!std::isfinite(entry.second)) {
+      ++missing;
+      continue;
+    }
+    if (!best || entry.second < best->second) best = &entry;
+    if (!worst || entry.second > worst->second) worst = &entry;
+  }
+  const QString count = QStringLiteral("%1 cases").arg(headline.size()) +
+                        (missing > 0 ? QStringLiteral(" (%1 without a value)").arg(missing) : QString());
+  if (!best) return count;
+  // The first form that fits; then the shortest with its labels cut, longest first.
+  const QString b = valueText(best->second), w = valueText(worst->second);
+  const QStringList forms{
+      QStringLiteral("%1: best %2 (%3), worst %4 (%5)").arg(count, b, best->first, w, worst->first),
+      QStringLiteral("%1: %2 (%3) .. %4 (%5)").arg(count, b, best->first, w, worst->first),
+  };
+  for (const QString& form : forms)
+    if (form.size() <= width) return form;
+  QString bestLabel = best->first, worstLabel = worst->first;
+  const auto shortest = [&] {
+    return QStringLiteral("%1: %2 (%3) .. %4 (%5)").arg(QString::number(headline.size()), b, bestLabel, w, worstLabel);
+  };
+  while (shortest().size() > width && (bestLabel.size() > 4 || worstLabel.size() > 4)) {
+    QString& longer = bestLabel.size() >= worstLabel.size() ? bestLabel : worstLabel;
+    longer = longer.left(std::max<qsizetype>(1, longer.size() - 4)) + QStringLiteral("...");
+  }
+  return shortest().size() <= width ? shortest() : QStringLiteral("%1: %2 .. %3").arg(QString::number(headline.size()), b, w);
+}
+
 int listCommand(const QStringList& arguments) {
   QCommandLineParser parser;
   parser.addOption({QStringLiteral("study"), QStringLiteral("only runs of this study"), QStringLiteral("NAME")});
   parser.addOption({QStringLiteral("since"), QStringLiteral("only runs started since"), QStringLiteral("DATE")});
   parser.addOption({QStringLiteral("limit"), QStringLiteral("at most N runs"), QStringLiteral("N")});
   parser.addOption({QStringLiteral("json"), QStringLiteral("machine-readable output")});
+  parser.addOption({QStringLiteral("wide"), QStringLiteral("every case's max_abs_error, however long the line")});
   const QStringList rest = parseSubcommand(parser, arguments);
   if (!rest.isEmpty()) throw UsageError{QStringLiteral("runs list: expected no argument, got '%1'").arg(rest.join(QLatin1Char(' ')))};
   RunFilter filter;
@@ -125,6 +172,7 @@ int listCommand(const QStringList& arguments) {
     writeJson(QJsonObject{{QStringLiteral("runs"), array}});
     return kSuccess;
   }
+  const bool wide = parser.isSet(QStringLiteral("wide"));
   QString text = QStringLiteral("%1  %2  %3  %4  %5  %6\n")
                      .arg(QStringLiteral("id"), 5)
                      .arg(QStringLiteral("started (UTC)"), -19)
@@ -133,15 +181,14 @@ int listCommand(const QStringList& arguments) {
                      .arg(QStringLiteral("status"), -6)
                      .arg(QStringLiteral("max_abs_error per case"));
   for (const RunListing& run : runs) {
-    QStringList headline;
-    for (const auto& [label, value] : run.headline) headline << QStringLiteral("%1 %2").arg(label, valueText(value));
+    const QString study = wide || run.study.size() <= 20 ? run.study : run.study.left(17) + QStringLiteral("...");
     text += QStringLiteral("%1  %2  %3  %4  %5  %6\n")
                 .arg(run.id, 5)
                 .arg(whenText(run.started), -19)
-                .arg(run.study, -20)
+                .arg(study, -20)
                 .arg(run.seed, 5)
                 .arg(run.status, -6)
-                .arg(headline.join(QStringLiteral(", ")));
+                .arg(headlineText(run.headline, wide ? -1 : kListWidth - 65));
   }
   if (runs.empty()) text += QStringLiteral("(no runs)\n");
   writeOut(text);
@@ -151,11 +198,18 @@ int listCommand(const QStringList& arguments) {
 int showCommand(const QStringList& arguments) {
   QCommandLineParser parser;
   parser.addOption({QStringLiteral("json"), QStringLiteral("machine-readable output")});
+  parser.addOption({QStringLiteral("study"), QStringLiteral("the resolved study alone, a study file that replays the run")});
   const QStringList rest = parseSubcommand(parser, arguments);
   if (rest.size() != 1) throw UsageError{QStringLiteral("runs show: expected one run id, got %1 arguments").arg(rest.size())};
   const std::int64_t id = positiveInteger(rest[0], QStringLiteral("runs show"));
+  if (parser.isSet(QStringLiteral("study")) && parser.isSet(QStringLiteral("json")))
+    throw UsageError{QStringLiteral("runs show: --study and --json: expected one of them (--study prints the study file, which is JSON)")};
   RunDatabase db(databasePath(parser), RunDatabase::Access::existing);
   const StoredRun run = db.loadRun(id, false);
+  if (parser.isSet(QStringLiteral("study"))) {
+    writeOut(readableJson(run.document));
+    return kSuccess;
+  }
   if (parser.isSet(QStringLiteral("json"))) {
     writeJson(QJsonObject{{QStringLiteral("run"), storedRunJson(run)}});
     return kSuccess;

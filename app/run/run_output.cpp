@@ -1,7 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "app/run/run_output.h"
 
+#include <algorithm>
 #include <cmath>
+#include <set>
+#include <string>
+#include <utility>
 
 #include <QJsonArray>
 #include <QStringList>
@@ -85,12 +89,27 @@ int warningCount(const RunResult& run) {
 
 QString warningsText(const RunResult& run) {
   QString out;
-  for (const CaseResult& c : run.cases)
-    for (const Warning& w : c.warnings)
+  // A warning of the case's identification is in every entry of the case: said once, of the case.
+  std::set<std::pair<std::string, std::string>> said;
+  for (std::size_t i = 0; i < run.cases.size(); ++i) {
+    const CaseResult& c = run.cases[i];
+    for (const Warning& w : c.warnings) {
+      if (!said.insert({c.caseLabel, w.message}).second) continue;
+      bool everyEntry = true, severalEntries = false;
+      for (std::size_t j = 0; j < run.cases.size(); ++j) {
+        if (j == i || run.caseOf[j] != run.caseOf[i]) continue;
+        severalEntries = true;
+        const auto& others = run.cases[j].warnings;
+        if (std::none_of(others.begin(), others.end(), [&](const Warning& o) { return o.message == w.message; }))
+          everyEntry = false;
+      }
+      const std::string& label = severalEntries && everyEntry ? c.caseLabel : c.label;
       out += QStringLiteral("koopinv: warning: %1 seed %2, %3: %4 [%5]\n")
                  .arg(QString::fromStdString(run.study->study.name))
                  .arg(run.seed)
-                 .arg(QString::fromStdString(c.label), QString::fromStdString(w.message), QString::fromStdString(w.code));
+                 .arg(QString::fromStdString(label), QString::fromStdString(w.message), QString::fromStdString(w.code));
+    }
+  }
   return out;
 }
 
@@ -106,12 +125,71 @@ QString plantSummary(const PlantProperties& p) {
            QString::number(p.highFrequencyGain, 'g', 6), QString::number(p.dcGain, 'g', 6));
 }
 
+namespace {
+
+/// A run of more than kCompactEntries entries: a table of max_abs_error, one row per case and
+/// one column per test reference, after the plants.
+constexpr std::size_t kCompactEntries = 8;
+
+QString compactTable(const RunResult& run) {
+  const Study& study = run.study->study;
+  QString out;
+  std::vector<const Plant*> plants;
+  for (const std::size_t c : run.caseOf) {
+    const Plant& plant = study.cases[c].plant;
+    if (std::none_of(plants.begin(), plants.end(), [&](const Plant* p) { return p->A == plant.A && p->B == plant.B && p->C == plant.C; })) {
+      plants.push_back(&plant);
+      out += QStringLiteral("  plant: ") + plantSummary(analysePlant(plant)) + QLatin1Char('\n');
+    }
+  }
+  // The columns: the test references in the order they first appear ("" for the default).
+  std::vector<std::string> columns;
+  for (const CaseResult& r : run.cases)
+    if (std::find(columns.begin(), columns.end(), r.reference) == columns.end()) columns.push_back(r.reference);
+  std::vector<std::size_t> rows;  // the first entry of each case
+  for (std::size_t i = 0; i < run.cases.size(); ++i)
+    if (i == 0 || run.caseOf[i] != run.caseOf[i - 1]) rows.push_back(i);
+  qsizetype labelWidth = 4;
+  for (const std::size_t i : rows) labelWidth = std::max<qsizetype>(labelWidth, QString::fromStdString(run.cases[i].caseLabel).size());
+  labelWidth = std::min<qsizetype>(labelWidth, 32);
+  const auto cell = [](const QString& text, qsizetype width) { return text.leftJustified(width, QLatin1Char(' '), true); };
+  QString header = QStringLiteral("  ") + cell(QStringLiteral("case"), labelWidth) + QStringLiteral("  rank     residual   ");
+  for (const std::string& column : columns)
+    header += cell(column.empty() ? QStringLiteral("max_abs_error") : QString::fromStdString(column), 13) + QLatin1Char(' ');
+  out += QStringLiteral("  %1 entries; max |y - y_d| in each case's window (koopinv runs show for the rest):\n").arg(run.cases.size());
+  out += header.trimmed().prepend(QStringLiteral("  ")) + QLatin1Char('\n');
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const std::size_t first = rows[k];
+    const std::size_t end = k + 1 < rows.size() ? rows[k + 1] : run.cases.size();
+    const CaseResult& head = run.cases[first];
+    const bool identified = head.method == Method::koopman;
+    QString line = QStringLiteral("  ") + cell(QString::fromStdString(head.caseLabel), labelWidth) + QStringLiteral("  ");
+    line += cell(identified ? QStringLiteral("%1/%2").arg(head.fit.rank).arg(head.fit.singularValues.size()) : QStringLiteral("-"), 7) +
+            QStringLiteral("  ");
+    line += cell(identified ? QString::number(head.fit.residual, 'g', 4) : QStringLiteral("-"), 9) + QStringLiteral("  ");
+    for (const std::string& column : columns) {
+      QString value = QStringLiteral("-");
+      for (std::size_t i = first; i < end; ++i) {
+        const CaseResult& r = run.cases[i];
+        if (r.reference != column) continue;
+        value = r.tracking.metrics ? metricText(r.tracking.metrics->maxAbsError) : QStringLiteral("diverged");
+      }
+      line += cell(value, 13) + QLatin1Char(' ');
+    }
+    out += line.trimmed().prepend(QStringLiteral("  ")) + QLatin1Char('\n');
+  }
+  return out;
+}
+
+}  // namespace
+
 QString runSummary(const RunResult& run) {
   const Study& study = run.study->study;
   QString out;
   out += QStringLiteral("%1 (seed %2)").arg(QString::fromStdString(study.name)).arg(run.seed);
   if (!study.description.empty()) out += QStringLiteral(": ") + QString::fromStdString(study.description);
   out += QLatin1Char('\n');
+  if (run.cases.size() > kCompactEntries) return out + compactTable(run);
   const Plant* previous = nullptr;
   for (std::size_t i = 0; i < run.cases.size(); ++i) {
     const CaseSpec& spec = study.cases[run.caseOf[i]];

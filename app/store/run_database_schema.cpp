@@ -120,7 +120,8 @@ constexpr const char* kMigrationTo3 = "ALTER TABLE runs ADD COLUMN merged_from I
 /// From schema version 3: each entry's warnings (core/diagnostics.h). The entries of version 3
 /// were stored without them: diagnosed 0, "not computed" rather than "none".
 constexpr const char* kMigrationTo4 = R"sql(
-ALTER TABLE cases ADD COLUMN diagnosed INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE cases ADD COLUMN diagnosed INTEGER NOT NULL DEFAULT 1;
+UPDATE cases SET diagnosed = 0;
 CREATE TABLE warnings (
   case_id         INTEGER NOT NULL REFERENCES cases (id) ON DELETE CASCADE,
   position        INTEGER NOT NULL,

@@ -1,9 +1,13 @@
 # End-to-end tests: the real binary on real studies, databases, reports and figures.
 koopinv_cli_test(koopinv_cli_tests SOURCES test_cli.cpp test_rig_cli.cpp LIBRARIES Qt6::Core)
 
+# The warnings of results that cannot be trusted (core/diagnostics.h) on real studies.
+koopinv_cli_test(koopinv_diagnostics_cli_tests SOURCES test_diagnostics_cli.cpp LIBRARIES Qt6::Core TIMEOUT 120)
+
 # The run database; opens the files with SQLite itself to look inside.
 koopinv_cli_test(koopinv_runs_cli_tests
                  SOURCES test_runs_cli.cpp test_runs_browse_cli.cpp test_runs_diff_export_cli.cpp test_runs_errors_cli.cpp
+                         test_readable_output_cli.cpp
                  LIBRARIES Qt6::Core SQLite::SQLite3)
 
 # koopinv db merge; the shard files made from a stored run with SQLite itself.

@@ -137,7 +137,7 @@ class RunsCli : public ::testing::Test {
     EXPECT_EQ(check.exitCode, 0) << check.err.toStdString() << check.out.toStdString();
     const QJsonObject result = parseObject(check.out);
     EXPECT_EQ(result[QStringLiteral("integrity")].toString(), QStringLiteral("ok"));
-    EXPECT_EQ(result[QStringLiteral("schema_version")].toInt(), 3);  // the current schema
+    EXPECT_EQ(result[QStringLiteral("schema_version")].toInt(), 4);  // the current schema
     return result;
   }
 

@@ -113,7 +113,7 @@ TEST_F(DbMergeCli, AShardFileIsCheckedButNotBrowsed) {
   const Outcome check = koopinv(words(QStringLiteral("db check --db {s1}"), places()));
   EXPECT_EQ(check.exitCode, 0) << check.err.toStdString();
   EXPECT_EQ(QString::fromUtf8(check.out),
-            QStringLiteral("%1: integrity ok, schema version 3, shard file: 1 part(s), 2 case(s); assemble with koopinv db merge "
+            QStringLiteral("%1: integrity ok, schema version 4, shard file: 1 part(s), 2 case(s); assemble with koopinv db merge "
                            "OUT.sqlite SHARD...\n")
                 .arg(shard(1)));
   const QJsonObject json = parseObject(koopinv(words(QStringLiteral("db check --json --db {s1}"), places())).out);

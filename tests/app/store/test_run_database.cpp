@@ -207,23 +207,33 @@ TEST_F(RunDatabaseTest, AVersionTwoFileIsMigratedAndKeepsItsRowsByteForByte) {
         "INSERT INTO runs SELECT id, study, study_document, source, seed, status, started_at, finished_at, wall_seconds, "
         "compute_seconds, threads, command, code_version, code_dirty, eigen_version, qt_version, sqlite_version, compiler, "
         "host, measurement FROM today.runs; "
-        "INSERT INTO cases SELECT * FROM today.cases; INSERT INTO metrics SELECT * FROM today.metrics; "
+        "INSERT INTO cases SELECT id, run_id, position, label, overrides, method, status, experiments, rank, threshold, "
+        "residual, K, singular_values, diverged_at, case_label, reference, design, lambda FROM today.cases; "
+        "INSERT INTO metrics SELECT * FROM today.metrics; "
         "INSERT INTO series SELECT * FROM today.series; DETACH today;");
   }
   ASSERT_EQ(RawFile(file()).integer("SELECT count(*) FROM series"), RawFile(file("today.sqlite")).integer("SELECT count(*) FROM series"));
 
   RunDatabase db(file(), RunDatabase::Access::existing);
-  EXPECT_EQ(db.check().schemaVersion, 3);
+  EXPECT_EQ(db.check().schemaVersion, RunDatabase::kSchemaVersion);  // through versions 3 and 4, in one transaction
   EXPECT_TRUE(db.check().ok());
   EXPECT_EQ(db.check().parts, 0);
   const StoredRun old = db.loadRun(1, true);
   expectSameRun(run, old, true);
   EXPECT_EQ(old.mergedFrom, 0);
+  // A file of version 2 holds no warnings: its entries are marked as not diagnosed, not as clean.
+  ASSERT_FALSE(run.cases.front().result.warnings.empty());  // the sine-trained case warns today
+  for (const StoredCase& c : old.cases) {
+    EXPECT_FALSE(c.diagnosed);
+    EXPECT_TRUE(c.result.warnings.empty());
+  }
 
   RawFile raw(file());
-  EXPECT_EQ(raw.integer("PRAGMA user_version"), 3);
+  EXPECT_EQ(raw.integer("PRAGMA user_version"), RunDatabase::kSchemaVersion);
   raw.real("ATTACH ?2 AS today", 0, file("today.sqlite"));
-  for (const char* table : {"runs", "cases", "metrics", "series", "parts"}) {
+  // Today's rows as a file of version 2 would hold them after the migration.
+  raw.execute("UPDATE today.cases SET diagnosed = 0; DELETE FROM today.warnings;");
+  for (const char* table : {"runs", "cases", "metrics", "series", "parts", "warnings"}) {
     SCOPED_TRACE(table);
     const std::string name = table;
     // The same rows, value for value: texts and blobs compared byte for byte.

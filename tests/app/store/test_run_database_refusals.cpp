@@ -64,7 +64,7 @@ TEST_F(RunDatabaseTest, ANewerSchemaIsRefused) {
   }
   ASSERT_EQ(RunDatabase::kApplicationId, 1263488848);
   for (const RunDatabase::Access access : kBothAccesses)
-    expectRefused(file(), access, QStringLiteral("schema version 99 is newer than this koopinv's (3): use a newer koopinv"));
+    expectRefused(file(), access, QStringLiteral("schema version 99 is newer than this koopinv's (4): use a newer koopinv"));
 }
 
 TEST_F(RunDatabaseTest, AFileThatIsNotSqliteIsRefused) {
