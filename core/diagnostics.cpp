@@ -169,7 +169,7 @@ EntryDiagnosis diagnoseEntry(const ExperimentPlan& plan, const OperatorFit& fit,
   if (fit.K.size() == 0 || windowEnd < windowBegin) return d;
   // Phi_test on the window, at most kPoints grid points evenly spread: the basis is as smooth as
   // the reference, and the measures are RMS over the window.
-  constexpr Eigen::Index kPoints = 2000;
+  constexpr Eigen::Index kPoints = 400;
   const Eigen::Index count = windowEnd - windowBegin + 1;
   const Eigen::Index stride = (count + kPoints - 1) / kPoints;
   std::vector<Eigen::Index> steps;
