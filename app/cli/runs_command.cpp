@@ -503,6 +503,11 @@ int runsCommand(const QStringList& arguments) {
     writeOut(kRunsUsage);
     return sub.isEmpty() ? kInvalidInput : kSuccess;
   }
+  // koopinv runs SUB --help: the usage of every runs command, before SUB reads its arguments.
+  if (arguments.contains(QStringLiteral("--help")) || arguments.contains(QStringLiteral("-h"))) {
+    writeOut(kRunsUsage);
+    return kSuccess;
+  }
   if (sub == QStringLiteral("list")) return listCommand(arguments);
   if (sub == QStringLiteral("show")) return showCommand(arguments);
   if (sub == QStringLiteral("diff")) return diffCommand(arguments);

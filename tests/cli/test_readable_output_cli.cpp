@@ -91,5 +91,21 @@ TEST(ReadableOutput, RunCheckWritesTheResolvedStudyWithAMatrixRowPerLine) {
   EXPECT_TRUE(show.out.contains("\n      [0, 1, 0, 0],\n")) << show.out.left(600).toStdString();
 }
 
+// Every command and subcommand prints its usage for --help and exits 0, before it reads its
+// arguments (no database, no run id needed).
+TEST(ReadableOutput, EveryCommandTakesHelp) {
+  const QTemporaryDir dir;
+  for (const char* command : {"run", "report", "compare", "runs", "runs list", "runs show", "runs diff", "runs export",
+                              "runs delete", "db", "db check", "db merge", "studies", "design", "simulate-rig", "identify",
+                              "feedforward"}) {
+    SCOPED_TRACE(command);
+    const QString line = QString::fromLatin1(command);
+    const Outcome help = koopinvIn(dir.path(), words(line + QStringLiteral(" --help")));
+    EXPECT_EQ(help.exitCode, 0) << help.err.toStdString();
+    EXPECT_TRUE(help.out.startsWith("Usage: koopinv " + line.section(QLatin1Char(' '), 0, 0).toUtf8())) << help.out.left(200).toStdString();
+    EXPECT_TRUE(help.err.isEmpty()) << help.err.toStdString();
+  }
+}
+
 }  // namespace
 }  // namespace koopinv::testing
