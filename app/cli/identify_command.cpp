@@ -17,6 +17,7 @@
 #include "app/run/run_executor.h"
 #include "app/run/run_output.h"
 #include "app/store/run_database.h"
+#include "core/diagnostics.h"
 #include "core/study.h"
 #include "core/work_pool.h"
 
@@ -93,6 +94,8 @@ int identifyCommand(const QStringList& arguments) {
   result.status = CaseStatus::identified;
   result.fit = identifyOperator(spec, p, O);
   result.experiments = p.repetitions * count;
+  // The warnings the data alone can give (the plant is unknown here: no transient or G check).
+  result.warnings = diagnoseIdentification(spec, p, O, result.fit, false).warnings;
 
   // Nothing was tracked: the stored study has the case's training alone.
   LoadedStudy identified = plan.study;
@@ -110,6 +113,7 @@ int identifyCommand(const QStringList& arguments) {
                                 {QStringLiteral("files"), files}};
   RunDatabase database(databasePath(parser), RunDatabase::Access::create);
   const std::int64_t id64 = database.storeRun(run);
+  writeErr(warningsText(computed));
 
   if (parser.isSet(QStringLiteral("json"))) {
     QJsonObject json = caseJson(result);
