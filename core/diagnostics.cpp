@@ -59,12 +59,10 @@ std::string field(const char* path, double value) { return std::string(path) + "
 
 }  // namespace
 
-IdentificationDiagnosis diagnoseIdentification(const CaseSpec& spec, const ExperimentPlan& plan,
-                                               const Eigen::Ref<const Eigen::MatrixXd>& O, const OperatorFit& fit,
-                                               bool plantKnown) {
+IdentificationDiagnosis diagnoseIdentification(const Plant* plant, const Reference& training, const ExperimentPlan& plan,
+                                               double rankThreshold, const Eigen::Ref<const Eigen::MatrixXd>& O,
+                                               const OperatorFit& fit) {
   IdentificationDiagnosis d;
-  const Reference& training = trainingReference(spec);
-  const IdentificationSpec& id = spec.identification;
   const OperatorShape& shape = plan.shape;
   const double dt = static_cast<double>(plan.dtSteps) * plan.step;
   const double first = static_cast<double>(plan.sampleSteps.front()) * plan.step;
@@ -73,7 +71,7 @@ IdentificationDiagnosis diagnoseIdentification(const CaseSpec& spec, const Exper
   const Eigen::MatrixXd basis = trainingBasisAtSamples(training, plan);
   if (basis.size() > 0) {
     Eigen::BDCSVD<Eigen::MatrixXd> svd(basis, Eigen::ComputeThinU);
-    d.basisRank = keptRank(svd.singularValues(), id.rankThreshold);
+    d.basisRank = keptRank(svd.singularValues(), rankThreshold);
     d.span = svd.matrixU().leftCols(d.basisRank);
   }
   const Eigen::RowVectorXd Od = desiredOutputs(training, plan);
@@ -107,7 +105,7 @@ IdentificationDiagnosis diagnoseIdentification(const CaseSpec& spec, const Exper
           {"rank-below-basis",
            "O has rank " + std::to_string(fit.rank) + ", below the rank " + std::to_string(d.basisRank) +
                " of the training reference's basis at the sample times (identification.rank_threshold = " +
-               num(id.rankThreshold) + "), and " + num(100.0 * d.missing) +
+               num(rankThreshold) + "), and " + num(100.0 * d.missing) +
                "% of that basis lies in directions O does not show (warned above " +
                num(100.0 * DiagnosticThresholds::missing) +
                "%): K is undetermined there. Take the samples after the start transient and where the "
@@ -121,13 +119,13 @@ IdentificationDiagnosis diagnoseIdentification(const CaseSpec& spec, const Exper
              "): no K reproduces y_d at the sample times, so the tracking error at them is of that order. "
              "More shifts (operator.N), a longer preview (operator.dt), or samples after the start transient"});
   }
-  if (plantKnown) {
-    const auto [sigma, pole] = slowestPole(spec.plant);
+  if (plant) {
+    const auto [sigma, pole] = slowestPole(*plant);
     const bool shifted = plan.design == Design::shifted;
     const double earliest = shifted ? first - shape.N * dt : first;
     // The experiments start at rest when x0 = 0 and their inputs (the advanced copies of y_d at
     // t = 0, or y_d itself for the shifted design) have not moved yet: no start transient.
-    const bool atRest = spec.plant.x0.cwiseAbs().maxCoeff() == 0.0 &&
+    const bool atRest = plant->x0.cwiseAbs().maxCoeff() == 0.0 &&
                         restsUntil(training, shifted ? 0.0 : (shape.N - 1) * dt);
     if (sigma > 0.0 && !atRest) {
       d.transient = std::exp(-sigma * std::max(0.0, earliest));
@@ -145,7 +143,7 @@ IdentificationDiagnosis diagnoseIdentification(const CaseSpec& spec, const Exper
                  "), and O holds it as if it were the steady response; " + change});
       }
     }
-    if (plan.disturbance.w > 0.0 && spec.plant.G.cwiseAbs().maxCoeff() == 0.0) {
+    if (plan.disturbance.w > 0.0 && plant->G.cwiseAbs().maxCoeff() == 0.0) {
       d.warnings.push_back(
           {"disturbance-no-effect",
            field("identification.disturbance.w", plan.disturbance.w) +
@@ -226,10 +224,10 @@ EntryDiagnosis diagnoseEntry(const ExperimentPlan& plan, const OperatorFit& fit,
   return d;
 }
 
-std::vector<Warning> trackingDisturbanceWarnings(const CaseSpec& spec, const Eigen::Ref<const Eigen::RowVectorXd>& yClean) {
+std::vector<Warning> trackingDisturbanceWarnings(const Plant& plant, const Disturbance& dist,
+                                                 const Eigen::Ref<const Eigen::RowVectorXd>& yClean) {
   std::vector<Warning> warnings;
-  const Disturbance& dist = spec.tracking.disturbance;
-  if (dist.w > 0.0 && spec.plant.G.cwiseAbs().maxCoeff() == 0.0)
+  if (dist.w > 0.0 && plant.G.cwiseAbs().maxCoeff() == 0.0)
     warnings.push_back({"disturbance-no-effect",
                         field("tracking.disturbance.w", dist.w) +
                             " does nothing: the plant's disturbance input G is zero. Give plant.G (for a transfer "

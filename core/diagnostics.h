@@ -38,8 +38,12 @@
 
 #include <Eigen/Dense>
 
+#include "core/identification.h"
 #include "core/koopman_operator.h"
-#include "core/study.h"
+#include "core/operator_fit.h"
+#include "core/plant.h"
+#include "core/reference.h"
+#include "core/simulation.h"
 #include "core/warning.h"
 
 namespace koopinv {
@@ -63,12 +67,13 @@ struct IdentificationDiagnosis {
   double transient = 0.0;     ///< e^(-sigma t_e); 0 when not computed (no plant)
 };
 
-/// The warnings of a case's identification. `O` is the averaged output matrix K was fitted from
-/// (experimentPlan(spec)'s rows and samples); `plantKnown` false for measured data (koopinv
-/// identify), which skips the warnings that read the plant.
-IdentificationDiagnosis diagnoseIdentification(const CaseSpec& spec, const ExperimentPlan& plan,
-                                               const Eigen::Ref<const Eigen::MatrixXd>& O, const OperatorFit& fit,
-                                               bool plantKnown = true);
+/// The warnings of a case's identification: `training` its training reference, `O` the averaged
+/// output matrix K was fitted from (the plan's rows and samples) with the case's rank threshold.
+/// `plant` is the simulated plant, or nullptr for measured data (koopinv identify), which skips
+/// the warnings that read the plant.
+IdentificationDiagnosis diagnoseIdentification(const Plant* plant, const Reference& training, const ExperimentPlan& plan,
+                                               double rankThreshold, const Eigen::Ref<const Eigen::MatrixXd>& O,
+                                               const OperatorFit& fit);
 
 /// The measures of one test reference (Diagnosis above).
 struct EntryDiagnosis {
@@ -87,6 +92,7 @@ EntryDiagnosis diagnoseEntry(const ExperimentPlan& plan, const OperatorFit& fit,
 
 /// The tracking disturbance's warning (w with G = 0, h with a zero output), for every method;
 /// `yClean` the tracking run's noise-free output.
-std::vector<Warning> trackingDisturbanceWarnings(const CaseSpec& spec, const Eigen::Ref<const Eigen::RowVectorXd>& yClean);
+std::vector<Warning> trackingDisturbanceWarnings(const Plant& plant, const Disturbance& tracking,
+                                                 const Eigen::Ref<const Eigen::RowVectorXd>& yClean);
 
 }  // namespace koopinv

@@ -231,7 +231,7 @@ std::vector<CaseResult> finishCase(const CaseSpec& spec, std::uint64_t seed, con
   IdentificationDiagnosis diagnosis;
   if (spec.method == Method::koopman) {
     fit = identifyOperator(spec, plan, *O);
-    diagnosis = diagnoseIdentification(spec, plan, *O, fit);
+    diagnosis = diagnoseIdentification(&spec.plant, trainingReference(spec), plan, spec.identification.rankThreshold, *O, fit);
     O->resize(0, 0);
     experiments = plan.repetitions * plan.experiments();
   }
@@ -286,7 +286,8 @@ std::vector<CaseResult> finishCase(const CaseSpec& spec, std::uint64_t seed, con
                                      tracking, stream);
         break;
     }
-    for (Warning& w : trackingDisturbanceWarnings(spec, result.tracking.yClean)) result.warnings.push_back(std::move(w));
+    for (Warning& w : trackingDisturbanceWarnings(spec.plant, spec.tracking.disturbance, result.tracking.yClean))
+      result.warnings.push_back(std::move(w));
     result.status = result.tracking.diverged ? CaseStatus::diverged : CaseStatus::ok;
   });
   return entries;

@@ -95,7 +95,8 @@ int identifyCommand(const QStringList& arguments) {
   result.fit = identifyOperator(spec, p, O);
   result.experiments = p.repetitions * count;
   // The warnings the data alone can give (the plant is unknown here: no transient or G check).
-  result.warnings = diagnoseIdentification(spec, p, O, result.fit, false).warnings;
+  result.warnings =
+      diagnoseIdentification(nullptr, trainingReference(spec), p, spec.identification.rankThreshold, O, result.fit).warnings;
 
   // Nothing was tracked: the stored study has the case's training alone.
   LoadedStudy identified = plan.study;
