@@ -260,7 +260,7 @@ int showCommand(const QStringList& arguments) {
     for (const Warning& w : r.warnings)
       text += QStringLiteral("    warning [%1]: %2\n").arg(QString::fromStdString(w.code), QString::fromStdString(w.message));
   }
-  text += QStringLiteral("  study document: %1\n").arg(QString::fromUtf8(QJsonDocument(run.document).toJson(QJsonDocument::Compact)));
+  text += QStringLiteral("  the resolved study, a study file that replays the run: koopinv runs show %1 --study\n").arg(run.id);
   writeOut(text);
   return kSuccess;
 }

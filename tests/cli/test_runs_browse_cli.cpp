@@ -144,7 +144,7 @@ TEST_F(RunsCli, ShowGivesBackEveryFieldOfTheRun) {
         QStringLiteral("; host %1\n").arg(QSysInfo::machineHostName()),
         QStringLiteral("  case M=5 {\"identification\":{\"repetitions\":5}}: koopman, ok, "),
         QStringLiteral("    K: "), QStringLiteral("    singular values: "), QStringLiteral("    max_abs_error "),
-        QStringLiteral("sample_max_abs_error "), QStringLiteral("  study document: {\"cases\":[")})
+        QStringLiteral("sample_max_abs_error "), QStringLiteral("  the resolved study, a study file that replays the run: koopinv runs show %1 --study\n").arg(id)})
     EXPECT_TRUE(QString::fromUtf8(text.out).contains(expected)) << "lacks: " << expected.toStdString() << "\n" << text.out.left(2000).toStdString();
 }
 
