@@ -28,7 +28,7 @@ namespace {
 bool draws(int argc, char** argv) {
   if (argc < 2) return false;
   const QByteArray command(argv[1]);
-  if (command != "run" && command != "report") return false;
+  if (command != "run" && command != "report" && command != "plot") return false;
   for (int i = 2; i < argc; ++i) {
     const QByteArray option(argv[i]);
     if (option == "-h" || option == "--help") return false;

@@ -21,6 +21,7 @@ add_library(koopinv_reports STATIC
   report.cpp
   figure_list.cpp
   report_pdf.cpp
+  quick_plot.cpp
 )
 foreach(room base figures surface pages compare)
   add_subdirectory(${room})

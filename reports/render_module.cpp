@@ -5,6 +5,7 @@
 
 #include "common/version.h"
 #include "reports/compare/figure_compare.h"
+#include "reports/quick_plot.h"
 #include "reports/report.h"
 
 namespace koopinv::reports {
@@ -42,7 +43,7 @@ bool compare(const CompareRequest& request, const ComparePrinter& print) {
   return anyDifference(summary);
 }
 
-const RenderModule kModule{kRenderModuleAbi, &codeVersion, &createApplication, &renderReport, &compare};
+const RenderModule kModule{kRenderModuleAbi, &codeVersion, &createApplication, &renderReport, &compare, &quickPlotBytes};
 
 }  // namespace
 }  // namespace koopinv::reports

@@ -19,6 +19,7 @@
 #include <QStringList>
 
 #include "reports/base/report_model.h"
+#include "reports/quick_plot.h"
 
 class QCoreApplication;
 
@@ -41,7 +42,7 @@ struct ComparePrinter {
   std::function<void(const QJsonObject&)> json;
 };
 
-inline constexpr int kRenderModuleAbi = 1;
+inline constexpr int kRenderModuleAbi = 2;
 
 struct RenderModule {
   int abi = kRenderModuleAbi;
@@ -55,6 +56,8 @@ struct RenderModule {
   /// `koopinv compare`: compares, writes the summary folder or applies --update, prints; returns
   /// whether something differs, is missing or extra. Throws InputError for unreadable input.
   bool (*compare)(const CompareRequest& request, const ComparePrinter& print) = nullptr;
+  /// `koopinv plot`: the figure's file (reports/quick_plot.h).
+  QByteArray (*plot)(const QuickPlot& plot, QuickPlotFormat format) = nullptr;
 };
 
 }  // namespace koopinv::reports

@@ -13,5 +13,6 @@ target_sources(koopinv_app PRIVATE
   simulate_rig_command.cpp
   identify_command.cpp
   feedforward_command.cpp
+  plot_command.cpp
   rig_options.cpp
 )

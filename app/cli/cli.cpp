@@ -29,6 +29,7 @@ const QString kUsage = QStringLiteral(
     "  runs list|show|diff|export|delete\n"
     "                       browse the run database (koopinv runs --help)\n"
     "  report ID...         render one report for stored runs (koopinv report --help)\n"
+    "  plot RUN -o FILE     one figure of a stored run's series, PNG or PDF (koopinv plot --help)\n"
     "  compare REF NEW      compare figures with their references (koopinv compare --help)\n"
     "  db check|merge       check the run database; merge the databases of a study's shards\n"
     "  studies              list the built-in studies\n"
@@ -39,7 +40,7 @@ const QString kUsage = QStringLiteral(
     "  identify PLAN [--measured DIR]    K from the measured outputs, stored as a run\n"
     "  feedforward RUN --reference REF -o u.csv\n"
     "                                    the input u = <K, Phi> for a desired trajectory\n"
-    "  simulate-rig STUDY PLAN --out DIR play the rig in simulation (or --apply u.csv -o y.csv)\n"
+    "  simulate-rig STUDY PLAN --out DIR  play the rig in simulation (or --apply u.csv -o y.csv)\n"
     "\n"
     "Options:\n"
     "  -h, --help           this help (koopinv help COMMAND or koopinv COMMAND --help for a\n"
@@ -54,7 +55,7 @@ const QString kUsage = QStringLiteral(
 const QStringList kCommands = {QStringLiteral("run"),    QStringLiteral("runs"),         QStringLiteral("report"),
                                QStringLiteral("compare"), QStringLiteral("db"),          QStringLiteral("studies"),
                                QStringLiteral("design"),  QStringLiteral("simulate-rig"), QStringLiteral("identify"),
-                               QStringLiteral("feedforward")};
+                               QStringLiteral("feedforward"), QStringLiteral("plot")};
 
 /// "run, runs, ..., identify or feedforward".
 QString commandList() { return kCommands.mid(0, kCommands.size() - 1).join(QStringLiteral(", ")) + QStringLiteral(" or ") + kCommands.last(); }
@@ -104,6 +105,7 @@ int runCli(const QStringList& arguments) {
     if (command == QStringLiteral("simulate-rig")) return simulateRigCommand(rest);
     if (command == QStringLiteral("identify")) return identifyCommand(rest);
     if (command == QStringLiteral("feedforward")) return feedforwardCommand(rest);
+    if (command == QStringLiteral("plot")) return plotCommand(rest);
     throw UsageError{QStringLiteral("unknown command '%1' (expected %2)").arg(command, commandList())};
   } catch (const UsageError& error) {
     writeErr(QStringLiteral("koopinv: error: %1\nTry 'koopinv --help'.\n").arg(error.message));

@@ -33,5 +33,6 @@ int designCommand(const QStringList& arguments);
 int simulateRigCommand(const QStringList& arguments);
 int identifyCommand(const QStringList& arguments);
 int feedforwardCommand(const QStringList& arguments);
+int plotCommand(const QStringList& arguments);
 
 }  // namespace koopinv::app

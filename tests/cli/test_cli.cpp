@@ -134,7 +134,7 @@ TEST(Cli, ABareKoopinvPrintsTheHelpAndHelpOfACommandIsItsHelp) {
   const Outcome unknown = koopinv({QStringLiteral("help"), QStringLiteral("fly")});
   EXPECT_EQ(unknown.exitCode, 2);
   EXPECT_TRUE(unknown.err.contains("help: unknown command 'fly' (expected run, runs, report, compare, db, studies, design, simulate-rig, "
-                                   "identify or feedforward)"))
+                                   "identify, feedforward or plot)"))
       << unknown.err.toStdString();
 }
 
@@ -355,7 +355,7 @@ QStringList withStudy(const QTemporaryDir& dir, const std::function<void(QJsonOb
 const std::vector<BadInput>& badInputs() {
   static const std::vector<BadInput> rows = {
       {"unknown command", [](const QTemporaryDir&) { return QStringList{QStringLiteral("fly")}; },
-       "unknown command 'fly' (expected run, runs, report, compare, db, studies, design, simulate-rig, identify or feedforward)"},
+       "unknown command 'fly' (expected run, runs, report, compare, db, studies, design, simulate-rig, identify, feedforward or plot)"},
       {"no command", [](const QTemporaryDir&) { return QStringList{}; }, "expected a command"},
       {"seeds not a range", [](const QTemporaryDir&) { return QStringList{QStringLiteral("run"), QStringLiteral("--seeds"), QStringLiteral("1..3")}; },
        "--seeds: expected a range A-B of non-negative integers, got '1..3'"},

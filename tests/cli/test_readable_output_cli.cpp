@@ -97,7 +97,7 @@ TEST(ReadableOutput, EveryCommandTakesHelp) {
   const QTemporaryDir dir;
   for (const char* command : {"run", "report", "compare", "runs", "runs list", "runs show", "runs diff", "runs export",
                               "runs delete", "db", "db check", "db merge", "studies", "design", "simulate-rig", "identify",
-                              "feedforward"}) {
+                              "feedforward", "plot"}) {
     SCOPED_TRACE(command);
     const QString line = QString::fromLatin1(command);
     const Outcome help = koopinvIn(dir.path(), words(line + QStringLiteral(" --help")));
