@@ -6,6 +6,7 @@
 #include <complex>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <string>
 
 #include <Eigen/SVD>
@@ -55,6 +56,13 @@ bool restsUntil(const Reference& reference, double t) {
   return true;
 }
 
+/// An orthonormal basis of the column span of `basis`, its rank by the relative threshold.
+Eigen::MatrixXd spanOf(const Eigen::MatrixXd& basis, double rankThreshold) {
+  if (basis.size() == 0) return Eigen::MatrixXd(basis.rows(), 0);
+  Eigen::BDCSVD<Eigen::MatrixXd> svd(basis, Eigen::ComputeThinU);
+  return svd.matrixU().leftCols(keptRank(svd.singularValues(), rankThreshold));
+}
+
 std::string field(const char* path, double value) { return std::string(path) + " = " + num(value); }
 
 }  // namespace
@@ -69,11 +77,8 @@ IdentificationDiagnosis diagnoseIdentification(const Plant* plant, const Referen
   const double last = static_cast<double>(plan.sampleSteps.back()) * plan.step;
 
   const Eigen::MatrixXd basis = trainingBasisAtSamples(training, plan);
-  if (basis.size() > 0) {
-    Eigen::BDCSVD<Eigen::MatrixXd> svd(basis, Eigen::ComputeThinU);
-    d.basisRank = keptRank(svd.singularValues(), rankThreshold);
-    d.span = svd.matrixU().leftCols(d.basisRank);
-  }
+  d.span = spanOf(basis, rankThreshold);
+  d.basisRank = static_cast<int>(d.span.cols());
   const Eigen::RowVectorXd Od = desiredOutputs(training, plan);
   const double odNorm = Od.norm();
   d.relativeResidual = odNorm > 0.0 ? fit.residual / odNorm : 0.0;
@@ -160,6 +165,25 @@ IdentificationDiagnosis diagnoseIdentification(const Plant* plant, const Referen
   return d;
 }
 
+Eigen::MatrixXd trainingSpan(const Reference& training, const ExperimentPlan& plan, double rankThreshold) {
+  return spanOf(trainingBasisAtSamples(training, plan), rankThreshold);
+}
+
+std::optional<Warning> outsideTraining(const Eigen::Ref<const Eigen::MatrixXd>& span, const Eigen::Ref<const Eigen::MatrixXd>& phi,
+                                       double* measure) {
+  const double total = phi.squaredNorm();
+  const double inside = span.cols() > 0 && span.rows() == phi.rows() ? (span.transpose() * phi).squaredNorm() : 0.0;
+  const double outside = total > 0.0 ? std::sqrt(std::max(0.0, 1.0 - inside / total)) : 0.0;
+  if (measure) *measure = outside;
+  if (!(outside > DiagnosticThresholds::outside)) return std::nullopt;
+  return Warning{"outside-training",
+                 "the reference lies outside what the operator was trained on: " + num(100.0 * outside) +
+                     "% of its basis is outside the span of the training reference's basis at the sample times "
+                     "(warned above " + num(100.0 * DiagnosticThresholds::outside) +
+                     "%), where K was never fitted. Train on a reference rich enough for it (identification.reference, "
+                     "e.g. a schroeder-multisine over the band it needs)"};
+}
+
 EntryDiagnosis diagnoseEntry(const ExperimentPlan& plan, const OperatorFit& fit,
                              const IdentificationDiagnosis& identification, const GridReference& values,
                              Eigen::Index windowBegin, Eigen::Index windowEnd) {
@@ -180,8 +204,7 @@ EntryDiagnosis diagnoseEntry(const ExperimentPlan& plan, const OperatorFit& fit,
   const double total = phi.squaredNorm();
   if (!(total > 0.0)) return d;
 
-  const double inside = identification.span.cols() > 0 ? (identification.span.transpose() * phi).squaredNorm() : 0.0;
-  d.outside = std::sqrt(std::max(0.0, 1.0 - inside / total));
+  std::optional<Warning> outside = outsideTraining(identification.span, phi, &d.outside);
   d.inputRms = (fit.K.transpose() * phi).norm() / std::sqrt(points);
 
   // The error a relative perturbation of O of the residual's size puts into u through each kept
@@ -201,15 +224,7 @@ EntryDiagnosis diagnoseEntry(const ExperimentPlan& plan, const OperatorFit& fit,
   }
   d.predictedError = fit.residual * std::sqrt(sum);
 
-  if (d.outside > DiagnosticThresholds::outside) {
-    d.warnings.push_back(
-        {"outside-training",
-         "the test reference lies outside what the operator was trained on: " + num(100.0 * d.outside) +
-             "% of its basis over the window is outside the span of the training reference's basis at the sample "
-             "times (warned above " + num(100.0 * DiagnosticThresholds::outside) +
-             "%), where K was never fitted. Train on a reference rich enough for it (identification.reference, e.g. "
-             "a schroeder-multisine over the band it needs)"});
-  }
+  if (outside) d.warnings.push_back(std::move(*outside));
   if (d.inputRms > 0.0 && d.predictedError > DiagnosticThresholds::illDetermined * d.inputRms) {
     d.warnings.push_back(
         {"ill-determined",

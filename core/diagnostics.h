@@ -33,6 +33,7 @@
 ///
 /// The measures behind the warnings are returned as well (Diagnosis), for tests and reports.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -74,6 +75,15 @@ struct IdentificationDiagnosis {
 IdentificationDiagnosis diagnoseIdentification(const Plant* plant, const Reference& training, const ExperimentPlan& plan,
                                                double rankThreshold, const Eigen::Ref<const Eigen::MatrixXd>& O,
                                                const OperatorFit& fit);
+
+/// The span of the training reference's basis at the plan's sample times: an orthonormal
+/// p x rank basis, rank by the relative threshold (IdentificationDiagnosis::span).
+Eigen::MatrixXd trainingSpan(const Reference& training, const ExperimentPlan& plan, double rankThreshold);
+
+/// The outside-training warning for the basis `phi` (p x points, any points of a reference's
+/// basis) against `span`; the measure into *measure when given.
+std::optional<Warning> outsideTraining(const Eigen::Ref<const Eigen::MatrixXd>& span, const Eigen::Ref<const Eigen::MatrixXd>& phi,
+                                       double* measure = nullptr);
 
 /// The measures of one test reference (Diagnosis above).
 struct EntryDiagnosis {

@@ -18,12 +18,26 @@
 #include "app/store/run_database.h"
 #include "app/study/study_file.h"
 #include "common/files.h"
+#include "core/diagnostics.h"
 #include "core/koopman_operator.h"
 #include "core/number_text.h"
 #include "core/study.h"
 
 namespace koopinv::app {
 namespace {
+
+/// Warns on stderr when the trajectory's basis lies outside the span K was trained on
+/// (core/diagnostics.h, outside-training): the basis at no more than 400 evenly spread points.
+void warnOutsideTraining(const CaseSpec& spec, const Eigen::MatrixXd& basis) {
+  const ExperimentPlan plan = experimentPlan(spec);
+  const Eigen::MatrixXd span = trainingSpan(trainingReference(spec), plan, spec.identification.rankThreshold);
+  const Eigen::Index stride = std::max<Eigen::Index>(1, (basis.cols() + 399) / 400);
+  Eigen::MatrixXd points(basis.rows(), (basis.cols() + stride - 1) / stride);
+  for (Eigen::Index c = 0, j = 0; c < basis.cols(); c += stride, ++j) points.col(j) = basis.col(c);
+  if (const std::optional<Warning> warning = outsideTraining(span, points))
+    writeErr(QStringLiteral("koopinv: warning: feedforward: %1 [%2]\n")
+                 .arg(QString::fromStdString(warning->message), QString::fromStdString(warning->code)));
+}
 
 const QString kFeedforwardUsage = QStringLiteral(
     "Usage: koopinv feedforward RUN_ID --reference REF -o u.csv [--case LABEL] [--span A,B] [--db PATH]\n"
@@ -107,8 +121,9 @@ int feedforwardCommand(const QStringList& arguments) {
       if (k >= 0 && k < n) return trajectory.times[static_cast<std::size_t>(k)];  // the file's own
       return std::round((trajectory.first + static_cast<double>(k) * trajectory.step) * 1e9) / 1e9;
     };
-    const Eigen::RowVectorXd input =
-        operatorInput(K, basisOnSamples(trajectory.values, shape, dtSteps, -lead, n + tail - 1));  // Eq. (9)
+    const Eigen::MatrixXd basis = basisOnSamples(trajectory.values, shape, dtSteps, -lead, n + tail - 1);
+    warnOutsideTraining(*spec, basis);
+    const Eigen::RowVectorXd input = operatorInput(K, basis);  // Eq. (9)
     for (Eigen::Index k = -lead; k < n + tail; ++k) {
       t.push_back(timeOf(k));
       u.push_back(input(k + lead));
@@ -149,6 +164,7 @@ int feedforwardCommand(const QStringList& arguments) {
     const double moves = ref.kind == ReferenceKind::smooth_step ? std::max(a, ref.start) : a;
     const Eigen::Index first = std::min(ka, static_cast<Eigen::Index>(std::floor((moves - preview) / step + 1e-9)));
     const Eigen::MatrixXd basis = basisOnGrid(ref, shape, step, dtSteps, first, kb);
+    warnOutsideTraining(*spec, basis);
     const Eigen::RowVectorXd input = operatorInput(K, basis);  // Eq. (9)
     for (Eigen::Index k = first; k <= kb; ++k) {
       t.push_back(gridTime(k, step));

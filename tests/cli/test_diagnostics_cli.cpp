@@ -197,6 +197,29 @@ TEST(Diagnostics, AShiftMuchFinerThanTheTrainingNeedsWarnsWhereTheErrorExplodes)
   EXPECT_GT(error.at(QStringLiteral("dt 0.1 / fast step")), 1.0);
 }
 
+// koopinv feedforward applies a stored K to a new trajectory: the paper's sine-trained K on a
+// smooth step warns outside-training (18% of the step's basis outside the training span), on
+// the sine it was trained on it does not; the input is written either way.
+TEST(Diagnostics, FeedforwardWarnsWhenTheTrajectoryIsOutsideTheTraining) {
+  const QTemporaryDir dir;
+  ASSERT_EQ(koopinvIn(dir.path(), words(QStringLiteral("run paper-nominal --no-report --db r.sqlite"))).exitCode, 0);
+  const auto write = [&](const QString& name, const QByteArray& text) {
+    QFile file(dir.filePath(name));
+    ASSERT_TRUE(file.open(QIODevice::WriteOnly));
+    file.write(text);
+  };
+  write(QStringLiteral("step.json"), R"({"kind": "smooth-step", "from": 0, "to": 1, "start": 40, "end": 50})");
+  write(QStringLiteral("sine.json"), R"({"kind": "sine", "amplitude": 2, "frequency": 0.1, "phase": 0.3})");
+  const Outcome step = koopinvIn(dir.path(), words(QStringLiteral("feedforward 1 --db r.sqlite --reference step.json -o u.csv")));
+  EXPECT_EQ(step.exitCode, 0) << step.err.toStdString();
+  EXPECT_TRUE(step.err.contains("koopinv: warning: feedforward: the reference lies outside what the operator was trained on: 17.89% "))
+      << step.err.toStdString();
+  EXPECT_TRUE(QFile::exists(dir.filePath(QStringLiteral("u.csv"))));
+  const Outcome sine = koopinvIn(dir.path(), words(QStringLiteral("feedforward 1 --db r.sqlite --reference sine.json -o v.csv")));
+  EXPECT_EQ(sine.exitCode, 0) << sine.err.toStdString();
+  EXPECT_FALSE(sine.err.contains("warning")) << sine.err.toStdString();
+}
+
 // The ill-determined warning is justified on the built-in studies: none of them warns it,
 // 5% disturbances included (the generalization study's noisy cases predict 0.45-0.59 of RMS(u)).
 TEST(Diagnostics, NoBuiltInStudyWarnsIllDetermined) {
