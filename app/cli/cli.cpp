@@ -2,6 +2,7 @@
 #include "app/cli/cli.h"
 
 #include <exception>
+#include <optional>
 
 #include <QtGlobal>
 
@@ -12,6 +13,7 @@
 #include "app/cli/compare_command.h"
 #include "app/cli/exit_codes.h"
 #include "common/errors.h"
+#include "common/suggestion.h"
 #include "common/version.h"
 
 namespace koopinv::app {
@@ -60,6 +62,14 @@ const QStringList kCommands = {QStringLiteral("run"),    QStringLiteral("runs"),
 /// "run, runs, ..., identify or feedforward".
 QString commandList() { return kCommands.mid(0, kCommands.size() - 1).join(QStringLiteral(", ")) + QStringLiteral(" or ") + kCommands.last(); }
 
+/// "unknown command 'rn'; did you mean 'run'? (expected run, runs, ...)", the suggestion when
+/// one is close; `prefix` is "" or "help: ".
+UsageError unknownCommand(const QString& prefix, const QString& command) {
+  const std::optional<QString> closest = closestName(command, kCommands);
+  return UsageError{QStringLiteral("%1unknown command '%2'%3 (expected %4)")
+                        .arg(prefix, command, closest ? QStringLiteral("; did you mean '%1'?").arg(*closest) : QString(), commandList())};
+}
+
 QString versionText() {
   return QStringLiteral("%1\nEigen %2.%3.%4, Qt %5 (built with %6), %7\n")
       .arg(softwareName())
@@ -87,8 +97,7 @@ int runCli(const QStringList& arguments) {
     if (command == QStringLiteral("help")) {
       // koopinv help COMMAND: that command's help, as koopinv COMMAND --help prints it.
       const QString topic = arguments[2];
-      if (!kCommands.contains(topic))
-        throw UsageError{QStringLiteral("help: unknown command '%1' (expected %2)").arg(topic, commandList())};
+      if (!kCommands.contains(topic)) throw unknownCommand(QStringLiteral("help: "), topic);
       return runCli(QStringList{arguments.value(0), topic, QStringLiteral("--help")});
     }
     if (command == QStringLiteral("--version")) {
@@ -106,7 +115,7 @@ int runCli(const QStringList& arguments) {
     if (command == QStringLiteral("identify")) return identifyCommand(rest);
     if (command == QStringLiteral("feedforward")) return feedforwardCommand(rest);
     if (command == QStringLiteral("plot")) return plotCommand(rest);
-    throw UsageError{QStringLiteral("unknown command '%1' (expected %2)").arg(command, commandList())};
+    throw unknownCommand(QString(), command);
   } catch (const UsageError& error) {
     writeErr(QStringLiteral("koopinv: error: %1\nTry 'koopinv --help'.\n").arg(error.message));
     return kInvalidInput;

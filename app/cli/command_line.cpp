@@ -1,11 +1,15 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "app/cli/command_line.h"
 
+#include <algorithm>
 #include <cstdio>
-
 #include <limits>
+#include <optional>
 
 #include <QJsonDocument>
+#include <QRegularExpression>
+
+#include "common/suggestion.h"
 
 
 namespace koopinv::app {
@@ -25,9 +29,61 @@ void writeJson(const QJsonObject& object) {
   writeOut(QString::fromUtf8(QJsonDocument(object).toJson(QJsonDocument::Indented)));
 }
 
+namespace {
+
+/// The options `parser` knows, with their dashes ("--seed", "-h"), read from the lines of Qt's
+/// own help text that list them ("  -h, --help  help", "  --seed <N>  ..."): QCommandLineParser
+/// lists them nowhere else.
+QStringList knownOptions(const QCommandLineParser& parser) {
+  static const QRegularExpression names(QStringLiteral(R"(^  (--?[A-Za-z0-9][\w-]*(?:, --?[A-Za-z0-9][\w-]*)*))"),
+                                        QRegularExpression::MultilineOption);
+  QStringList options;
+  for (auto line = names.globalMatch(parser.helpText()); line.hasNext();)
+    options += line.next().captured(1).split(QStringLiteral(", "));
+  return options;
+}
+
+/// "unknown option '--fast'", with the option as it was typed and the closest known option
+/// when one is close ("unknown option '--no-stor'; did you mean '--no-store'?"). Qt's own text
+/// ("Unknown option 'fast'.") drops the dashes.
+QString unknownOptionText(const QCommandLineParser& parser, const QStringList& arguments) {
+  const QStringList unknown = parser.unknownOptionNames();
+  QString typed = (unknown.front().size() > 1 ? QStringLiteral("--") : QStringLiteral("-")) + unknown.front();
+  QString name = unknown.front();
+  for (qsizetype i = 1; i < arguments.size(); ++i) {
+    const QString& argument = arguments[i];
+    if (argument == QStringLiteral("--")) break;
+    if (!argument.startsWith(QLatin1Char('-')) || argument.size() < 2) continue;
+    const bool isLong = argument.startsWith(QStringLiteral("--"));
+    const QString word = argument.mid(isLong ? 2 : 1).section(QLatin1Char('='), 0, 0);
+    // "-fast" is read as the short options f, a, s, t.
+    const bool isUnknown = isLong ? unknown.contains(word)
+                                  : std::any_of(word.begin(), word.end(), [&](QChar c) { return unknown.contains(QString(c)); });
+    if (isUnknown) {
+      typed = argument.section(QLatin1Char('='), 0, 0);
+      name = word;
+      break;
+    }
+  }
+  QStringList names;  // without their dashes
+  const QStringList options = knownOptions(parser);
+  for (const QString& option : options) names.append(option.mid(option.startsWith(QStringLiteral("--")) ? 2 : 1));
+  std::optional<QString> suggestion;
+  if (const qsizetype same = names.indexOf(name); same >= 0) {
+    suggestion = options[same];  // "-seed" for "--seed"
+  } else if (const std::optional<QString> closest = closestName(name, names)) {
+    suggestion = options[names.indexOf(*closest)];
+  }
+  return QStringLiteral("unknown option '%1'%2").arg(typed, suggestion ? QStringLiteral("; did you mean '%1'?").arg(*suggestion) : QString());
+}
+
+}  // namespace
+
 void parseOrThrow(QCommandLineParser& parser, const QStringList& arguments) {
   parser.setOptionsAfterPositionalArgumentsMode(QCommandLineParser::ParseAsOptions);
-  if (!parser.parse(arguments)) throw UsageError{parser.errorText()};
+  if (parser.parse(arguments)) return;
+  if (!parser.unknownOptionNames().isEmpty()) throw UsageError{unknownOptionText(parser, arguments)};
+  throw UsageError{parser.errorText()};
 }
 
 bool parseOrHelp(QCommandLineParser& parser, const QStringList& arguments, const QString& usage) {

@@ -21,7 +21,9 @@ void writeErr(const QString& text);
 void writeJson(const QJsonObject& object);
 
 /// Parses the options of a command; unknown options and missing values are usage errors
-/// (QCommandLineParser::process() would exit 1 on them).
+/// (QCommandLineParser::process() would exit 1 on them). An unknown option is named as typed,
+/// with the closest known option when one is close: `unknown option '--no-stor'; did you mean
+/// '--no-store'?`.
 void parseOrThrow(QCommandLineParser& parser, const QStringList& arguments);
 
 /// Adds -h/--help, parses the command's options (parseOrThrow) and, when help was asked for,

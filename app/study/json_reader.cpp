@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "common/json_text.h"
+#include "common/suggestion.h"
 
 namespace koopinv::app::studyfile {
 
@@ -43,10 +44,13 @@ QString compact(const QJsonValue& value) { return shownJson(value, 60); }
 QJsonObject object(const Node& node, const QStringList& keys) {
   if (!node.value.isObject()) reject(node, QStringLiteral("an object"));
   const QJsonObject json = node.value.toObject();
-  for (const QString& key : json.keys())
-    if (!keys.contains(key))
-      throw InputError(node.field(key).path,
-                       "unknown key (expected one of " + keys.join(QStringLiteral(", ")) + ")");
+  for (const QString& key : json.keys()) {
+    if (keys.contains(key)) continue;
+    const std::optional<QString> closest = closestName(key, keys);
+    throw InputError(node.field(key).path, QStringLiteral("unknown key%1 (expected one of %2)")
+                                               .arg(closest ? "; did you mean \"" + *closest + "\"?" : QString(),
+                                                    keys.join(QStringLiteral(", "))));
+  }
   return json;
 }
 

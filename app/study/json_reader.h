@@ -41,7 +41,9 @@ QString compact(const QJsonValue& value);
 /// missing (expected <expected>)".
 [[noreturn]] void reject(const Node& node, const QString& expected);
 
-/// The object at `node`, whose keys must be among `keys`.
+/// The object at `node`, whose keys must be among `keys`; an unknown key is refused naming the
+/// closest allowed one when it is close (common/suggestion.h): `tracking.horizn: unknown key;
+/// did you mean "horizon"? (expected one of ...)`.
 QJsonObject object(const Node& node, const QStringList& keys);
 
 /// The range a number must lie in.

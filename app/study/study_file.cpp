@@ -17,6 +17,8 @@
 #include "app/study/report_section.h"
 #include "app/study/sweep.h"
 #include "common/files.h"
+#include "common/json_duplicate_key.h"
+#include "common/suggestion.h"
 
 namespace koopinv::app {
 
@@ -92,11 +94,29 @@ LoadedStudy parseStudy(const QByteArray& json, const QString& source) {
   QJsonParseError parseError;
   const QJsonDocument document = QJsonDocument::fromJson(json, &parseError);
   if (parseError.error != QJsonParseError::NoError) throw InputError(source, jsonErrorText(json, parseError));
+  // Qt keeps the last of two equal keys: a study that says a thing twice is refused instead.
+  if (const std::optional<DuplicateKey> duplicate = firstDuplicateKey(json)) {
+    const auto [line, column] = lineAndColumn(json, duplicate->offset);
+    const auto [firstLine, firstColumn] = lineAndColumn(json, duplicate->first);
+    throw InputError(source, QStringLiteral("%1duplicate key \"%2\" at line %3, column %4 (the first at line %5, column %6)")
+                                 .arg(duplicate->path.isEmpty() ? QString() : duplicate->path + QStringLiteral(": "), duplicate->key)
+                                 .arg(line)
+                                 .arg(column)
+                                 .arg(firstLine)
+                                 .arg(firstColumn));
+  }
   if (!document.isObject())
     throw InputError(source,
                      QStringLiteral("expected a JSON object at the top level, got an array"));
 
-  const QJsonObject top = document.object();
+  QJsonObject top = document.object();
+  // "$schema" names the JSON Schema an editor checks the file with (assets/study.schema.json);
+  // it is no part of the study.
+  const QString schemaKey = QStringLiteral("$schema");
+  if (top.contains(schemaKey)) {
+    if (!top.value(schemaKey).isString()) reject(Node{top.value(schemaKey), schemaKey}, QStringLiteral("a string (the URI of a JSON Schema)"));
+    top.remove(schemaKey);
+  }
   const Node root{top, QString()};
   object(root, studyKeys());
 
@@ -239,9 +259,11 @@ LoadedStudy loadStudy(const QString& nameOrPath) {
   if (!QFileInfo::exists(nameOrPath)) {
     QStringList known = builtinStudyAliases() + builtinStudyNames();
     known.sort();
+    const std::optional<QString> closest = closestName(nameOrPath, known);
     throw InputError(QStringLiteral("study"),
-                     QStringLiteral("no built-in study or file named '%1' (built-in studies: %2)")
-                         .arg(nameOrPath, known.join(QStringLiteral(", "))));
+                     QStringLiteral("no built-in study or file named '%1'%2 (built-in studies: %3)")
+                         .arg(nameOrPath, closest ? QStringLiteral("; did you mean '%1'?").arg(*closest) : QString(),
+                              known.join(QStringLiteral(", "))));
   }
   return parseStudy(readWholeFile(nameOrPath), nameOrPath);
 }

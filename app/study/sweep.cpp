@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "app/study/sweep.h"
 
+#include <optional>
+
 #include "app/study/case_reader.h"
+#include "common/suggestion.h"
 
 namespace koopinv::app::studyfile {
 
@@ -35,9 +38,12 @@ std::vector<SweepAxis> sweepAxes(const Node& node) {
   for (auto it = sweep.begin(); it != sweep.end(); ++it) {
     const Node axis{it.value(), QStringLiteral("sweep[\"%1\"]").arg(it.key())};
     const QString head = it.key().section(QLatin1Char('.'), 0, 0);
-    if (!caseKeys().contains(head) || it.key().split(QLatin1Char('.')).contains(QString()))
-      throw InputError(axis.path, QStringLiteral("expected a case field such as operator.N (one of %1, then its keys), got \"%2\"")
-                                      .arg(caseKeys().join(QStringLiteral(", ")), it.key()));
+    if (!caseKeys().contains(head) || it.key().split(QLatin1Char('.')).contains(QString())) {
+      const std::optional<QString> closest = closestName(head, caseKeys());
+      throw InputError(axis.path, QStringLiteral("expected a case field such as operator.N (one of %1, then its keys), got \"%2\"%3")
+                                      .arg(caseKeys().join(QStringLiteral(", ")), it.key(),
+                                           closest ? "; did you mean \"" + *closest + it.key().mid(head.size()) + "\"?" : QString()));
+    }
     if (!it.value().isArray() || it.value().toArray().isEmpty())
       reject(axis, QStringLiteral("a non-empty array of values"));
     for (const QJsonValue& v : it.value().toArray())

@@ -1,5 +1,6 @@
 # End-to-end tests: the real binary on real studies, databases, reports and figures.
-koopinv_cli_test(koopinv_cli_tests SOURCES test_cli.cpp test_rig_cli.cpp LIBRARIES Qt6::Core)
+koopinv_cli_test(koopinv_cli_tests SOURCES test_cli.cpp test_rig_cli.cpp test_template_cli.cpp test_suggestions_cli.cpp
+                 LIBRARIES Qt6::Core)
 
 # The warnings of results that cannot be trusted (core/diagnostics.h) on real studies.
 koopinv_cli_test(koopinv_diagnostics_cli_tests SOURCES test_diagnostics_cli.cpp LIBRARIES Qt6::Core TIMEOUT 120)

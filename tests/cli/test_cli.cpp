@@ -356,13 +356,19 @@ const std::vector<BadInput>& badInputs() {
   static const std::vector<BadInput> rows = {
       {"unknown command", [](const QTemporaryDir&) { return QStringList{QStringLiteral("fly")}; },
        "unknown command 'fly' (expected run, runs, report, compare, db, studies, design, simulate-rig, identify, feedforward or plot)"},
+      {"unknown command close to one", [](const QTemporaryDir&) { return QStringList{QStringLiteral("rn")}; },
+       "unknown command 'rn'; did you mean 'run'? (expected run, runs, report, compare, db, studies, design, simulate-rig, identify, feedforward or plot)"},
       {"no command", [](const QTemporaryDir&) { return QStringList{}; }, "expected a command"},
       {"seeds not a range", [](const QTemporaryDir&) { return QStringList{QStringLiteral("run"), QStringLiteral("--seeds"), QStringLiteral("1..3")}; },
        "--seeds: expected a range A-B of non-negative integers, got '1..3'"},
       {"studies show unknown", [](const QTemporaryDir&) { return QStringList{QStringLiteral("studies"), QStringLiteral("show"), QStringLiteral("x")}; },
-       "studies show: no built-in study named 'x' (built-in studies: generalization, generalization-n40, noise-sweep, paper-disturbed, paper-monte-carlo, paper-nominal, paper-sweep)"},
+       "studies show: no built-in study named 'x' (built-in studies: generalization, generalization-n40, noise-sweep, paper-disturbed, paper-monte-carlo, paper-nominal, paper-sweep, template-transfer-function)"},
       {"unknown option", [](const QTemporaryDir&) { return QStringList{QStringLiteral("run"), QStringLiteral("--fast")}; },
-       "Unknown option 'fast'."},
+       "unknown option '--fast'"},
+      {"unknown option close to one", [](const QTemporaryDir&) { return QStringList{QStringLiteral("run"), QStringLiteral("--no-stor")}; },
+       "unknown option '--no-stor'; did you mean '--no-store'?"},
+      {"long option with one dash", [](const QTemporaryDir&) { return QStringList{QStringLiteral("run"), QStringLiteral("-seed"), QStringLiteral("3")}; },
+       "unknown option '-seed'; did you mean '--seed'?"},
       {"missing option value", [](const QTemporaryDir&) { return QStringList{QStringLiteral("run"), QStringLiteral("--seed")}; },
        "Missing value after '--seed'."},
       {"negative seed", [](const QTemporaryDir&) { return QStringList{QStringLiteral("run"), QStringLiteral("--seed"), QStringLiteral("-3")}; },
@@ -382,7 +388,9 @@ const std::vector<BadInput>& badInputs() {
       {"resume without store", [](const QTemporaryDir&) { return QStringList{QStringLiteral("run"), QStringLiteral("--resume"), QStringLiteral("--no-store")}; },
        "--resume: expected runs to be stored, got --no-store"},
       {"unknown study", [](const QTemporaryDir&) { return QStringList{QStringLiteral("run"), QStringLiteral("no-such-study")}; },
-       "study: no built-in study or file named 'no-such-study' (built-in studies: generalization, generalization-n40, noise-sweep, paper, paper-disturbed, paper-monte-carlo, paper-nominal, paper-sweep)"},
+       "study: no built-in study or file named 'no-such-study' (built-in studies: generalization, generalization-n40, noise-sweep, paper, paper-disturbed, paper-monte-carlo, paper-nominal, paper-sweep, template-transfer-function)"},
+      {"study name close to a built-in one", [](const QTemporaryDir&) { return QStringList{QStringLiteral("run"), QStringLiteral("paper-nomnal")}; },
+       "study: no built-in study or file named 'paper-nomnal'; did you mean 'paper-nominal'? (built-in studies: generalization, generalization-n40, noise-sweep, paper, paper-disturbed, paper-monte-carlo, paper-nominal, paper-sweep, template-transfer-function)"},
       {"invalid JSON", [](const QTemporaryDir& dir) {
          const QString path = dir.filePath(QStringLiteral("broken.json"));
          QFile file(path);
@@ -391,6 +399,34 @@ const std::vector<BadInput>& badInputs() {
          return QStringList{QStringLiteral("run"), path};
        },
        "not valid JSON at line 1, column"},
+      {"duplicate key", [](const QTemporaryDir& dir) {
+         const QString path = dir.filePath(QStringLiteral("study.json"));
+         QFile file(path);
+         EXPECT_TRUE(file.open(QIODevice::WriteOnly));
+         file.write(R"({"plant": {"A": [[-1]], "A": [[-2]]}})");
+         return QStringList{QStringLiteral("run"), path};
+       },
+       "study.json: plant: duplicate key \"A\" at line 1, column 25 (the first at line 1, column 12)"},
+      {"schema not a string", [](const QTemporaryDir& dir) {
+         return withStudy(dir, [](QJsonObject& s) { s[QStringLiteral("$schema")] = 3; });
+       },
+       "$schema: expected a string (the URI of a JSON Schema), got 3"},
+      {"misspelled key", [](const QTemporaryDir& dir) {
+         return withStudy(dir, [](QJsonObject& s) {
+           QJsonObject identification = s[QStringLiteral("identification")].toObject();
+           identification[QStringLiteral("sample")] = identification.take(QStringLiteral("samples"));
+           s[QStringLiteral("identification")] = identification;
+         });
+       },
+       "identification.sample: unknown key; did you mean \"samples\"? (expected one of reference, design, settle, derivatives, samples, repetitions, disturbance, rank_threshold, regularisation)"},
+      {"key with a dash", [](const QTemporaryDir& dir) {
+         return withStudy(dir, [](QJsonObject& s) { setPath(s, {QStringLiteral("simulation"), QStringLiteral("identify-with")}, QStringLiteral("zoh")); });
+       },
+       "simulation.identify-with: unknown key; did you mean \"identify_with\"? (expected one of step, identify_with, track_with)"},
+      {"sweep key not a case field", [](const QTemporaryDir& dir) {
+         return withStudy(dir, [](QJsonObject& s) { s[QStringLiteral("sweep")] = QJsonObject{{QStringLiteral("operatr.N"), QJsonArray{10, 20}}}; });
+       },
+       "sweep[\"operatr.N\"]: expected a case field such as operator.N (one of method, plant, relative_degree, reference, operator, simulation, identification, tracking, then its keys), got \"operatr.N\"; did you mean \"operator.N\"?"},
       {"negative sample count", [](const QTemporaryDir& dir) {
          return withStudy(dir, [](QJsonObject& s) { setPath(s, {QStringLiteral("identification"), QStringLiteral("samples"), QStringLiteral("count")}, -3); });
        },
@@ -402,7 +438,7 @@ const std::vector<BadInput>& badInputs() {
       {"unknown key", [](const QTemporaryDir& dir) {
          return withStudy(dir, [](QJsonObject& s) { setPath(s, {QStringLiteral("tracking"), QStringLiteral("horizn")}, 100); });
        },
-       "tracking.horizn: unknown key (expected one of horizon, divergence_bound, disturbance, window, references)"},
+       "tracking.horizn: unknown key; did you mean \"horizon\"? (expected one of horizon, divergence_bound, disturbance, window, references)"},
       {"dt off the grid", [](const QTemporaryDir& dir) {
          return withStudy(dir, [](QJsonObject& s) { setPath(s, {QStringLiteral("operator"), QStringLiteral("dt")}, 0.505); });
        },

@@ -24,7 +24,7 @@ using namespace testing;
 TEST(BuiltinStudies, NamesAreSortedAndTheAliasExpands) {
   EXPECT_EQ(builtinStudyNames(),
             QStringList({"generalization", "generalization-n40", "noise-sweep", "paper-disturbed",
-                         "paper-monte-carlo", "paper-nominal", "paper-sweep"}));
+                         "paper-monte-carlo", "paper-nominal", "paper-sweep", "template-transfer-function"}));
   EXPECT_EQ(expandStudyName("paper"),
             QStringList({"paper-nominal", "paper-disturbed", "paper-monte-carlo"}));
   EXPECT_EQ(expandStudyName("paper-nominal"), QStringList({"paper-nominal"}));
@@ -102,6 +102,26 @@ TEST(BuiltinStudies, PaperMonteCarloHasThreeRepetitionCounts) {
     EXPECT_EQ(c.plant.G, kLastUnit);
     EXPECT_EQ(c.identification.samples.count, 100);
   }
+}
+
+// The template gives the paper's plant as numerator and denominator: its controllable canonical
+// form is the paper's A, B, C exactly (the denominator is monic, so no coefficient is rounded),
+// and with "G": "input" the paper's G.
+TEST(BuiltinStudies, TheTransferFunctionTemplateIsThePapersPlant) {
+  const Study nominal = loadStudy("paper-nominal").study;
+  const Study study = loadStudy("template-transfer-function").study;
+  ASSERT_EQ(study.cases.size(), 1u);
+  const CaseSpec& c = study.cases[0];
+  EXPECT_EQ(c.plant.A, paperA());
+  EXPECT_EQ(c.plant.B, kLastUnit);
+  EXPECT_EQ(c.plant.C, kPaperC);
+  EXPECT_EQ(c.plant.G, kLastUnit);
+  expectSameCase(c, nominal.cases[0]);
+  EXPECT_EQ(study.seed, nominal.seed);
+  const QJsonObject plant = builtinJson("template-transfer-function")["plant"].toObject();
+  EXPECT_TRUE(plant.contains("numerator"));
+  EXPECT_FALSE(plant.contains("A"));
+  EXPECT_TRUE(QString::fromStdString(study.description).contains("koopinv studies show template-transfer-function > mine.json"));
 }
 
 }  // namespace

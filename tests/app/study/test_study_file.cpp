@@ -203,6 +203,60 @@ TEST(BadStudyFile, InvalidJson) {
   EXPECT_EQ(errorOf("{\n  \"name\": \"x\"\n"), "test.json: not valid JSON at line 3, column 1: unterminated object (a missing } or ] at the end?)");
 }
 
+// Qt keeps the last of two equal keys; the study file is refused instead, naming the object,
+// the key and both places.
+TEST(BadStudyFile, DuplicateKeys) {
+  EXPECT_EQ(errorOf("{\n  \"name\": \"x\",\n  \"plant\": {\n    \"A\": [[-1]],\n    \"B\": [1],\n    \"A\": [[-2]]\n  }\n}\n"),
+            "test.json: plant: duplicate key \"A\" at line 6, column 5 (the first at line 4, column 5)");
+  EXPECT_EQ(errorOf(R"({"name": "x", "seed": 1, "name": "y"})"),
+            "test.json: duplicate key \"name\" at line 1, column 26 (the first at line 1, column 2)");
+  EXPECT_EQ(errorOf(R"({"cases": [{"label": "a"}, {"label": "b", "label": "c"}]})"),
+            "test.json: cases[1]: duplicate key \"label\" at line 1, column 43 (the first at line 1, column 29)");
+  // Checked before anything else: a study that is wrong in other ways too names its duplicate.
+  EXPECT_EQ(errorOf(R"({"nme": 1, "nme": 2})"), "test.json: duplicate key \"nme\" at line 1, column 12 (the first at line 1, column 2)");
+  // Equal once decoded.
+  EXPECT_EQ(errorOf(R"({"plant": {"x0": [0], "x\u0030": [1]}})"),
+            "test.json: plant: duplicate key \"x0\" at line 1, column 23 (the first at line 1, column 12)");
+  // Equal keys in different objects, or in strings, are no duplicates.
+  QJsonObject study = paperDisturbed();
+  study.insert("description", R"({"name": 1, "name": 2})");
+  EXPECT_EQ(errorOf(study), "no error");
+}
+
+TEST(BadStudyFile, UnknownKeysNameTheClosestKnownKey) {
+  EXPECT_EQ(errorOf(with(paperDisturbed(), "identification.sample", json("{}"))),
+            "identification.sample: unknown key; did you mean \"samples\"? (expected one of reference, design, settle, derivatives, "
+            "samples, repetitions, disturbance, rank_threshold, regularisation)");
+  EXPECT_EQ(errorOf(with(paperDisturbed(), "simulation.Identify-With", json(R"("foh")"))),
+            "simulation.Identify-With: unknown key; did you mean \"identify_with\"? (expected one of step, identify_with, track_with)");
+  EXPECT_EQ(errorOf(with(paperDisturbed(), "identification.samples.frist", json("50"))),
+            "identification.samples.frist: unknown key; did you mean \"first\"? (expected one of first, step, count)");
+  // Nothing close: no suggestion.
+  EXPECT_EQ(errorOf(with(paperDisturbed(), "operator.T", json("10"))), "operator.T: unknown key (expected one of N, dt)");
+  QJsonObject study = paperDisturbed();
+  study.insert("sweep", json(R"({"operatr.N": [10, 20]})"));
+  EXPECT_EQ(errorOf(study),
+            "sweep[\"operatr.N\"]: expected a case field such as operator.N (one of method, plant, relative_degree, reference, operator, "
+            "simulation, identification, tracking, then its keys), got \"operatr.N\"; did you mean \"operator.N\"?");
+}
+
+// "$schema" names the JSON Schema an editor checks the file with: accepted at the top level
+// and no part of the study.
+TEST(StudyFile, ASchemaKeyIsAcceptedAndIgnored) {
+  QJsonObject study = paperDisturbed();
+  study.insert("$schema", "../assets/study.schema.json");
+  const LoadedStudy withSchema = parse(study);
+  const LoadedStudy without = parse(paperDisturbed());
+  expectSameStudy(withSchema.study, without.study);
+  EXPECT_EQ(withSchema.resolved, without.resolved);
+  EXPECT_FALSE(withSchema.resolved.contains("$schema"));
+  study.insert("$schema", 3);
+  EXPECT_EQ(errorOf(study), "$schema: expected a string (the URI of a JSON Schema), got 3");
+  // Only at the top level.
+  EXPECT_EQ(errorOf(with(paperDisturbed(), "plant.$schema", json(R"("x")"))),
+            "plant.$schema: unknown key (expected one of A, B, C, numerator, denominator, G, x0)");
+}
+
 TEST(BadStudyFile, TopLevelNotAnObject) {
   EXPECT_EQ(errorOf("[1, 2]"), "test.json: expected a JSON object at the top level, got an array");
 }
@@ -210,7 +264,8 @@ TEST(BadStudyFile, TopLevelNotAnObject) {
 TEST(BadStudyFile, UnknownStudyName) {
   EXPECT_EQ(loadErrorOf("no-such-study"),
             "study: no built-in study or file named 'no-such-study' (built-in studies: generalization, "
-            "generalization-n40, noise-sweep, paper, paper-disturbed, paper-monte-carlo, paper-nominal, paper-sweep)");
+            "generalization-n40, noise-sweep, paper, paper-disturbed, paper-monte-carlo, paper-nominal, paper-sweep, "
+            "template-transfer-function)");
 }
 
 TEST(BadStudyFile, AliasIsNotOneStudy) {
