@@ -39,9 +39,10 @@ PACKAGE_PACKAGES := $(INSTALL_PACKAGES) dpkg-dev file
 BUILD_TEST_PACKAGES := libgtest-dev libgmock-dev libbenchmark-dev poppler-utils $(PACKAGE_PACKAGES)
 
 # What only the tests need, on top of PACKAGES: a private Slurm cluster for the sharded-run
-# test (tests/slurm), and python3 to compare its databases. make test installs them as root;
+# test (tests/slurm), python3 to compare its databases, and python3-jsonschema, the validator
+# that checks the study file's JSON Schema (tests/assets). make test installs them as root;
 # make report does not.
-TEST_PACKAGES := slurm-wlm munge python3
+TEST_PACKAGES := slurm-wlm munge python3 python3-jsonschema
 
 # The peers of make bench-peers, installed by it alone: Debian's Python with numpy and scipy, and
 # GNU Octave with its control package.

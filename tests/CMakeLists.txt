@@ -1,5 +1,6 @@
 # The tests mirror the source tree: core/, common/, app/ (study/, store/, rig/), reports/ (surface/,
-# compare/), and cli/, the end-to-end tests of the real binary; package/ tests the Debian package.
+# compare/), and cli/, the end-to-end tests of the real binary; assets/ checks the study file's
+# JSON Schema; package/ tests the Debian package.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -27,5 +28,6 @@ add_subdirectory(common)
 add_subdirectory(app)
 add_subdirectory(reports)
 add_subdirectory(cli)
+add_subdirectory(assets)
 add_subdirectory(slurm)
 add_subdirectory(package)
