@@ -4,7 +4,8 @@
 #   share/man/man1/koopinv.1.gz                   from the program's help (cmake/man_page.cmake)
 #   share/bash-completion/completions/koopinv     app/completion/koopinv.bash
 #   share/doc/koopinv/                            README.md, docs/, examples/, LICENSE, the
-#                                                 fonts' licence, Debian's copyright file
+#                                                 fonts' licence, Debian's copyright file, the
+#                                                 study file's JSON Schema (study.schema.json)
 # No data file is read at run time: the built-in studies and the fonts are compiled in as Qt
 # resources (app/CMakeLists.txt, reports/CMakeLists.txt).
 # SPDX-License-Identifier: GPL-3.0-or-later
@@ -53,6 +54,7 @@ install(FILES ${CMAKE_SOURCE_DIR}/README.md
               ${CMAKE_SOURCE_DIR}/LICENSE
               ${CMAKE_SOURCE_DIR}/assets/fonts/LICENSE.DejaVu
               ${CMAKE_SOURCE_DIR}/cmake/debian/copyright
+              ${CMAKE_SOURCE_DIR}/assets/study.schema.json
         DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/docs ${CMAKE_SOURCE_DIR}/examples
         DESTINATION ${CMAKE_INSTALL_DOCDIR})

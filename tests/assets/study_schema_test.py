@@ -4,7 +4,8 @@
 
     study_schema_test.py KOOPINV_BINARY SOURCE_DIR
 
-1. The schema is a valid draft-07 schema.
+1. The schema is a valid draft-07 schema, and has every field that the tables of
+   docs/study-files.md list (## Fields, ## The report member).
 2. It accepts every built-in study (assets/studies/*.json), every study file under examples/
    and every whole study among the ```json blocks of README.md and docs/*.md: a block whose
    object has a "plant" or a "cases" key (a study has a plant; a block without either is a
@@ -63,6 +64,66 @@ with open(os.path.join(source, "assets", "study.schema.json"), encoding="utf-8")
     schema = json.load(f)
 jsonschema.Draft7Validator.check_schema(schema)
 validator = jsonschema.Draft7Validator(schema)
+
+# ---- 1b. every field docs/study-files.md lists is a property of the schema
+
+
+def subschemas(node):
+    """`node` and the schemas it is made of ($ref, allOf, anyOf, oneOf), resolved."""
+    if "$ref" in node:
+        target = schema
+        for part in node["$ref"].lstrip("#/").split("/"):
+            target = target[part]
+        return subschemas(target)
+    found = [node]
+    for keyword in ("allOf", "anyOf", "oneOf"):
+        for member in node.get(keyword, []):
+            found += subschemas(member)
+    return found
+
+
+def has_field(node, parts):
+    if not parts:
+        return True
+    head, rest = parts[0], parts[1:]
+    for candidate in subschemas(node):
+        if head == "[i]" and isinstance(candidate.get("items"), dict) and has_field(candidate["items"], rest):
+            return True
+        if head in candidate.get("properties", {}) and has_field(candidate["properties"][head], rest):
+            return True
+    return False
+
+
+def documented_fields(markdown):
+    """The field paths in the first column of the tables of ## Fields and ## The report member."""
+    sections = re.split(r"^## ", markdown, flags=re.M)
+    kinds = {"sine": "reference", "multisine": "reference", "schroeder-multisine": "reference",
+             "smooth-step": "reference", "disturbance": "identification.disturbance"}
+    fields = []
+    for section in sections:
+        if not (section.startswith("Fields") or section.startswith("The report member")):
+            continue
+        for row in re.findall(r"^\| ([^|]*) \|", section, re.M):
+            prefix = re.match(r"([a-z-]+): ", row)
+            previous = None
+            for token in re.findall(r"`([^`]+)`", row):
+                if token.startswith("."):  # `report.captions.tracking`, `.error`
+                    token = previous.rsplit(".", 1)[0] + token
+                elif prefix:
+                    token = kinds[prefix.group(1)] + "." + token
+                previous = token
+                fields.append(token)
+    return fields
+
+
+with open(os.path.join(source, "docs", "study-files.md"), encoding="utf-8") as f:
+    fields = documented_fields(f.read())
+for field in fields:
+    if not has_field(schema, field.replace("[i]", ".[i]").split(".")):
+        fail("docs/study-files.md lists the field %s, which the schema does not have" % field)
+print("%d documented fields found in the schema" % len(fields))
+if len(fields) < 50:
+    fail("expected the 50 or more fields of docs/study-files.md's tables, read %d" % len(fields))
 
 # ---- 2. what koopinv ships and documents is accepted
 
