@@ -59,7 +59,7 @@ const QStringList kCommands = {QStringLiteral("run"),    QStringLiteral("runs"),
                                QStringLiteral("design"),  QStringLiteral("simulate-rig"), QStringLiteral("identify"),
                                QStringLiteral("feedforward"), QStringLiteral("plot")};
 
-/// "run, runs, ..., identify or feedforward".
+/// "run, runs, ..., feedforward or plot".
 QString commandList() { return kCommands.mid(0, kCommands.size() - 1).join(QStringLiteral(", ")) + QStringLiteral(" or ") + kCommands.last(); }
 
 /// "unknown command 'rn'; did you mean 'run'? (expected run, runs, ...)", the suggestion when

@@ -66,7 +66,7 @@ TEST(Suggestions, OptionsAreNamedAsTypedAndFarOnesGetNoSuggestion) {
 
 TEST(Suggestions, CommandsGetTheOneMeant) {
   const QTemporaryDir dir;
-  const QString expected = QStringLiteral("(expected run, runs, report, compare, db, studies, design, simulate-rig, identify or feedforward)");
+  const QString expected = QStringLiteral("(expected run, runs, report, compare, db, studies, design, simulate-rig, identify, feedforward or plot)");
   for (const auto& [typed, meant] : std::vector<std::pair<QString, QString>>{
            {"rn", "run"}, {"rpeort", "report"}, {"studys", "studies"}, {"simulate_rig", "simulate-rig"}, {"Design", "design"}}) {
     const Outcome outcome = koopinvIn(dir.path(), {typed});
