@@ -8,6 +8,7 @@
 #include "app/cli/command_line.h"
 #include "app/cli/commands.h"
 #include "app/cli/exit_codes.h"
+#include "common/suggestion.h"
 #include "app/store/run_database.h"
 #include "app/store/shard_merge.h"
 
@@ -101,7 +102,9 @@ int dbCommand(const QStringList& arguments) {
   }
   if (sub == QStringLiteral("check")) return checkCommand(arguments);
   if (sub == QStringLiteral("merge")) return mergeCommand(arguments);
-  throw UsageError{QStringLiteral("db: expected 'check' or 'merge', got '%1'").arg(sub)};
+  const std::optional<QString> closest = closestName(sub, {QStringLiteral("check"), QStringLiteral("merge")});
+  throw UsageError{QStringLiteral("db: expected 'check' or 'merge', got '%1'%2")
+                       .arg(sub, closest ? QStringLiteral("; did you mean '%1'?").arg(*closest) : QString())};
 }
 
 }  // namespace koopinv::app

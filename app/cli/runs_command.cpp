@@ -13,6 +13,7 @@
 
 #include "app/cli/command_line.h"
 #include "app/cli/commands.h"
+#include "common/suggestion.h"
 #include "common/files.h"
 #include "app/cli/exit_codes.h"
 #include "common/json_text.h"
@@ -513,7 +514,10 @@ int runsCommand(const QStringList& arguments) {
   if (sub == QStringLiteral("diff")) return diffCommand(arguments);
   if (sub == QStringLiteral("export")) return exportCommand(arguments);
   if (sub == QStringLiteral("delete")) return deleteCommand(arguments);
-  throw UsageError{QStringLiteral("runs: unknown command '%1' (expected list, show, diff, export or delete)").arg(sub)};
+  const std::optional<QString> closest =
+      closestName(sub, {QStringLiteral("list"), QStringLiteral("show"), QStringLiteral("diff"), QStringLiteral("export"), QStringLiteral("delete")});
+  throw UsageError{QStringLiteral("runs: unknown command '%1'%2 (expected list, show, diff, export or delete)")
+                       .arg(sub, closest ? QStringLiteral("; did you mean '%1'?").arg(*closest) : QString())};
 }
 
 }  // namespace koopinv::app

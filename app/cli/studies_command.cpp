@@ -7,6 +7,7 @@
 #include "app/cli/command_line.h"
 #include "app/cli/commands.h"
 #include "app/cli/exit_codes.h"
+#include "common/suggestion.h"
 #include "app/study/builtin_studies.h"
 #include "app/study/study_file.h"
 
@@ -50,8 +51,10 @@ int studiesCommand(const QStringList& arguments) {
     }
     const std::optional<QByteArray> text = builtinStudyText(name);
     if (!text) {
-      throw UsageError{QStringLiteral("studies show: no built-in study named '%1' (built-in studies: %2)")
-                           .arg(name, builtinStudyNames().join(QStringLiteral(", ")))};
+      const std::optional<QString> closest = closestName(name, builtinStudyNames());
+      throw UsageError{QStringLiteral("studies show: no built-in study named '%1'%2 (built-in studies: %3)")
+                           .arg(name, closest ? QStringLiteral("; did you mean '%1'?").arg(*closest) : QString(),
+                                builtinStudyNames().join(QStringLiteral(", ")))};
     }
     writeOut(QString::fromUtf8(*text));
     return kSuccess;
