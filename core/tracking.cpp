@@ -83,6 +83,15 @@ TrackingMetrics trackingMetrics(const Tracking& tracking, Eigen::Index windowBeg
     const double error = std::abs(tracking.y(k) - tracking.yd(k));
     if (!(m.sampleMaxAbsError >= error)) m.sampleMaxAbsError = error;
   }
+  // The input over the whole horizon (the preview before y_d moves included). With one grid
+  // point the slope does not apply (NaN, the default).
+  const Eigen::Index points = std::min(tracking.u.size(), tracking.t.size());
+  if (points > 0) m.maxAbsU = tracking.u.head(points).cwiseAbs().maxCoeff();
+  if (points > 1) {
+    m.maxAbsDuDt = 0.0;
+    for (Eigen::Index k = 0; k + 1 < points; ++k)
+      m.maxAbsDuDt = std::max(m.maxAbsDuDt, std::abs(tracking.u(k + 1) - tracking.u(k)) / (tracking.t(k + 1) - tracking.t(k)));
+  }
   return m;
 }
 

@@ -17,11 +17,21 @@
 /// | clean_rms_error       | sqrt(mean c_k^2)                                        |
 /// | sample_max_abs_error  | max |e_k| over the identification sample times in the window (the paper's points; NaN when none lies in it) |
 ///
+/// and of the input over the whole horizon, k = 0..horizonSteps, not the window: the input of a
+/// non-minimum-phase inverse starts before y_d moves (the preview), and that part counts:
+///
+/// | name                  | definition                                              |
+/// |-----------------------|---------------------------------------------------------|
+/// | max_abs_u             | max |u_k|                                               |
+/// | max_abs_du_dt         | max |u_(k+1) - u_k| / (t_(k+1) - t_k): the exact slope of the first-order-hold input between grid points (with a zero-order hold, the jump per step); NaN with one grid point |
+///
 /// Divergence is an outcome: when a value turns non-finite, or |u| or |y| exceeds the bound,
-/// the simulation stops there and the result carries the time; it has no metrics.
+/// the simulation stops there and the result carries the time; it has no metrics, the input's
+/// included (its input is the divergence: the series show it up to there).
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -39,6 +49,10 @@ struct TrackingMetrics {
   double cleanMaxAbsError = 0.0;
   double cleanRmsError = 0.0;
   double sampleMaxAbsError = 0.0;
+  /// NaN when not known: an entry stored before koopinv computed the input's metrics (the
+  /// database holds no row for them).
+  double maxAbsU = std::numeric_limits<double>::quiet_NaN();
+  double maxAbsDuDt = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// The metrics by name, in the order of the table above: the names used in the JSON output,
@@ -47,12 +61,14 @@ struct MetricField {
   const char* name;
   double TrackingMetrics::*value;
 };
-inline constexpr std::array<MetricField, 5> kTrackingMetrics{{
+inline constexpr std::array<MetricField, 7> kTrackingMetrics{{
     {"max_abs_error", &TrackingMetrics::maxAbsError},
     {"rms_error", &TrackingMetrics::rmsError},
     {"clean_max_abs_error", &TrackingMetrics::cleanMaxAbsError},
     {"clean_rms_error", &TrackingMetrics::cleanRmsError},
     {"sample_max_abs_error", &TrackingMetrics::sampleMaxAbsError},
+    {"max_abs_u", &TrackingMetrics::maxAbsU},
+    {"max_abs_du_dt", &TrackingMetrics::maxAbsDuDt},
 }};
 
 struct TrackingPlan {
@@ -113,7 +129,8 @@ Tracking trackInput(const Plant& plant, const Discretisation& discretisation,
                     const Eigen::Ref<const Eigen::RowVectorXd>& desired, const Eigen::Ref<const Eigen::RowVectorXd>& u,
                     const TrackingPlan& plan, std::uint64_t stream);
 
-/// The metrics of the table above from series on the grid.
+/// The metrics of the tables above from series on the grid: the errors on the window, the input's
+/// over every point of tracking.t and tracking.u.
 TrackingMetrics trackingMetrics(const Tracking& tracking, Eigen::Index windowBegin,
                                 Eigen::Index windowEnd,
                                 const std::vector<Eigen::Index>& sampleSteps);

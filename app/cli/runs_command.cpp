@@ -348,9 +348,15 @@ int diffCommand(const QStringList& arguments) {
   }
 
   // Differences found (exit 1): a parameter, or a metric that is not the same number. The code
-  // and environment alone are no difference of the results.
+  // and environment alone are no difference of the results; nor is an input metric that one run
+  // lacks because it was stored before koopinv computed the input's metrics (null there).
+  const auto unrecorded = [](const QJsonValue& row) {
+    const QString name = row[QStringLiteral("name")].toString();
+    return (name == QLatin1String("max_abs_u") || name == QLatin1String("max_abs_du_dt")) &&
+           row[QStringLiteral("a")].isNull() != row[QStringLiteral("b")].isNull();
+  };
   bool metricsDiffer = false;
-  for (const QJsonValue& row : metrics) metricsDiffer = metricsDiffer || row[QStringLiteral("a")] != row[QStringLiteral("b")];
+  for (const QJsonValue& row : metrics) metricsDiffer = metricsDiffer || (row[QStringLiteral("a")] != row[QStringLiteral("b")] && !unrecorded(row));
   const int exitCode = !parameters.isEmpty() || metricsDiffer ? kDifferences : kSuccess;
 
   if (parser.isSet(QStringLiteral("json"))) {

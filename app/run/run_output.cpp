@@ -224,12 +224,10 @@ QString runSummary(const RunResult& run) {
     }
     if (!result.reference.empty()) out += QStringLiteral("   %1:\n").arg(QString::fromStdString(result.label));
     if (result.tracking.metrics) {
-      const TrackingMetrics& m = *result.tracking.metrics;
-      out += QStringLiteral("    max_abs_error %1, rms_error %2, clean_max_abs_error %3, "
-                            "clean_rms_error %4, sample_max_abs_error %5\n")
-                 .arg(metricText(m.maxAbsError), metricText(m.rmsError),
-                      metricText(m.cleanMaxAbsError), metricText(m.cleanRmsError),
-                      metricText(m.sampleMaxAbsError));
+      QStringList metrics;
+      for (const MetricField& field : kTrackingMetrics)
+        metrics << QStringLiteral("%1 %2").arg(QLatin1String(field.name), metricText((*result.tracking.metrics).*field.value));
+      out += QStringLiteral("    %1\n").arg(metrics.join(QStringLiteral(", ")));
     } else {
       out += QStringLiteral("    diverged at t = %1 (|u| or |y| beyond tracking.divergence_bound, or not finite)\n")
                  .arg(result.tracking.divergedAt);

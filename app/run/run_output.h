@@ -6,7 +6,7 @@
 ///     {"runs": [{"study", "seed", "status", "cases": [{"label", "method", "status", "K",
 ///       "rank", "threshold", "singular_values", "residual", "experiments", "diverged_at",
 ///       "metrics": {"max_abs_error", "rms_error", "clean_max_abs_error", "clean_rms_error",
-///       "sample_max_abs_error"}, "warnings": [{"code", "message"}]}]}]}
+///       "sample_max_abs_error", "max_abs_u", "max_abs_du_dt"}, "warnings": [{"code", "message"}]}]}]}
 ///
 /// Values that do not apply are null (metrics of a diverged case, a sample metric without
 /// sample times in the window).

@@ -15,8 +15,15 @@
 // stream) changes these constants in the same commit, with the reason; anything else that moves
 // a bit here is a bug.
 //
+// The metrics hashed are the five of commit 8d6ebb7 (max_abs_error .. sample_max_abs_error), by
+// name, so the pins stay those constants; the input's metrics added since (max_abs_u,
+// max_abs_du_dt) are computed from u and t, which the hash pins: every entry's are checked against
+// their definition over those pinned series, bit for bit.
+//
 // paper-sweep has 260 cases (about 2 s); the test pins 9 of them, the corners of the (N, dt)
 // grid and the cases whose series the study stores, so that it runs in about a second.
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <iomanip>
@@ -59,6 +66,9 @@ class Fnv1a {
   std::uint64_t hash_ = 0xCBF29CE484222325ULL;
 };
 
+/// The metrics the pins were computed with, in their order then.
+constexpr const char* kPinnedMetrics[] = {"max_abs_error", "rms_error", "clean_max_abs_error", "clean_rms_error", "sample_max_abs_error"};
+
 /// The hash of one entry of a case: its label, status, fit and tracking, in this order.
 std::uint64_t entryHash(const CaseResult& r) {
   Fnv1a h;
@@ -72,7 +82,9 @@ std::uint64_t entryHash(const CaseResult& r) {
   h.number(r.fit.lambda);
   h.integer(r.tracking.metrics.has_value() ? 1 : 0);
   if (r.tracking.metrics)
-    for (const MetricField& metric : kTrackingMetrics) h.number(*r.tracking.metrics.*metric.value);
+    for (const char* name : kPinnedMetrics)
+      for (const MetricField& metric : kTrackingMetrics)
+        if (std::strcmp(metric.name, name) == 0) h.number(*r.tracking.metrics.*metric.value);
   for (const SeriesField& series : kTrackingSeries) h.matrix(r.tracking.*series.values);
   h.integer(r.tracking.diverged ? 1 : 0);
   h.number(r.tracking.divergedAt);
@@ -83,6 +95,19 @@ std::string hex(std::uint64_t value) {
   std::ostringstream text;
   text << "0x" << std::hex << std::uppercase << std::setw(16) << std::setfill('0') << value << "ULL";
   return text.str();
+}
+
+/// max_abs_u and max_abs_du_dt of an entry, against their definition (core/tracking.h) over its
+/// pinned u and t, bit for bit.
+void expectInputMetrics(const CaseResult& r, const char* study) {
+  if (!r.tracking.metrics) return;
+  const Eigen::RowVectorXd& u = r.tracking.u;
+  const Eigen::RowVectorXd& t = r.tracking.t;
+  ASSERT_GT(u.size(), 1) << study << ", \"" << r.label << "\"";
+  double slope = 0.0;
+  for (Eigen::Index k = 0; k + 1 < u.size(); ++k) slope = std::max(slope, std::abs(u(k + 1) - u(k)) / (t(k + 1) - t(k)));
+  EXPECT_EQ(r.tracking.metrics->maxAbsU, u.cwiseAbs().maxCoeff()) << study << ", \"" << r.label << "\"";
+  EXPECT_EQ(r.tracking.metrics->maxAbsDuDt, slope) << study << ", \"" << r.label << "\"";
 }
 
 using Pins = std::map<std::string, std::uint64_t>;  // entry label -> hash
@@ -106,6 +131,7 @@ void expectPinned(const char* study, const Pins& pins, bool allCases, const Case
       }
       ++checked;
       EXPECT_EQ(hex(hash), hex(pin->second)) << study << ", \"" << entry.label << "\"";
+      expectInputMetrics(entry, study);
     }
   }
   EXPECT_EQ(checked, pins.size()) << study << ": some pins name no entry";

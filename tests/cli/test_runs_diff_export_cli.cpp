@@ -36,7 +36,7 @@ TEST_F(RunsCli, DiffShowsTheSeedAndTheMetricsSideBySide) {
   const QJsonObject metricsA = showJson(ids[0])[QStringLiteral("cases")][0][QStringLiteral("metrics")].toObject();
   const QJsonObject metricsB = showJson(ids[1])[QStringLiteral("cases")][0][QStringLiteral("metrics")].toObject();
   const QJsonArray rows = result[QStringLiteral("metrics")].toArray();
-  ASSERT_EQ(rows.size(), 5);
+  ASSERT_EQ(rows.size(), 7);  // every metric of docs/output.md, the input's included
   int differing = 0;
   for (const QJsonValue& row : rows) {
     const QString name = row[QStringLiteral("name")].toString();
@@ -166,7 +166,7 @@ TEST_F(RunsCli, DeleteRemovesTheRunAndNothingElse) {
   EXPECT_EQ(runIds(listJson()), std::vector<std::int64_t>{ids[1]});
   RawFile raw(db());
   EXPECT_EQ(raw.integer("SELECT count(*) FROM cases"), 1);
-  EXPECT_EQ(raw.integer("SELECT count(*) FROM metrics"), 5);
+  EXPECT_EQ(raw.integer("SELECT count(*) FROM metrics"), 7);  // one entry's 7 metrics
   EXPECT_EQ(raw.integer("SELECT count(*) FROM series"), 5);
   EXPECT_EQ(raw.integer("SELECT count(*) FROM cases WHERE run_id = ?1", ids[1]), 1);
   checkJson();

@@ -63,6 +63,53 @@ TEST(Tracking, SampleMetricIsNaNWithoutSampleInWindow) {
   EXPECT_TRUE(std::isnan(trackingMetrics(syntheticTracking(), 2, 7, {}).sampleMaxAbsError));
 }
 
+TEST(Tracking, InputMetricsByHandOverTheWholeHorizon) {
+  // u on t = 0, 0.1, ..., 0.9: the largest |u| (2.5) and the steepest step (from -2.5 to 1.5
+  // between t = 0.1 and 0.2: 4 / 0.1 = 40) lie before the window [5, 7]; they count all the same
+  // (the preview before y_d moves is part of the input).
+  Tracking tr = syntheticTracking();
+  tr.u << 0.5, -2.5, 1.5, 1.0, 0.8, 0.6, 0.6, -0.4, 0.0, 0.1;
+  const TrackingMetrics m = trackingMetrics(tr, 5, 7, {});
+  EXPECT_EQ(m.maxAbsU, 2.5);
+  // (t_(k+1) - t_k) is 0.1 to a few ulps (LinSpaced), hence the tolerance.
+  EXPECT_NEAR(m.maxAbsDuDt, 40.0, 1e-12);
+  // The same u inside the window only would give max |u| 0.6: the window does not apply.
+  EXPECT_GT(m.maxAbsU, tr.u.segment(5, 3).cwiseAbs().maxCoeff());
+  // One grid point: no slope.
+  Tracking one;
+  one.t = Eigen::RowVectorXd::Zero(1);
+  one.yd = one.y = one.yClean = Eigen::RowVectorXd::Ones(1);
+  one.u = Eigen::RowVectorXd::Constant(1, -3.0);
+  const TrackingMetrics single = trackingMetrics(one, 0, 0, {});
+  EXPECT_EQ(single.maxAbsU, 3.0);
+  EXPECT_TRUE(std::isnan(single.maxAbsDuDt));
+}
+
+TEST(Tracking, InputMetricsOfATrackingRunAreThoseOfTheInputApplied) {
+  // trackInput on the paper's plant with a given input: a ramp up to 0.8 at t = 1 s, then down
+  // to -0.4 at t = 2 s (slopes 0.8 and -1.2 per second), then held. By hand: max |u| 0.8,
+  // max |du/dt| 1.2.
+  const CaseSpec spec = testing::paperCase();
+  TrackingPlan plan;
+  plan.step = 0.01;
+  plan.horizonSteps = 400;
+  plan.windowBegin = 300;
+  plan.windowEnd = 400;
+  plan.hold = Hold::foh;
+  const Discretisation disc = discretise(spec.plant, plan.step, plan.hold);
+  Eigen::RowVectorXd u(plan.horizonSteps + 1);
+  for (Eigen::Index k = 0; k <= plan.horizonSteps; ++k) {
+    const double t = 0.01 * static_cast<double>(k);
+    u(k) = t <= 1.0 ? 0.8 * t : t <= 2.0 ? 0.8 - 1.2 * (t - 1.0) : -0.4;
+  }
+  const Tracking tr = trackInput(spec.plant, disc, spec.reference, u, plan, 0);
+  ASSERT_TRUE(tr.metrics.has_value());
+  EXPECT_NEAR(tr.metrics->maxAbsU, 0.8, 1e-15);
+  EXPECT_NEAR(tr.metrics->maxAbsDuDt, 1.2, 1e-9);  // differences of values near 1 over 0.01: ulps / 0.01
+  // Bit for bit the definition over the stored series.
+  EXPECT_EQ(tr.metrics->maxAbsU, tr.u.cwiseAbs().maxCoeff());
+}
+
 TEST(Tracking, MetricsRejectEmptyWindow) {
   EXPECT_THROW(trackingMetrics(syntheticTracking(), 10, 12, {}), std::invalid_argument);
   EXPECT_THROW(trackingMetrics(syntheticTracking(), 5, 4, {}), std::invalid_argument);

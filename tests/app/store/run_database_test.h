@@ -34,6 +34,9 @@ using koopinv::testing::writeFile;
 using testing::RawFile;
 
 /// The rows of every table, for "nothing else changed".
+/// The rows of the metrics table per entry: one per metric of core/tracking.h (kTrackingMetrics).
+inline constexpr std::int64_t kMetricsPerEntry = static_cast<std::int64_t>(kTrackingMetrics.size());
+
 struct TableCounts {
   std::int64_t runs, cases, metrics, series;
   bool operator==(const TableCounts&) const = default;

@@ -187,7 +187,7 @@ TEST_F(RunDatabaseTest, TheFirstStoreDecidesTheKindOfANewFile) {
   } catch (const InputError& error) {
     EXPECT_TRUE(error.reason().startsWith(QStringLiteral("holds complete runs"))) << error.what();
   }
-  EXPECT_EQ(tableCounts(file("other.sqlite")), (TableCounts{1, 2, 10, 10}));
+  EXPECT_EQ(tableCounts(file("other.sqlite")), (TableCounts{1, 2, 2 * kMetricsPerEntry, 10}));
 }
 
 }  // namespace

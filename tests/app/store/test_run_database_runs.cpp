@@ -45,7 +45,7 @@ TEST_F(RunDatabaseTest, ARunWhoseStoringFailsMidwayLeavesNoRow) {
   RawFile(file(), true).execute("DROP TRIGGER fail");
   const std::int64_t id = db.storeRun(run);
   expectSameRun(run, db.loadRun(id, true), true);
-  EXPECT_EQ(rowsOfRun(file(), id), (TableCounts{1, 3, 15, 15}));
+  EXPECT_EQ(rowsOfRun(file(), id), (TableCounts{1, 3, 3 * kMetricsPerEntry, 15}));
   EXPECT_TRUE(db.check().ok());
 }
 
@@ -55,7 +55,7 @@ TEST_F(RunDatabaseTest, DeletingARunRemovesItsRowsFromEveryTable) {
   RunDatabase db(file(), RunDatabase::Access::create);
   const StoredRun run = handMadeRun(QStringLiteral("s"), utc(0), 3);
   const std::int64_t a = db.storeRun(run), b = db.storeRun(run), c = db.storeRun(run);
-  ASSERT_EQ(rowsOfRun(file(), b), (TableCounts{1, 3, 15, 15}));
+  ASSERT_EQ(rowsOfRun(file(), b), (TableCounts{1, 3, 3 * kMetricsPerEntry, 15}));
   const std::int64_t firstCaseOfB = RawFile(file(), true).integer("SELECT min(id) FROM cases WHERE run_id = ?1", b);
   db.deleteRuns({b});
   EXPECT_EQ(rowsOfRun(file(), b), (TableCounts{0, 0, 0, 0}));
@@ -64,7 +64,7 @@ TEST_F(RunDatabaseTest, DeletingARunRemovesItsRowsFromEveryTable) {
   EXPECT_EQ(raw.integer("SELECT count(*) FROM series WHERE case_id NOT IN (SELECT id FROM cases)"), 0);
   EXPECT_EQ(raw.integer("SELECT count(*) FROM metrics WHERE case_id NOT IN (SELECT id FROM cases)"), 0);
   EXPECT_EQ(raw.integer("SELECT count(*) FROM series WHERE case_id BETWEEN ?1 AND ?1 + 2", firstCaseOfB), 0);
-  EXPECT_EQ(tableCounts(file()), (TableCounts{2, 6, 30, 30}));
+  EXPECT_EQ(tableCounts(file()), (TableCounts{2, 6, 6 * kMetricsPerEntry, 30}));
   expectSameRun(run, db.loadRun(a, true), true);
   expectSameRun(run, db.loadRun(c, true), true);
   EXPECT_THROW(db.loadRun(b, false), InputError);
@@ -161,7 +161,7 @@ TEST_F(RunDatabaseTest, TwoConnectionsToOneFileBothStore) {
   EXPECT_EQ(errorFirst, "");
   EXPECT_EQ(errorSecond, "");
   EXPECT_EQ(first.listRuns({}).size(), 2u + 2 * kEach);
-  EXPECT_EQ(tableCounts(file()), (TableCounts{2 + 2 * kEach, 3 * (2 + 2 * kEach), 15 * (2 + 2 * kEach), 15 * (2 + 2 * kEach)}));
+  EXPECT_EQ(tableCounts(file()), (TableCounts{2 + 2 * kEach, 3 * (2 + 2 * kEach), 3 * kMetricsPerEntry * (2 + 2 * kEach), 15 * (2 + 2 * kEach)}));
   EXPECT_TRUE(second.check().ok());
 }
 

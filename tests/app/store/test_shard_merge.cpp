@@ -335,7 +335,7 @@ TEST_F(ShardMergeRefusal, AFailureWhileStoringLeavesOutAsItWas) {
   EXPECT_EQ(tableCounts(out()), before);
   RawFile(out(), true).execute("DROP TRIGGER fail");
   EXPECT_EQ(mergeShards(out(), shards(), kMerge).size(), 2u);
-  EXPECT_EQ(tableCounts(out()), (TableCounts{3, 2 + 8 + 8, 5 * 18, 5 * 18}));
+  EXPECT_EQ(tableCounts(out()), (TableCounts{3, 2 + 8 + 8, kMetricsPerEntry * 18, 5 * 18}));
 }
 
 }  // namespace
