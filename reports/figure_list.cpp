@@ -45,6 +45,48 @@ std::vector<PlottedSeries> referenceData(const ReferenceView& view, bool errors)
   return data;
 }
 
+/// The marked start of y_d (referenceStart), as the sidecar of an input figure records it: one
+/// value, the time; nothing when no start is marked.
+void addStart(std::vector<PlottedSeries>& data, const QString& label, const Tracking& tracking) {
+  if (const std::optional<double> start = referenceStart(tracking))
+    data.push_back({label + QStringLiteral(": y_d starts to move at t"), Eigen::RowVectorXd::Constant(1, *start)});
+}
+
+/// The series of an entry's input figure: t, u and the marked start of y_d.
+std::vector<PlottedSeries> inputData(const CaseResult& r) {
+  const Tracking& t = r.tracking;
+  const QString label = QString::fromStdString(r.label);
+  std::vector<PlottedSeries> data{{label + QStringLiteral(": t"), t.t}, {label + QStringLiteral(": u"), t.u}};
+  addStart(data, label, t);
+  return data;
+}
+
+/// The series of one test reference's input figure: t of the longest entry, each entry's u, and
+/// the marked start of y_d.
+/// The entry of a test reference whose series reach furthest (a diverged one ends early).
+const CaseView& longestOf(const ReferenceView& view) {
+  return *std::max_element(view.entries.begin(), view.entries.end(), [](const CaseView& a, const CaseView& b) {
+    return a.result->tracking.t.size() < b.result->tracking.t.size();
+  });
+}
+
+std::vector<PlottedSeries> referenceInputData(const ReferenceView& view) {
+  const CaseView& longest = longestOf(view);
+  std::vector<PlottedSeries> data{{view.reference + QStringLiteral(": t"), longest.result->tracking.t}};
+  for (const CaseView& e : view.entries) data.push_back({QString::fromStdString(e.result->label) + QStringLiteral(": u"), e.result->tracking.u});
+  addStart(data, view.reference, longest.result->tracking);
+  return data;
+}
+
+/// What an input figure's caption says of where y_d starts to move.
+QString startText(const Tracking& tracking) {
+  if (const std::optional<double> start = referenceStart(tracking))
+    return QStringLiteral("; the dashed line marks t = %1 s, where y_d starts to move: the input before it is the preview of the "
+                          "non-minimum-phase inverse")
+        .arg(*start);
+  return QStringLiteral("; y_d moves from t = 0, so no start is marked");
+}
+
 Eigen::RowVectorXd rowOf(const std::vector<double>& values) {
   return Eigen::Map<const Eigen::RowVectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
 }
@@ -115,6 +157,9 @@ class FigureList {
   void addRepetitionSweep(const ReportRun& run);
   /// The identification diagnostics of the drawn cases.
   void addIdentifications(const ReportRun& run);
+  /// The input u of the entries whose tracking the report draws: per test reference every case
+  /// on it, otherwise one figure per entry whose series were kept.
+  void addInputs(const ReportRun& run);
 
   const Report& report_;
   std::vector<FigureJob> jobs_;
@@ -152,6 +197,9 @@ std::vector<FigureJob> FigureList::jobs() {
   }
   for (const ReportRun* run : shown) addRegularisation(*run);
   for (const ReportRun* run : shown) addIdentifications(*run);
+  // Last, so that the figures before keep the numbers (and file names) they had before koopinv
+  // drew the inputs: koopinv compare matches figures by file name.
+  for (const ReportRun* run : shown) addInputs(*run);
   return std::move(jobs_);
 }
 
@@ -301,6 +349,29 @@ void FigureList::addIdentifications(const ReportRun& run) {
                      [view](QCustomPlot& p) { diagnosticsFigure(p, view); }, {}, {&run},
                      {{view.label + QStringLiteral(": singular values"), run.results[i].fit.singularValues.transpose()},
                      {view.label + QStringLiteral(": K"), run.results[i].fit.K.transpose()}}});
+  }
+}
+
+void FigureList::addInputs(const ReportRun& run) {
+  if (hasTestReferences(run)) {
+    for (const ReferenceView& view : referenceViewsOf(runCases(run))) {
+      const CaseView& any = view.entries.front();
+      jobs_.push_back({stem(QStringLiteral("reference-input")),
+                       QStringLiteral("The inputs u on the test reference \"%1\" over the whole horizon, every case (%2)%3; the y "
+                                      "axis spans the inputs that did not diverge.")
+                           .arg(view.reference, runCaption(any), startText(longestOf(view).result->tracking)),
+                       [view](QCustomPlot& p) { referenceInputFigure(p, view); }, {}, {&run}, referenceInputData(view)});
+    }
+    return;
+  }
+  for (std::size_t i = 0; i < run.results.size(); ++i) {
+    const CaseResult& r = run.results[i];
+    if (!hasSeries(r) || r.status == CaseStatus::identified) continue;  // not kept (store_series), or nothing tracked
+    const CaseView view = caseView(run, i);
+    jobs_.push_back({stem(QStringLiteral("input")),
+                     QStringLiteral("The input u applied to the plant over the whole horizon (%1, case %2)%3.")
+                         .arg(runCaption(view), view.label, startText(r.tracking)),
+                     [view](QCustomPlot& p) { inputFigure(p, view); }, {}, {&run}, inputData(r)});
   }
 }
 

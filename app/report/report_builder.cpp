@@ -105,7 +105,10 @@ reports::ReportRun reportRun(const StoredRun& stored) {
     settings[QStringLiteral("identification")] = identification;
   }
   for (const auto& [path, value] : jsonLeaves(settings, false)) run.settings.emplace_back(path, compactJson(value));
-  for (const StoredCase& c : stored.cases) run.results.push_back(c.result);
+  for (const StoredCase& c : stored.cases) {
+    run.results.push_back(c.result);
+    run.diagnosed.push_back(c.diagnosed);
+  }
   if (run.specs.size() != run.results.size())
     throw InputError(QStringLiteral("run %1").arg(stored.id),
                      QStringLiteral("the stored study has %1 entries but the run stores %2; the database was changed by hand")

@@ -160,6 +160,16 @@ CaseView caseView(const ReportRun& run, std::size_t i) {
 
 double maxAbsDesired(const CaseResult& r) { return r.tracking.yd.size() ? r.tracking.yd.cwiseAbs().maxCoeff() : 1.0; }
 
+std::optional<double> referenceStart(const Tracking& tracking) {
+  const Eigen::Index n = std::min(tracking.yd.size(), tracking.t.size());
+  for (Eigen::Index k = 1; k < n; ++k) {
+    if (tracking.yd(k) == tracking.yd(0)) continue;
+    if (k == 1) return std::nullopt;  // moves from the start
+    return tracking.t(k - 1);
+  }
+  return std::nullopt;
+}
+
 bool isMonteCarlo(const ReportRun& run) {
   std::set<int> repetitions;
   for (const CaseSpec& spec : run.specs) repetitions.insert(spec.identification.repetitions);

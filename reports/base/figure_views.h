@@ -110,6 +110,12 @@ CaseView caseView(const ReportRun& run, std::size_t i);
 /// max |y_d| over an entry's stored series (1 when none is stored): the scale of its error bound.
 double maxAbsDesired(const CaseResult& r);
 
+/// Where y_d starts to move in an entry's stored series: the grid time t_(k-1) before the first
+/// value y_d(t_k) that differs from y_d(t_0) (bit for bit; the values before are y_d(t_0)
+/// exactly). Nothing when y_d moves from the first step on (a sine), never moves, or was not
+/// stored. The input a non-minimum-phase inverse applies before it is the preview.
+std::optional<double> referenceStart(const Tracking& tracking);
+
 /// A study whose cases differ in the number of Monte Carlo repetitions M.
 bool isMonteCarlo(const ReportRun& run);
 

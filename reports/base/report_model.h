@@ -60,6 +60,9 @@ struct ReportRun {
   std::vector<std::pair<QString, QString>> settings;  ///< the resolved study, by JSON path
   std::vector<CaseSpec> specs;      ///< per entry (case, test reference): entrySpec
   std::vector<CaseResult> results;  ///< per entry, with the series
+  /// Per entry: false for an entry stored before koopinv computed warnings (its warnings are
+  /// not known, not none). Empty: every entry was diagnosed.
+  std::vector<bool> diagnosed;
   std::optional<Measurement> measurement;  ///< koopinv identify's runs only
   StudyPresentation presentation;          ///< the study's "report" member
 };

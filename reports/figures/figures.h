@@ -16,6 +16,8 @@
 /// | referenceErrorFigure    | abs(C x - y_d) (log) of every case on one test reference, window | generalisation |
 /// | regularisationFigure    | the ridge criterion against lambda; residual against norm of K (L-curve) | regularisation.h |
 /// | repetitionSweepFigure   | error against M (log-log) per noise level: median and quartiles over seeds, 1/sqrt(M) | Theorem 2 |
+/// | inputFigure             | u against t over the whole horizon, the start of y_d marked, the window shaded | Eq. (9) |
+/// | referenceInputFigure    | u of every case on one test reference, the start of y_d marked | generalisation |
 ///
 /// Entries (case, test reference) that diverged are drawn up to their divergence and marked.
 
@@ -43,6 +45,14 @@ void referenceErrorFigure(QCustomPlot& plot, const ReferenceView& view);
 /// L-curve (the residual against the norm of K_lambda), each with the chosen lambda marked.
 /// `choice` is the rule that chose lambda (for fixed, the criterion drawn is GCV).
 void regularisationFigure(QCustomPlot& plot, const CaseView& view, LambdaChoice choice);
+/// The input u an entry applied (its stored series) against t over the whole horizon, the
+/// evaluation window shaded; where y_d starts to move (referenceStart) a dashed vertical line,
+/// so that the preview before it shows (the note at the top says what it marks); a diverged
+/// entry ends at its divergence, marked. The range is inputRange over the stored u.
+void inputFigure(QCustomPlot& plot, const CaseView& view);
+/// u of every entry on one test reference, the start of y_d marked; the range is inputRange over
+/// the entries that did not diverge (a diverging input leaves it, clipped).
+void referenceInputFigure(QCustomPlot& plot, const ReferenceView& view);
 /// The error against M on log-log axes, a colour per level: the median over the runs, their
 /// quartiles as a band, and 1/sqrt(M) through each level's first median.
 void repetitionSweepFigure(QCustomPlot& plot, const RepetitionSweepView& view);

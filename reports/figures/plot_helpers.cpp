@@ -290,6 +290,19 @@ void divergenceMark(QCustomPlot& plot, QCPAxisRect* rect, const Tracking& tracki
   note->setText(divergenceText(tracking));
 }
 
+void referenceStartMark(QCustomPlot& plot, QCPAxisRect* rect, double start) {
+  verticalMark(plot, rect, start, QPen(style().desired, style().referenceLine, Qt::DashLine));
+}
+
+QString referenceStartText(double start) {
+  return QStringLiteral("dashed: y_d starts to move at t = %1 s; u before it is the preview").arg(start);
+}
+
+QCPRange inputRange(double lo, double hi) {
+  const double span = hi - lo > 0.0 ? hi - lo : 1.0;
+  return QCPRange(lo - 0.08 * span, hi + 0.3 * span);
+}
+
 const CaseView& longestEntry(const ReferenceView& view) {
   return *std::max_element(view.entries.begin(), view.entries.end(), [](const CaseView& a, const CaseView& b) {
     return a.result->tracking.t.size() < b.result->tracking.t.size();

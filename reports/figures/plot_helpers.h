@@ -80,6 +80,17 @@ void verticalMark(QCustomPlot& plot, QCPAxisRect* rect, double x, const QPen& pe
 /// the time beside it, the k-th such note from the top; the time axis spans [begin, end].
 void divergenceMark(QCustomPlot& plot, QCPAxisRect* rect, const Tracking& tracking, const QPen& pen, int k, double begin, double end);
 
+/// The start of y_d (referenceStart) as a dashed vertical line in y_d's colour.
+void referenceStartMark(QCustomPlot& plot, QCPAxisRect* rect, double start);
+
+/// What the mark of referenceStartMark means, for the figure's note.
+QString referenceStartText(double start);
+
+/// The value range of an input figure for inputs between lo and hi: below lo a margin of 0.08
+/// of hi - lo, above hi 0.3 of it (room for the notes at the top); hi - lo taken as 1 when it is
+/// 0.
+QCPRange inputRange(double lo, double hi);
+
 /// The entry whose series reach furthest (a diverged one ends early): its t and y_d span the
 /// figure.
 const CaseView& longestEntry(const ReferenceView& view);

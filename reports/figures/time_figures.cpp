@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The figures against time: tracking (after the paper's Figure 1), error (Figure 2), the
-// Monte Carlo errors (Figure 3), and every case on one test reference.
+// Monte Carlo errors (Figure 3), every case on one test reference, and the inputs.
 
 #include "reports/figures/figures.h"
 
@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 
 #include <qcustomplot.h>
@@ -33,6 +34,12 @@ int coincidentWith(const std::vector<Eigen::RowVectorXd>& errors, const Referenc
     if (windowMax(t, errors[i] - errors[j], entry.windowBegin, entry.windowEnd) <= 1e-2 * scale) return static_cast<int>(j);
   }
   return -1;
+}
+
+/// The name of an entry's input: the operator's, or a baseline's.
+QString inputName(const CaseResult& r) {
+  return r.method == Method::koopman ? QStringLiteral("u = <K, Phi(t)> (Eq. 9)")
+                                     : QStringLiteral("u of the %1 (model-based)").arg(QString::fromLatin1(methodName(r.method)).replace(QLatin1Char('-'), QLatin1Char(' ')));
 }
 
 }  // namespace
@@ -248,6 +255,66 @@ void referenceErrorFigure(QCustomPlot& plot, const ReferenceView& view) {
   y->setLabel(QStringLiteral("|C x - y_d| (noise-free, log scale)"));
   y->setRange(bottom, top);
   noteIn(plot, rect, 0.01, 0.98, Qt::AlignBottom | Qt::AlignLeft, windowText(longest) + QStringLiteral(" (shaded)"));
+}
+
+void inputFigure(QCustomPlot& plot, const CaseView& view) {
+  const Style& s = style();
+  const Tracking& tr = view.result->tracking;
+  QCPAxisRect* rect = layout(plot, QStringLiteral("Input: %1, case %2").arg(runCaption(view), view.label), 1, false)[0];
+  shadeWindow(plot, rect, view.windowBegin, view.windowEnd);
+  line(plot, rect, toVector(tr.t), toVector(tr.u), QPen(s.input, s.line), QString(), nullptr);
+  timeAxis(rect, tr);
+  rect->axis(QCPAxis::atLeft)->setLabel(QStringLiteral("input ") + inputName(*view.result));
+  rect->axis(QCPAxis::atLeft)->setRange(tr.u.size() ? inputRange(tr.u.minCoeff(), tr.u.maxCoeff()) : QCPRange(-1.0, 1.0));
+  const double begin = tr.t.size() ? tr.t(0) : 0.0, end = tr.t.size() ? tr.t(tr.t.size() - 1) : 1.0;
+  QString note = windowText(view) + QStringLiteral(" (shaded)");
+  if (const std::optional<double> start = referenceStart(tr)) {
+    referenceStartMark(plot, rect, *start);
+    note += QLatin1Char('\n') + referenceStartText(*start);
+  }
+  // The notes in the room above the curve: the window and the start first, a divergence below.
+  if (tr.diverged) divergenceMark(plot, rect, tr, QPen(s.input, s.line), 2, begin, end);
+  noteIn(plot, rect, 0.01, 0.02, Qt::AlignTop | Qt::AlignLeft, note);
+}
+
+void referenceInputFigure(QCustomPlot& plot, const ReferenceView& view) {
+  if (view.entries.empty()) return;
+  const CaseView& longest = longestEntry(view);
+  const Tracking& span = longest.result->tracking;
+  QCPAxisRect* rect = layout(plot, QStringLiteral("Inputs on \"%1\": %2").arg(view.reference, runCaption(longest)), 1, false)[0];
+  QCPLegend* legend = legendBelow(plot);
+  shadeWindow(plot, rect, longest.windowBegin, longest.windowEnd);
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const CaseView& e : view.entries) {
+    const Tracking& tr = e.result->tracking;
+    if (tr.diverged || tr.u.size() == 0) continue;
+    lo = std::min(lo, tr.u.minCoeff());
+    hi = std::max(hi, tr.u.maxCoeff());
+  }
+  if (!std::isfinite(lo)) {  // every entry diverged
+    lo = -1.0;
+    hi = 1.0;
+  }
+  const QCPRange range = inputRange(lo, hi);
+  const double limit = 10.0 * std::max(std::abs(range.lower), std::abs(range.upper));
+  const double begin = span.t(0), end = span.t(span.t.size() - 1);
+  int diverged = 0;
+  for (std::size_t i = 0; i < view.entries.size(); ++i) {
+    const Tracking& tr = view.entries[i].result->tracking;
+    const QPen pen = casePen(view.colours[i]);
+    line(plot, rect, toVector(tr.t), clamped(tr.u, limit), pen, entryName(view.entries[i]), legend);
+    if (tr.diverged) divergenceMark(plot, rect, tr, pen, 2 + diverged++, begin, end);  // below the notes
+  }
+  arrangeLegend(legend);
+  timeAxis(rect, span);
+  rect->axis(QCPAxis::atLeft)->setLabel(QStringLiteral("input u"));
+  rect->axis(QCPAxis::atLeft)->setRange(range);
+  QString note = windowText(longest) + QStringLiteral(" (shaded); inputs beyond the range are clipped");
+  if (const std::optional<double> start = referenceStart(span)) {
+    referenceStartMark(plot, rect, *start);
+    note += QLatin1Char('\n') + referenceStartText(*start);
+  }
+  noteIn(plot, rect, 0.01, 0.02, Qt::AlignTop | Qt::AlignLeft, note);
 }
 
 }  // namespace koopinv::reports

@@ -155,6 +155,89 @@ QString seedSummary(const Report& report) {
       .arg(QLatin1String(kTableStyle), rows);
 }
 
+/// The warnings beside the entries of the tables (CaseResult::warnings): each distinct warning
+/// (code and message) is numbered W1, W2, ... as it is first shown, the cells name the numbers,
+/// and the list under the tables says what they are.
+class WarningMarkers {
+ public:
+  explicit WarningMarkers(const Report& report) {
+    for (const ReportRun& run : report.runs)
+      for (std::size_t i = 0; i < run.results.size(); ++i) shown_ = shown_ || !run.results[i].warnings.empty() || !diagnosed(run, i);
+  }
+
+  /// Whether the tables have a warnings column: some entry has warnings, or was stored before
+  /// koopinv computed them.
+  bool shown() const { return shown_; }
+
+  /// The cell of the entries `entries` of `run` (one entry, or every entry of a case): their
+  /// warnings' numbers; "not computed" for entries stored before koopinv computed warnings;
+  /// empty for entries without warnings.
+  QString cell(const ReportRun& run, const std::vector<std::size_t>& entries) {
+    QStringList markers;
+    bool unknown = false;
+    for (const std::size_t i : entries) {
+      unknown = unknown || !diagnosed(run, i);
+      for (const Warning& w : run.results[i].warnings) {
+        auto known = std::find_if(distinct_.begin(), distinct_.end(),
+                                  [&](const Warning& d) { return d.code == w.code && d.message == w.message; });
+        if (known == distinct_.end()) known = distinct_.insert(distinct_.end(), w);
+        const QString marker = QStringLiteral("W%1").arg(known - distinct_.begin() + 1);
+        if (!markers.contains(marker)) markers << marker;
+      }
+    }
+    if (unknown) markers << QStringLiteral("not computed");
+    return markers.join(QStringLiteral(", "));
+  }
+
+  /// The numbered warnings, and what "not computed" means when a cell said it.
+  QString list(const Report& report) const {
+    QString html;
+    if (!distinct_.empty()) {
+      html += QStringLiteral("<h3>Warnings</h3><p>Each warning once, numbered as in the warnings columns of the tables above "
+                             "(<tt>koopinv runs show ID</tt> lists them per entry).</p><ul>");
+      for (std::size_t k = 0; k < distinct_.size(); ++k)
+        html += QStringLiteral("<li><b>W%1</b> [%2]: %3</li>")
+                    .arg(k + 1)
+                    .arg(esc(QString::fromStdString(distinct_[k].code)), esc(QString::fromStdString(distinct_[k].message)));
+      html += QStringLiteral("</ul>");
+    }
+    QStringList old;
+    for (const ReportRun& run : report.runs)
+      for (std::size_t i = 0; i < run.results.size(); ++i)
+        if (!diagnosed(run, i)) {
+          old << QString::number(run.id);
+          break;
+        }
+    if (!old.isEmpty())
+      html += QStringLiteral("<p><i>Warnings not computed: run %1 was stored by a koopinv that did not compute warnings "
+                             "(a database of schema 3 or older); its warnings are not known, not none.</i></p>")
+                  .arg(old.join(QStringLiteral(", ")));
+    return html;
+  }
+
+ private:
+  static bool diagnosed(const ReportRun& run, std::size_t i) { return i >= run.diagnosed.size() || run.diagnosed[i]; }
+
+  bool shown_ = false;
+  std::vector<Warning> distinct_;
+};
+
+/// The entries of `run` whose series store_series did not keep, said once per run (a run of
+/// many entries says it in its listing note instead).
+QString droppedSeriesNote(const ReportRun& run) {
+  if (listedCases(run)) return QString();
+  QStringList labels;
+  for (const CaseResult& r : run.results)
+    if (!hasSeries(r) && r.status != CaseStatus::identified) labels << QString::fromStdString(r.label);
+  if (labels.isEmpty()) return QString();
+  return QStringLiteral("run %1: the series of %2 were not stored (store_series), so their tracking and input figures are "
+                        "not drawn; their metrics, max |u| and max |du/dt| included, are in the tables")
+      .arg(run.id)
+      .arg(labels.size() > 5 ? QStringLiteral("%1 of its %2 entries").arg(labels.size()).arg(run.results.size())
+                             : QStringLiteral("%1 (%2)").arg(labels.size() == 1 ? QStringLiteral("the entry") : QStringLiteral("the entries"),
+                                                               labels.join(QStringLiteral(", "))));
+}
+
 }  // namespace
 
 QString resultsSection(const Report& report) {
@@ -162,6 +245,10 @@ QString resultsSection(const Report& report) {
   const bool claims = !heading.isEmpty();
   QString identification, metrics;  // the rows of the two tables
   QStringList omitted;
+  WarningMarkers warnings(report);
+  const auto warningCell = [&](const ReportRun& run, const std::vector<std::size_t>& entries) {
+    return warnings.shown() ? QStringLiteral("<td>%1</td>").arg(warnings.cell(run, entries)) : QString();
+  };
   std::set<QString> studies;
   for (const ReportRun& run : report.runs) {
     const Listing listing = listingOf(report, run.study);
@@ -183,23 +270,27 @@ QString resultsSection(const Report& report) {
     if (!listsEntries(report, run, listing)) continue;
     if (listedCases(run)) omitted << QStringLiteral("run %1 has %2 cases; the tables list those whose series were kept "
                                                     "(all are in the database: koopinv runs show %1)").arg(run.id).arg(run.results.size());
+    if (const QString note = droppedSeriesNote(run); !note.isEmpty()) omitted << note;
     const bool perCase = hasTestReferences(run);  // K is the same in every entry of a case
     for (std::size_t i = 0; i < run.results.size(); ++i) {
       const CaseResult& r = run.results[i];
       if (listedCases(run) && !hasSeries(r)) continue;
       if (perCase && i > 0 && r.caseLabel == run.results[i - 1].caseLabel) continue;
       const QString label = QString::fromStdString(perCase ? r.caseLabel : r.label);
+      std::vector<std::size_t> entries{i};  // the case's entries, for its warnings
+      while (perCase && entries.back() + 1 < run.results.size() && run.results[entries.back() + 1].caseLabel == r.caseLabel)
+        entries.push_back(entries.back() + 1);
       if (r.method != Method::koopman) {
-        identification += QStringLiteral("<tr><td>%1</td><td>%2</td><td>%3</td><td>%4</td><td colspan=\"6\">%5: model-based, no identification</td></tr>")
+        identification += QStringLiteral("<tr><td>%1</td><td>%2</td><td>%3</td><td>%4</td><td colspan=\"6\">%5: model-based, no identification</td>%6</tr>")
                               .arg(run.id)
                               .arg(esc(run.study))
                               .arg(run.seed)
-                              .arg(esc(label), QString::fromLatin1(methodName(r.method)));
+                              .arg(esc(label), QString::fromLatin1(methodName(r.method)), warningCell(run, entries));
         continue;
       }
       const Eigen::VectorXd& s = r.fit.singularValues;
       identification += QStringLiteral("<tr><td>%1</td><td>%2</td><td>%3</td><td>%4</td><td>%5</td><td>%6 of %7</td><td>%8</td>"
-                                       "<td>%9</td><td>%10</td><td>%11</td></tr>")
+                                       "<td>%9</td><td>%10</td><td>%11</td>%12</tr>")
                             .arg(run.id)
                             .arg(esc(run.study))
                             .arg(run.seed)
@@ -208,30 +299,35 @@ QString resultsSection(const Report& report) {
                             .arg(r.fit.rank)
                             .arg(s.size())
                             .arg(number(r.fit.threshold, 3), s.size() ? number(s(0)) : QStringLiteral("-"),
-                                 s.size() ? number(s(s.size() - 1)) : QStringLiteral("-"), number(r.fit.residual));
+                                 s.size() ? number(s(s.size() - 1)) : QStringLiteral("-"), number(r.fit.residual))
+                            .arg(warningCell(run, entries));
     }
     for (std::size_t i = 0; i < run.results.size(); ++i) {
       const CaseResult& r = run.results[i];
       if (listedCases(run) && !hasSeries(r)) continue;
       if (r.status == CaseStatus::identified) {  // koopinv identify: K from measured files, nothing tracked
-        metrics += QStringLiteral("<tr><td>%1</td><td>%2 / %3</td><td colspan=\"%4\">identified from measurements; nothing tracked</td></tr>")
+        metrics += QStringLiteral("<tr><td>%1</td><td>%2 / %3</td><td colspan=\"%4\">identified from measurements; nothing tracked</td>%5</tr>")
                        .arg(run.id)
                        .arg(esc(run.study), esc(QString::fromStdString(r.label)))
-                       .arg(claims ? 6 : 4);
+                       .arg(claims ? 8 : 6)
+                       .arg(warningCell(run, {i}));
         continue;
       }
       const auto [claim, verdict] = claimOf(run, i);
       const QString claimCells = claims ? QStringLiteral("<td>%1</td><td>%2</td>").arg(claim, verdict) : QString();
       if (r.tracking.metrics) {
         const TrackingMetrics& m = *r.tracking.metrics;
-        metrics += QStringLiteral("<tr><td>%1</td><td>%2 / %3</td><td>%4</td><td>%5</td><td>%6</td><td>%7</td>%8</tr>")
+        metrics += QStringLiteral("<tr><td>%1</td><td>%2 / %3</td><td>%4</td><td>%5</td><td>%6</td><td>%7</td><td>%8</td><td>%9</td>%10%11</tr>")
                        .arg(run.id)
                        .arg(esc(run.study), esc(QString::fromStdString(r.label)), number(m.maxAbsError), number(m.rmsError),
-                            number(m.cleanMaxAbsError), number(m.sampleMaxAbsError), claimCells);
+                            number(m.cleanMaxAbsError), number(m.sampleMaxAbsError), number(m.maxAbsU), number(m.maxAbsDuDt),
+                            claimCells)
+                       .arg(warningCell(run, {i}));
       } else {
-        metrics += QStringLiteral("<tr><td>%1</td><td>%2 / %3</td><td colspan=\"4\">diverged at t = %4 s</td>%5</tr>")
+        metrics += QStringLiteral("<tr><td>%1</td><td>%2 / %3</td><td colspan=\"6\">diverged at t = %4 s</td>%5%6</tr>")
                        .arg(run.id)
-                       .arg(esc(run.study), esc(QString::fromStdString(r.label)), number(r.tracking.divergedAt), claimCells);
+                       .arg(esc(run.study), esc(QString::fromStdString(r.label)), number(r.tracking.divergedAt), claimCells,
+                            warningCell(run, {i}));
       }
     }
   }
@@ -239,17 +335,21 @@ QString resultsSection(const Report& report) {
   if (!identification.isEmpty())
     html += QStringLiteral("<h2>Identification</h2><table border=\"1\" cellpadding=\"2\" style=\"%1\">"
                            "<tr><th>run</th><th>study</th><th>seed</th><th>case</th><th>experiments</th><th>rank</th>"
-                           "<th>threshold</th><th>s1</th><th>smallest s</th><th>residual</th></tr>")
-                .arg(QLatin1String(kTableStyle)) +
+                           "<th>threshold</th><th>s1</th><th>smallest s</th><th>residual</th>%2</tr>")
+                .arg(QLatin1String(kTableStyle), warnings.shown() ? QStringLiteral("<th>warnings</th>") : QString()) +
             identification + QStringLiteral("</table>");
   if (!metrics.isEmpty())
-    html += QStringLiteral("<h2>Tracking metrics</h2><p>On the simulation grid inside each case's evaluation window; "
-                           "y is the measured output (with the output noise h), C x the noise-free output.</p>"
+    html += QStringLiteral("<h2>Tracking metrics</h2><p>The errors on the simulation grid inside each case's evaluation window; "
+                           "y is the measured output (with the output noise h), C x the noise-free output. The input's "
+                           "max |u| and max |du/dt| (the largest |u<sub>k+1</sub> - u<sub>k</sub>| / step) over the whole "
+                           "horizon, the preview before y_d moves included.</p>"
                            "<table border=\"1\" cellpadding=\"2\" style=\"%1\"><tr><th>run</th><th>case</th><th>max |y - y_d|</th>"
-                           "<th>rms</th><th>max |C x - y_d|</th><th>at sample times</th>%2</tr>")
+                           "<th>rms</th><th>max |C x - y_d|</th><th>at sample times</th><th>max |u|</th><th>max |du/dt|</th>%2%3</tr>")
                 .arg(QLatin1String(kTableStyle),
-                     claims ? QStringLiteral("<th>%1</th><th>here</th>").arg(esc(heading)) : QString()) +
+                     claims ? QStringLiteral("<th>%1</th><th>here</th>").arg(esc(heading)) : QString(),
+                     warnings.shown() ? QStringLiteral("<th>warnings</th>") : QString()) +
             metrics + QStringLiteral("</table>");
+  html += warnings.list(report);
   for (const QString& note : omitted) html += QStringLiteral("<p><i>%1.</i></p>").arg(esc(note));
   QStringList notes;  // each study's note once, in the report's order
   for (const ReportRun& run : report.runs)

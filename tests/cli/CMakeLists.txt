@@ -16,10 +16,10 @@ koopinv_cli_test(koopinv_db_merge_cli_tests SOURCES test_db_merge_cli.cpp LIBRAR
 
 # Reports: report.pdf and the figures checked with poppler (pdfinfo, pdffonts, pdftoppm,
 # pdftotext) and by their pixels; the database changed with SQLite itself to show that a report
-# draws what is stored.
+# draws what is stored; the input figure and the input's metrics with store_series.
 koopinv_cli_test(koopinv_report_cli_tests
                  SOURCES test_report_cli.cpp test_report_store_cli.cpp test_report_command_cli.cpp test_report_beyond_cli.cpp
-                         test_report_folder_cli.cpp test_plot_cli.cpp
+                         test_report_folder_cli.cpp test_plot_cli.cpp test_report_input_cli.cpp
                  LIBRARIES Qt6::Core Qt6::Gui SQLite::SQLite3 TIMEOUT 120)
 
 # What a report says beyond its numbers: the study's "report" member, and a database stored

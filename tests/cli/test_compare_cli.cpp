@@ -271,7 +271,7 @@ TEST(Compare, IdenticalPngPdfAndDirectoriesCompareEqual) {
   const QJsonObject dirs = compareJson({ref, again, QStringLiteral("--out"), r.path(QStringLiteral("c-dir"))}, 0);
   EXPECT_FALSE(dirs[QStringLiteral("differs")].toBool(true));
   const QJsonArray figures = dirs[QStringLiteral("figures")].toArray();
-  EXPECT_EQ(figures.size(), 7);  // three figures as PNG and PDF, and report.pdf
+  EXPECT_EQ(figures.size(), 9);  // four figures (tracking, error, identification, input) as PNG and PDF, and report.pdf
   for (const QJsonValue& f : figures) {
     EXPECT_EQ(f[QStringLiteral("status")].toString(), QStringLiteral("identical")) << f[QStringLiteral("path")].toString().toStdString();
     if (f[QStringLiteral("path")].toString() != QStringLiteral("report.pdf")) {

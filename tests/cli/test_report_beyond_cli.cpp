@@ -142,8 +142,9 @@ QString GeneralizationReport::folder_;
 
 TEST_F(GeneralizationReport, DrawsEveryTestReferenceAndCaseFromTheStoredRun) {
   // Per test reference a tracking and an error figure (3 references), the ridge trade-off of the
-  // two ridge cases, the identification of the 7 identified cases (not the 2 model-based ones):
-  // each as PNG, PDF and sidecar, numbered 1..15 in that order.
+  // two ridge cases, the identification of the 7 identified cases (not the 2 model-based ones),
+  // per test reference the inputs of every case: each as PNG, PDF and sidecar, numbered 1..18 in
+  // that order.
   const QStringList files = filesIn(folder_);
   const auto pngs = figureStems(files, QStringLiteral(".png"));
   std::map<QString, int> kinds;
@@ -154,7 +155,8 @@ TEST_F(GeneralizationReport, DrawsEveryTestReferenceAndCaseFromTheStoredRun) {
       EXPECT_TRUE(files.contains(pngs[i].stem + QLatin1String(suffix))) << pngs[i].stem.toStdString() << suffix;
   }
   EXPECT_EQ(kinds, (std::map<QString, int>{{QStringLiteral("reference-tracking"), 3}, {QStringLiteral("reference-error"), 3},
-                                           {QStringLiteral("regularisation"), 2}, {QStringLiteral("identification"), 7}}));
+                                           {QStringLiteral("regularisation"), 2}, {QStringLiteral("identification"), 7},
+                                           {QStringLiteral("reference-input"), 3}}));
   EXPECT_TRUE(files.contains(QStringLiteral("report.pdf")));
 
   // The methods table: per case and reference the error beside the stable inverse's (the
@@ -228,6 +230,56 @@ TEST_F(GeneralizationReport, DrawsEveryTestReferenceAndCaseFromTheStoredRun) {
     EXPECT_GT(distinctColours(png), 100u);
   }
   EXPECT_EQ(references, (std::set<QString>{QStringLiteral("smooth step"), QStringLiteral("fast step"), QStringLiteral("multisine")}));
+}
+
+TEST_F(GeneralizationReport, EachEntrysWarningsStandBesideItInReportPdf) {
+  // The warnings run computed (run --json), per entry: the sine-trained case warns
+  // outside-training on each of its three test references.
+  std::map<QString, std::vector<std::pair<QString, QString>>> warnings;  // entry -> (code, message)
+  for (const QJsonValue& c : jsonObject(study_->run.out)[QStringLiteral("runs")].toArray()[0][QStringLiteral("cases")].toArray())
+    for (const QJsonValue& w : c[QStringLiteral("warnings")].toArray())
+      warnings[c[QStringLiteral("label")].toString()].emplace_back(w[QStringLiteral("code")].toString(), w[QStringLiteral("message")].toString());
+  for (const char* reference : {"smooth step", "fast step", "multisine"}) {
+    const QString entry = QStringLiteral("sine-trained (paper) / %1").arg(QLatin1String(reference));
+    ASSERT_TRUE(warnings.count(entry)) << "the premise: " << entry.toStdString() << " warns";
+    EXPECT_TRUE(std::any_of(warnings[entry].begin(), warnings[entry].end(), [](const auto& w) { return w.first == QStringLiteral("outside-training"); }))
+        << entry.toStdString();
+  }
+  const QStringList cases = caseLabels(QStringLiteral("generalization"));
+  QString quiet;  // an entry without warnings
+  for (const QString& c : cases)
+    if (!warnings.count(c + QStringLiteral(" / smooth step"))) quiet = c + QStringLiteral(" / smooth step");
+  ASSERT_FALSE(quiet.isEmpty()) << "the premise: some entry has no warning";
+
+  // report.pdf: a warnings column in the identification and the metrics tables, and under them
+  // each distinct warning once, numbered, with its code and message. Compared without white
+  // space: a message wraps over lines, also at its hyphens.
+  QString text = reportText(folder_);
+  EXPECT_TRUE(text.contains(QStringLiteral("Warnings Each warning once"))) << text.right(1500).toStdString();
+  const auto squeezed = [](QString t) { return t.remove(QRegularExpression(QStringLiteral("\\s+"))); };
+  const QString flat = squeezed(text);
+  std::set<std::pair<QString, QString>> distinct;
+  for (const auto& [entry, list] : warnings) distinct.insert(list.begin(), list.end());
+  for (const auto& [code, message] : distinct) {
+    EXPECT_TRUE(flat.contains(squeezed(QStringLiteral("[%1]: %2").arg(code, message)))) << code.toStdString() << ": " << message.toStdString();
+  }
+  // The metrics table's row of a warned entry names a marker W<k>; an entry without warnings
+  // shows none. A row runs from its label to the next row's "<run id> generalization / ".
+  const auto row = [&](const QString& entry) {
+    const QString start = QStringLiteral("%1 generalization / %2").arg(id()).arg(entry);
+    const qsizetype at = text.lastIndexOf(start);  // the metrics table comes after the methods table
+    if (at < 0) return QString();
+    const qsizetype next = text.indexOf(QStringLiteral("%1 generalization / ").arg(id()), at + start.size());
+    return text.mid(at + start.size(), next < 0 ? 300 : next - at - start.size());
+  };
+  const QRegularExpression marker(QStringLiteral("\\bW\\d+\\b"));
+  const QString warned = row(QStringLiteral("sine-trained (paper) / smooth step"));
+  ASSERT_FALSE(warned.isEmpty()) << "no metrics row of the sine-trained entry";
+  EXPECT_TRUE(warned.contains(marker)) << warned.toStdString();
+  const QString plain = row(quiet);
+  ASSERT_FALSE(plain.isEmpty()) << "no metrics row of " << quiet.toStdString();
+  EXPECT_FALSE(plain.contains(marker)) << quiet.toStdString() << ": " << plain.toStdString();
+  EXPECT_FALSE(plain.contains(QStringLiteral("not computed"))) << plain.toStdString();
 }
 
 TEST_F(GeneralizationReport, RegularisationFigureHoldsTheStoredRidgePathAndChosenLambda) {

@@ -146,8 +146,10 @@ TEST_F(PaperReport, ReportPdfIsA4ByKoopinvWithEmbeddedDejaVuAndEveryPageRenders)
     EXPECT_GT(ink, 0.01) << "page " << p + 1 << " is blank (ink " << ink << ")";
   }
   EXPECT_GT(inkFraction(images[0], QRect(0, 0, images[0].width(), images[0].height() / 10)), 0.01) << "the title page has no title";
-  // Figure pages carry plots: 7 to 11% ink, much more than their captions alone (about 1%).
-  for (const int p : figurePages) EXPECT_GT(inkFraction(images[p]), 0.04) << "figure page " << p + 1;
+  // Figure pages carry plots: 7 to 11% ink with two figures, 3% with one (the last page of an
+  // odd number of figures), much more than their captions alone (about 1%).
+  for (const int p : figurePages)
+    EXPECT_GT(inkFraction(images[p]), p == *figurePages.rbegin() && figures.size() % 2 == 1 ? 0.02 : 0.04) << "figure page " << p + 1;
 }
 
 TEST_F(PaperReport, EveryFigureIsAOnePagePdfAndAFullSizePng) {

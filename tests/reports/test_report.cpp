@@ -19,6 +19,7 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/cli/input_figure_pixels.h"
 #include "tests/core/paper_plant.h"
 #include "tests/support/images.h"
 
@@ -30,6 +31,8 @@
 #include <QFontDatabase>
 #include <QFontInfo>
 #include <QImage>
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <QPainter>
 #include <QPdfWriter>
 #include <QProcess>
@@ -217,21 +220,21 @@ TEST(RenderReport, WritesTheFilesItReturnsReportPdfFirst) {
   sorted.sort();
   EXPECT_EQ(sorted, filesIn(out));
   EXPECT_EQ(QSet<QString>(written.begin(), written.end()).size(), written.size()) << "a file is listed twice";
-  // One case: its tracking, its error and its identification, each as PNG and PDF, each with
-  // its sidecar <figure>.json (report.h).
+  // One case: its tracking, its error, its identification and its input, each as PNG and PDF,
+  // each with its sidecar <figure>.json (report.h).
   std::map<QString, std::set<QString>> suffixes;  // by figure
   for (const QString& path : written.mid(1)) {
     const QFileInfo info(path);
     EXPECT_GT(info.size(), 500) << path.toStdString();
     suffixes[info.completeBaseName()].insert(info.suffix());
   }
-  ASSERT_EQ(suffixes.size(), 3u);
+  ASSERT_EQ(suffixes.size(), 4u);
   std::set<QString> pngs;
   for (const auto& [stem, kinds] : suffixes) {
     EXPECT_EQ(kinds, (std::set<QString>{QStringLiteral("json"), QStringLiteral("pdf"), QStringLiteral("png")})) << stem.toStdString();
     pngs.insert(stem);
   }
-  for (const char* kind : {"-tracking", "-error", "-identification"})
+  for (const char* kind : {"-tracking", "-error", "-identification", "-input"})
     EXPECT_EQ(std::count_if(pngs.begin(), pngs.end(), [&](const QString& s) { return s.endsWith(QLatin1String(kind)); }), 1) << kind;
 
   // report.pdf: a real PDF by koopinv, dated by the run's finished time, and it renders.
@@ -240,7 +243,7 @@ TEST(RenderReport, WritesTheFilesItReturnsReportPdfFirst) {
   EXPECT_TRUE(pdf.trimmed().endsWith("%%EOF"));
   const PdfInfo info = pdfInfo(written.front());
   EXPECT_TRUE(info.err.isEmpty()) << info.err.toStdString();
-  // Title and plant pages, the three figures two to a page, the reproducibility block.
+  // Title and plant pages, the four figures two to a page, the reproducibility block.
   EXPECT_GE(info.pages, 4);
   EXPECT_EQ(info.creator, QStringLiteral("koopinv"));
   EXPECT_EQ(info.created.toString(Qt::ISODate), smallReport().runs.front().provenance.finished.toString(Qt::ISODate));
@@ -356,6 +359,9 @@ TEST(RenderReport, FiguresFollowTheirDataAndOnlyTheirData) {
     const long differing = differingPixels(QImage(a[i]), QImage(b[i]));
     if (name.contains(QStringLiteral("-identification"))) {
       EXPECT_EQ(differing, 0) << name.toStdString() << " changed, but K and the singular values did not";
+    } else if (name.contains(QStringLiteral("-input"))) {
+      // u is the same, and y_d moves from t = 0 in both (no start to mark).
+      EXPECT_EQ(differing, 0) << name.toStdString() << " changed, but u did not";
     } else {
       // The curves move over much of the plot (a curve 3 px wide across 1400 px is about 4000
       // pixels; both y_d and C x moved, and the axes' range with them).
@@ -364,6 +370,101 @@ TEST(RenderReport, FiguresFollowTheirDataAndOnlyTheirData) {
     }
   }
   EXPECT_EQ(trackingFigures, 2);
+}
+
+/// The hand-built report with a y_d that rests at 0 until t = 12 s and then moves, and an input
+/// that starts before it (the preview): u rises as e^(t - 12) towards t = 12, then swings.
+Report previewReport() {
+  Report report = smallReport();
+  Tracking& tr = report.runs.front().results.front().tracking;
+  for (Eigen::Index k = 0; k < tr.t.size(); ++k) {
+    const double t = tr.t(k);
+    tr.yd(k) = t <= 12.0 ? 0.0 : 0.5 * (1.0 - std::cos(0.4 * (t - 12.0)));
+    tr.yClean(k) = tr.yd(k);
+    tr.y(k) = tr.yd(k);
+    tr.u(k) = t <= 12.0 ? 0.9 * std::exp(t - 12.0) : 0.9 * std::cos(0.6 * (t - 12.0)) - 0.15 * std::sin(1.3 * t);
+  }
+  return report;
+}
+
+/// Checks an input figure drawn from previewReport: the dashed mark at t = 12 s and the curve
+/// spanning the rows of min u and max u. `scale` is the image's pixels per logical pixel (2 for
+/// the PNG), for the curve's half width.
+void expectPreviewInputFigure(const QImage& image, const Tracking& tr, double scale, const std::string& what, bool scaled = false) {
+  using namespace koopinv::testing::report_cli;
+  const PlotArea area = scaled ? blendedPlotArea(image) : plotArea(image);
+  ASSERT_GT(area.width(), 0.5 * image.width()) << what;
+  ASSERT_GT(area.height(), 0.4 * image.height()) << what;
+  const std::optional<double> mark = markColumn(image, area);
+  ASSERT_TRUE(mark.has_value()) << what << ": no dashed line where y_d starts to move";
+  EXPECT_NEAR(*mark, timeColumn(area, 0.0, 30.0, 12.0), 1.0 * scale) << what;
+  const double lo = tr.u.minCoeff(), hi = tr.u.maxCoeff();
+  const CurveExtent extent = inputCurveExtent(image, area);
+  ASSERT_GE(extent.top, 0) << what << ": no input curve";
+  // The curve is 1.6 logical pixels wide: its top edge half of that above max u's row.
+  const double halfWidth = 0.8 * scale;
+  EXPECT_NEAR(extent.top, inputRow(area, lo, hi, hi) - halfWidth, 1.0 + scale) << what;
+  EXPECT_NEAR(extent.bottom, inputRow(area, lo, hi, lo) + halfWidth, 1.0 + scale) << what;
+}
+
+TEST(RenderReport, TheInputFigureDrawsTheStoredInputAndMarksWhereYdStartsToMove) {
+  QTemporaryDir dir;
+  const Report report = previewReport();
+  const Tracking& tr = report.runs.front().results.front().tracking;
+  const QString out = dir.filePath(QStringLiteral("report"));
+  const QStringList written = renderReport(report, out, FigureFormats::all);
+  // The input figure comes last (after the identification), so the other figures keep their numbers.
+  const QString stem = QStringLiteral("fig4-input");
+  ASSERT_TRUE(written.contains(QDir(out).filePath(stem + QStringLiteral(".png")))) << written.join(QLatin1Char(' ')).toStdString();
+
+  // The PNG, 1600 x 1000: two pixels per logical pixel.
+  const QImage png = QImage(QDir(out).filePath(stem + QStringLiteral(".png"))).convertToFormat(QImage::Format_RGB32);
+  expectPreviewInputFigure(png, tr, 2.0, "the PNG");
+
+  // The figure's PDF (600 x 375 pt) rasterised by poppler at 192 dpi: 1600 x 1000 again.
+  QTemporaryDir scratch;
+  const QString prefix = scratch.filePath(QStringLiteral("figure"));
+  Outcome raster = runProgram(QStringLiteral("pdftoppm"), {QStringLiteral("-r"), QStringLiteral("192"), QStringLiteral("-png"),
+                                                           QDir(out).filePath(stem + QStringLiteral(".pdf")), prefix});
+  ASSERT_EQ(raster.exitCode, 0) << raster.err.toStdString();
+  EXPECT_TRUE(raster.err.isEmpty()) << raster.err.toStdString();
+  ASSERT_EQ(filesIn(scratch.path()).size(), 1);
+  const QImage figurePdf = QImage(filesIn(scratch.path()).front()).convertToFormat(QImage::Format_RGB32);
+  EXPECT_EQ(figurePdf.size(), QSize(1600, 1000));
+  expectPreviewInputFigure(figurePdf, tr, 2.0, "the figure's PDF");
+  QFile::remove(filesIn(scratch.path()).front());
+
+  // report.pdf: the page whose caption names fig4-input, rasterised at 300 dpi; figure 4 is the
+  // lower one of its page (two to a page), in the box report_pdf.cpp gives it: x from the margin
+  // (56 of 793.7 page pixels at 96 dpi) over the text width, y below the upper figure's box and
+  // caption (56 + 426.06 + 70), 426.06 high.
+  const QString pdf = QDir(out).filePath(QStringLiteral("report.pdf"));
+  const Outcome text = runProgram(QStringLiteral("pdftotext"), {QStringLiteral("-layout"), pdf, QStringLiteral("-")});
+  ASSERT_EQ(text.exitCode, 0) << text.err.toStdString();
+  // Qt shapes "fi" into its ligature glyph, which pdftotext gives back as U+FB01.
+  const QStringList pages = QString::fromUtf8(text.out).replace(QChar(0xFB01), QStringLiteral("fi")).split(QLatin1Char('\f'));
+  int page = -1;
+  for (int p = 0; p < pages.size(); ++p)
+    if (pages[p].contains(stem + QStringLiteral(" (figure 4)"))) page = p + 1;
+  ASSERT_GT(page, 0) << "no page captions " << stem.toStdString();
+  const QString caption = QJsonDocument::fromJson(readFile(QDir(out).filePath(stem + QStringLiteral(".json"))))[QStringLiteral("caption")].toString();
+  EXPECT_TRUE(caption.contains(QStringLiteral("the dashed line marks t = 12 s, where y_d starts to move"))) << caption.toStdString();
+  raster = runProgram(QStringLiteral("pdftoppm"), {QStringLiteral("-r"), QStringLiteral("300"), QStringLiteral("-png"), QStringLiteral("-f"),
+                                                   QString::number(page), QStringLiteral("-l"), QString::number(page), pdf, prefix});
+  ASSERT_EQ(raster.exitCode, 0) << raster.err.toStdString();
+  ASSERT_EQ(filesIn(scratch.path()).size(), 1);
+  const QImage pageImage = QImage(filesIn(scratch.path()).front()).convertToFormat(QImage::Format_RGB32);
+  const double perPixel = pageImage.width() / 793.7;
+  const double figureHeight = 500.0 * (793.7 - 2 * 56.0) / 800.0;
+  const QRect box(static_cast<int>(56.0 * perPixel), static_cast<int>((56.0 + figureHeight + 70.0) * perPixel),
+                  static_cast<int>((793.7 - 2 * 56.0) * perPixel), static_cast<int>(figureHeight * perPixel));
+  expectPreviewInputFigure(pageImage.copy(box), tr, perPixel * 681.7 / 800.0, "report.pdf's page", true);
+
+  // A y_d that moves from t = 0 (smallReport's sine) has no mark.
+  const QString plain = dir.filePath(QStringLiteral("plain"));
+  renderReport(smallReport(), plain, FigureFormats::png);
+  const QImage sine = QImage(QDir(plain).filePath(stem + QStringLiteral(".png"))).convertToFormat(QImage::Format_RGB32);
+  EXPECT_FALSE(koopinv::testing::report_cli::markColumn(sine, koopinv::testing::report_cli::plotArea(sine)).has_value());
 }
 
 // --- pinPdfCreationDate ----------------------------------------------------------------------
