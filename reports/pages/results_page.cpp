@@ -209,9 +209,10 @@ class WarningMarkers {
           break;
         }
     if (!old.isEmpty())
-      html += QStringLiteral("<p><i>Warnings not computed: run %1 was stored by a koopinv that did not compute warnings "
-                             "(a database of schema 3 or older); its warnings are not known, not none.</i></p>")
-                  .arg(old.join(QStringLiteral(", ")));
+      html += QStringLiteral("<p><i>Warnings not computed: run %1 %2 stored by a koopinv that did not compute warnings "
+                             "(a database of schema 3 or older); %3 warnings are not known, not none.</i></p>")
+                  .arg(old.join(QStringLiteral(", ")), old.size() > 1 ? QStringLiteral("were") : QStringLiteral("was"),
+                       old.size() > 1 ? QStringLiteral("their") : QStringLiteral("its"));
     return html;
   }
 

@@ -64,6 +64,12 @@ TEST(ReportPresentation, ADatabaseFromBeforeTheReportMemberIsDrawnAsItWas) {
                                "the paper's claim", "max error at most 1e-8 (exact data)", "error < 0.05 max |y_d| (Section V.B)",
                                "samples yes, noise-free yes, grid", "error falls as M grows (Theorem 2)", "For paper-disturbed, \"samples\""})
     EXPECT_TRUE(report.contains(QString::fromUtf8(expected))) << "report.pdf lacks: " << expected;
+  // Stored before koopinv computed warnings (schema 2): their warnings are not known, not none;
+  // and before it computed the input's metrics: n/a.
+  EXPECT_TRUE(report.contains(QStringLiteral("1e-08 75.9 0 1.406e-11 not computed"))) << "no 'not computed' beside paper-nominal's case";
+  EXPECT_TRUE(report.contains(QStringLiteral("Warnings not computed: run 1, 2, 3 were stored by a koopinv that did not compute warnings")))
+      << report.right(3000).toStdString();
+  EXPECT_TRUE(report.contains(QStringLiteral("0.05133 0.01893 0.004486 0.0467 n/a n/a"))) << "the input's metrics of paper-disturbed, seed 1";
   // The figure files carry the captions of the golden figures (compare notes a changed caption
   // but does not fail on it, so they are compared here).
   const QStringList sidecars = QDir(kGolden).entryList({QStringLiteral("*.json")}, QDir::Files, QDir::Name);
