@@ -130,7 +130,7 @@ TEST_F(RunsCli, AProcessKilledWhileStoringLeavesOnlyCompleteRuns) {
     EXPECT_EQ(check[QStringLiteral("runs")].toInteger(), 1 + stored);
     EXPECT_EQ(check[QStringLiteral("cases")].toInteger(), 1 + kCases * stored);
 
-    // Every run that is visible is whole: all its cases, each with its metrics and 5 equally
+    // Every run that is visible is whole: all its cases, each with its 7 metrics and 5 equally
     // long series of the full length.
     RawFile raw(db());
     for (const std::int64_t id : runIds(listed)) {
@@ -143,7 +143,7 @@ TEST_F(RunsCli, AProcessKilledWhileStoringLeavesOnlyCompleteRuns) {
         EXPECT_TRUE(c[QStringLiteral("metrics")].isObject());
         EXPECT_EQ(c[QStringLiteral("K")].toArray().size(), 12);  // 2 N + r
       }
-      EXPECT_EQ(raw.integer("SELECT count(*) FROM metrics WHERE run_id = ?1", id), 5 * kCases);
+      EXPECT_EQ(raw.integer("SELECT count(*) FROM metrics WHERE run_id = ?1", id), 7 * kCases);  // kTrackingMetrics
       EXPECT_EQ(raw.integer("SELECT count(*) FROM cases c WHERE c.run_id = ?1 AND "
                             "(SELECT count(*) FROM series s WHERE s.case_id = c.id) = 5", id), kCases);
       // Every series of the run whole: 3000 / 0.01 + 1 samples of 8 bytes.
