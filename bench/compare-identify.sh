@@ -103,11 +103,16 @@ for s in $SCENARIOS; do
       d=$CHECK/$s$json/$who
       mkdir -p "$d"
       mv "$RUN.stdout" "$RUN.stderr" "$RUN.rc" "$d/"
+      if [ "$s" = identify ] && [ -n "$json" ]; then  # identify --json prints the entry: less its warnings, as below
+        jq 'del(.warnings)' "$d/run.stdout" > "$d/run.stdout.cut" && mv "$d/run.stdout.cut" "$d/run.stdout"
+      fi
       if [ "$s" = identify ]; then
         # The stored run (K, the measurement and its files' hashes), less what differs from run
-        # to run: the times, and the code version of each binary.
+        # to run: the times, and the code version of each binary; and the entries' warnings,
+        # which a koopinv older than schema 4 does not compute (docs/diagnostics.md).
         (cd "$RUN" && "$bin" runs show 1 --db id.sqlite --json) |
-          jq 'del(.run.started_at, .run.finished_at, .run.compute_seconds, .run.wall_seconds, .run.code_version, .run.code_dirty)' \
+          jq 'del(.run.started_at, .run.finished_at, .run.compute_seconds, .run.wall_seconds, .run.code_version, .run.code_dirty,
+                  .run.cases[].warnings)' \
             > "$d/stored.json"
       else
         mv "$RUN/out" "$d/out"

@@ -6,8 +6,8 @@
 #
 #   bench/startup.sh NEW_KOOPINV [BASELINE_KOOPINV] [RUNS]
 #
-# The database of 100 runs for `runs list` is made once with NEW (paper-nominal, seeds 1-100,
-# stored without reports) and read by both (a baseline of an older schema migrates a copy).
+# The database of 100 runs for `runs list` is made once by each binary (paper-nominal, seeds
+# 1-100, stored without reports), so each reads a file of its own schema.
 # Needs hyperfine and python3. The figures of docs/performance.md come from this script.
 set -eu
 new=$(readlink -f "$1")
@@ -18,7 +18,9 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cd "$work"
 export QT_QPA_PLATFORM=offscreen KOOPINV_DB="$work/default.sqlite"
-"$new" run paper-nominal --seeds 1-100 --no-report --db "$work/runs100.sqlite" >/dev/null
+"$new" run paper-nominal --seeds 1-100 --no-report --db "$work/runs100.sqlite" >/dev/null 2>&1
+# The baseline reads a database of its own schema: the same 100 runs, stored by it.
+[ -z "$base" ] || "$base" run paper-nominal --seeds 1-100 --no-report --db "$work/base100.sqlite" >/dev/null 2>&1
 
 # median of a hyperfine JSON export, in ms
 median() { python3 -c 'import json,sys; r=json.load(open(sys.argv[1]))["results"][0]; print("%.1f" % (1000*r["median"]))' "$1"; }
@@ -31,7 +33,6 @@ measure() {
     "$new $args" >/dev/null 2>&1
   n=$(median "$work/new.json")
   if [ -n "$base" ]; then
-    cp "$work/runs100.sqlite" "$work/base100.sqlite"
     bargs=$(echo "$args" | sed "s#$work/runs100.sqlite#$work/base100.sqlite#")
     hyperfine -N -w 3 -r "$runs" --export-json "$work/base.json" --prepare "rm -rf $work/out $work/x.sqlite" \
       "$base $bargs" >/dev/null 2>&1
