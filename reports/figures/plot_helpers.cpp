@@ -109,6 +109,9 @@ std::vector<QCPAxisRect*> layout(QCustomPlot& plot, const QString& title, int pa
   auto* grid = new QCPLayoutGrid;
   plot.plotLayout()->addElement(1, 0, grid);
   std::vector<QCPAxisRect*> rects;
+  // Stacked panels share their time axis: one left and one right margin for all (the widest
+  // tick labels' decide), so the same t is at the same pixel column in every panel.
+  QCPMarginGroup* margins = stacked && panels > 1 ? new QCPMarginGroup(&plot) : nullptr;
   for (int i = 0; i < panels; ++i) {
     auto* rect = new QCPAxisRect(&plot);
     if (stacked) {
@@ -116,6 +119,7 @@ std::vector<QCPAxisRect*> layout(QCustomPlot& plot, const QString& title, int pa
     } else {
       grid->addElement(0, i, rect);
     }
+    if (margins) rect->setMarginGroup(QCP::msLeft | QCP::msRight, margins);
     for (QCPAxis* axis : rect->axes()) {
       axis->setLabelFont(styleFont(s.labelSize));
       axis->setTickLabelFont(styleFont(s.tickSize));

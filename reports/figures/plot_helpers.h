@@ -26,6 +26,8 @@ QVector<double> toVector(const Eigen::RowVectorXd& values);
 QVector<double> clamped(const Eigen::RowVectorXd& values, double limit);
 
 /// A fresh plot's layout: a title row and `panels` axis rects side by side (or stacked).
+/// Stacked panels share one left and one right margin (a QCPMarginGroup), so that their x axes
+/// are aligned: the same x is at the same pixel column in each.
 std::vector<QCPAxisRect*> layout(QCustomPlot& plot, const QString& title, int panels, bool stacked);
 
 /// The style's look of a legend already placed in a layout.

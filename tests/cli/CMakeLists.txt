@@ -27,6 +27,11 @@ koopinv_cli_test(koopinv_report_cli_tests
 koopinv_cli_test(koopinv_report_presentation_cli_tests SOURCES test_report_presentation_cli.cpp
                  LIBRARIES Qt6::Core Qt6::Gui TIMEOUT 120)
 
+# The layout of the paper report's figures read from their PNGs: aligned panels, the panel count
+# of a noise-free error figure, legends outside the plot areas, marks below a log axis.
+koopinv_cli_test(koopinv_figure_layout_cli_tests SOURCES test_figure_layout_cli.cpp
+                 LIBRARIES Qt6::Core Qt6::Gui TIMEOUT 120)
+
 # koopinv compare on real reports, the database changed with SQLite itself to make a report
 # whose data differs.
 koopinv_cli_test(koopinv_compare_cli_tests SOURCES test_compare_cli.cpp

@@ -1,0 +1,50 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The layout of the paper report's figures, read from the PNGs koopinv draws (`koopinv run
+// paper`, real offscreen rendering): the panels found by their axis lines, their ticks, the
+// legends' boxes by their border colour (tests/cli/figure_layout_pixels.h).
+
+#include <cmath>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include <QImage>
+#include <QJsonObject>
+
+#include "tests/cli/figure_layout_pixels.h"
+#include "tests/cli/report_cli.h"
+#include "tests/support/images.h"
+#include "tests/support/report_files.h"
+
+namespace koopinv::testing::report_cli {
+namespace {
+
+using namespace figure_layout;
+
+class FigureLayout : public PaperReport {};
+
+TEST_F(FigureLayout, TheErrorFiguresPanelsShareTheirTimeAxis) {
+  // fig2-error is paper-disturbed's: y - y_d above, C x - y_d below, t in [0, 100] in both.
+  const QImage image = loadPng(reportFile(QStringLiteral("fig2-error.png")));
+  ASSERT_EQ(image.size(), QSize(1600, 1000));
+  const std::vector<BottomAxis> axes = bottomAxes(image);
+  ASSERT_EQ(axes.size(), 2u);
+  EXPECT_LT(axes[0].row, image.height() / 2);
+  EXPECT_GT(axes[1].row, image.height() / 2);
+  // The same plot area's edges: t = 0 and t = 100 at the same columns.
+  EXPECT_EQ(axes[0].left, axes[1].left);
+  EXPECT_EQ(axes[0].right, axes[1].right);
+  // The major ticks (t = 0, 20, ..., 100 less those on the edges) at the same columns, and each
+  // at the column its t gives.
+  const std::vector<int> upper = majorTicks(image, axes[0]), lower = majorTicks(image, axes[1]);
+  ASSERT_GE(upper.size(), 4u);
+  EXPECT_EQ(upper, lower);
+  const double width = axes[0].right - axes[0].left;
+  for (std::size_t k = 0; k < upper.size(); ++k) {
+    const double t = 100.0 * (upper[k] + 0.5 - axes[0].left) / width;
+    EXPECT_NEAR(t, 20.0 * std::round(t / 20.0), 0.25) << "tick at column " << upper[k];
+  }
+}
+
+}  // namespace
+}  // namespace koopinv::testing::report_cli
