@@ -63,11 +63,29 @@ void trackingFigure(QCustomPlot& plot, const CaseView& view) {
   rect->axis(QCPAxis::atLeft)->setRange(lo - margin, hi + margin + 0.25 * (hi - lo));  // room for the legend
 }
 
+namespace {
+
+/// Whether the tracking had no output noise: the measured y is the noise-free C x, value for
+/// value, so that y - y_d and C x - y_d are one curve.
+bool noiseFree(const Tracking& tr) { return tr.y.size() == tr.yClean.size() && (tr.y.array() == tr.yClean.array()).all(); }
+
+/// Whether `error` has a start transient in a panel whose value axis spans +-range: some value
+/// before the evaluation window lies outside the range (the curve leaves the panel there).
+bool leavesTheRange(const Eigen::RowVectorXd& t, const Eigen::RowVectorXd& error, double windowBegin, double range) {
+  for (Eigen::Index k = 0; k < t.size() && k < error.size(); ++k)
+    if (t(k) < windowBegin - 1e-9 && std::isfinite(error(k)) && std::abs(error(k)) > range) return true;
+  return false;
+}
+
+}  // namespace
+
 void errorFigure(QCustomPlot& plot, const CaseView& view, double bound) {
   const Style& s = style();
   const Tracking& tr = view.result->tracking;
+  // Without output noise the measured error is the noise-free one: one panel shows both.
+  const bool single = noiseFree(tr);
   const std::vector<QCPAxisRect*> rects =
-      layout(plot, QStringLiteral("Tracking error: %1, case %2").arg(runCaption(view), view.label), 2, true);
+      layout(plot, QStringLiteral("Tracking error: %1, case %2").arg(runCaption(view), view.label), single ? 1 : 2, true);
   const QVector<double> t = toVector(tr.t);
   const Eigen::RowVectorXd measured = tr.y - tr.yd;
   const Eigen::RowVectorXd clean = tr.yClean - tr.yd;
@@ -78,10 +96,14 @@ void errorFigure(QCustomPlot& plot, const CaseView& view, double bound) {
     QColor colour;
     double width;
   };
-  const Panel panels[2] = {{&measured, QStringLiteral("y - y_d, measured"), QStringLiteral("y - y_d"), s.measured, s.thinLine},
-                           {&clean, QStringLiteral("C x - y_d, noise-free"), QStringLiteral("C x - y_d"), s.clean, s.line}};
-  for (int i = 0; i < 2; ++i) {
-    QCPAxisRect* rect = rects[static_cast<std::size_t>(i)];
+  const std::vector<Panel> panels =
+      single ? std::vector<Panel>{{&clean, QStringLiteral("y - y_d = C x - y_d (no output noise)"), QStringLiteral("y - y_d = C x - y_d"),
+                                   s.clean, s.line}}
+             : std::vector<Panel>{{&measured, QStringLiteral("y - y_d, measured"), QStringLiteral("y - y_d"), s.measured, s.thinLine},
+                                  {&clean, QStringLiteral("C x - y_d, noise-free"), QStringLiteral("C x - y_d"), s.clean, s.line}};
+  const QString transientText = QStringLiteral("the start transient (x0 = 0) leaves the range");
+  for (std::size_t i = 0; i < panels.size(); ++i) {
+    QCPAxisRect* rect = rects[i];
     QCPLegend* legend = legendIn(plot, rect, Qt::AlignTop | Qt::AlignRight);
     shadeWindow(plot, rect, view.windowBegin, view.windowEnd);
     const double magnitude = windowMagnitude(tr.t, *panels[i].error, view.windowBegin, view.windowEnd);
@@ -96,8 +118,13 @@ void errorFigure(QCustomPlot& plot, const CaseView& view, double bound) {
     timeAxis(rect, tr);
     rect->axis(QCPAxis::atLeft)->setLabel(panels[i].axis);
     rect->axis(QCPAxis::atLeft)->setRange(-range, range);
-    noteIn(plot, rect, 0.01, 0.02, Qt::AlignTop | Qt::AlignLeft,
-           i == 0 ? windowText(view) + QStringLiteral(" (shaded)") : QStringLiteral("the start transient (x0 = 0) leaves the range"));
+    // The window's note in the first panel; the transient's, when there is one, in the panel of
+    // the noise-free error (the measured one has its noise before the window as well).
+    const bool transient = i + 1 == panels.size() && leavesTheRange(tr.t, *panels[i].error, view.windowBegin, range);
+    QStringList notes;
+    if (i == 0) notes << windowText(view) + QStringLiteral(" (shaded)");
+    if (transient) notes << transientText;
+    if (!notes.isEmpty()) noteIn(plot, rect, 0.01, 0.02, Qt::AlignTop | Qt::AlignLeft, notes.join(QLatin1Char('\n')));
   }
 }
 

@@ -46,5 +46,20 @@ TEST_F(FigureLayout, TheErrorFiguresPanelsShareTheirTimeAxis) {
   }
 }
 
+TEST_F(FigureLayout, ANoiseFreeErrorFigureHasOnePanelADisturbedOneTwo) {
+  // The premise, from the sidecars: paper-nominal's measured error is its noise-free error,
+  // value for value; paper-disturbed's is not.
+  const auto sameErrors = [](const QString& sidecar) {
+    const auto series = sidecarSeries(jsonObject(readFile(sidecar)));
+    return series.size() == 3 && series[1].second == series[2].second;
+  };
+  ASSERT_TRUE(sameErrors(reportFile(QStringLiteral("fig5-error.json"))));
+  ASSERT_FALSE(sameErrors(reportFile(QStringLiteral("fig2-error.json"))));
+  EXPECT_EQ(bottomAxes(loadPng(reportFile(QStringLiteral("fig5-error.png")))).size(), 1u);
+  EXPECT_EQ(bottomAxes(loadPng(reportFile(QStringLiteral("fig2-error.png")))).size(), 2u);
+  // The tracking figures, one panel each, are found as one.
+  EXPECT_EQ(bottomAxes(loadPng(reportFile(QStringLiteral("fig4-tracking.png")))).size(), 1u);
+}
+
 }  // namespace
 }  // namespace koopinv::testing::report_cli

@@ -9,6 +9,7 @@ add_executable(koopinv_report_tests
   test_report.cpp
   test_png_encoding.cpp
   test_plot_helpers.cpp
+  test_error_figure.cpp
 )
 target_link_libraries(koopinv_report_tests PRIVATE koopinv_reports GTest::gtest)
 gtest_discover_tests(koopinv_report_tests DISCOVERY_TIMEOUT 60)
