@@ -48,19 +48,20 @@ void trackingFigure(QCustomPlot& plot, const CaseView& view) {
   const Style& s = style();
   const Tracking& tr = view.result->tracking;
   QCPAxisRect* rect = layout(plot, QStringLiteral("Output tracking: %1, case %2").arg(runCaption(view), view.label), 1, false)[0];
-  QCPLegend* legend = legendIn(plot, rect, Qt::AlignTop | Qt::AlignRight);
+  QCPLegend* legend = legendBelow(plot);  // below the panel: it hides no curve in the window
   shadeWindow(plot, rect, view.windowBegin, view.windowEnd);
   const QVector<double> t = toVector(tr.t);
   line(plot, rect, t, toVector(tr.y), QPen(s.measured, s.thinLine), QStringLiteral("y, measured (with output noise h)"), legend);
   line(plot, rect, t, toVector(tr.yClean), QPen(s.clean, s.line), QStringLiteral("C x, noise-free output"), legend);
   QPen desired(s.desired, s.line, Qt::DashLine);
   line(plot, rect, t, toVector(tr.yd), desired, QStringLiteral("y_d, desired output"), legend);
+  arrangeLegend(legend);
   timeAxis(rect, tr);
   rect->axis(QCPAxis::atLeft)->setLabel(QStringLiteral("output y"));
   double lo = std::min({tr.yd.minCoeff(), tr.yClean.minCoeff(), tr.y.minCoeff()});
   double hi = std::max({tr.yd.maxCoeff(), tr.yClean.maxCoeff(), tr.y.maxCoeff()});
   const double margin = 0.08 * (hi - lo > 0 ? hi - lo : 1.0);
-  rect->axis(QCPAxis::atLeft)->setRange(lo - margin, hi + margin + 0.25 * (hi - lo));  // room for the legend
+  rect->axis(QCPAxis::atLeft)->setRange(lo - margin, hi + margin);
 }
 
 namespace {
@@ -102,9 +103,11 @@ void errorFigure(QCustomPlot& plot, const CaseView& view, double bound) {
              : std::vector<Panel>{{&measured, QStringLiteral("y - y_d, measured"), QStringLiteral("y - y_d"), s.measured, s.thinLine},
                                   {&clean, QStringLiteral("C x - y_d, noise-free"), QStringLiteral("C x - y_d"), s.clean, s.line}};
   const QString transientText = QStringLiteral("the start transient (x0 = 0) leaves the range");
+  // One legend below the panels for the curves of both: it hides no curve in the window.
+  QCPLegend* legend = legendBelow(plot);
+  bool boundListed = false;
   for (std::size_t i = 0; i < panels.size(); ++i) {
     QCPAxisRect* rect = rects[i];
-    QCPLegend* legend = legendIn(plot, rect, Qt::AlignTop | Qt::AlignRight);
     shadeWindow(plot, rect, view.windowBegin, view.windowEnd);
     const double magnitude = windowMagnitude(tr.t, *panels[i].error, view.windowBegin, view.windowEnd);
     const bool showBound = bound > 0.0 && bound < 4.0 * magnitude;
@@ -112,7 +115,8 @@ void errorFigure(QCustomPlot& plot, const CaseView& view, double bound) {
     line(plot, rect, t, clamped(*panels[i].error, 10.0 * range), QPen(panels[i].colour, panels[i].width), panels[i].name, legend);
     if (showBound) {
       QPen pen(s.bound, s.referenceLine, Qt::DashLine);
-      line(plot, rect, span, {bound, bound}, pen, QStringLiteral("the paper's bound +-%1").arg(bound), legend);
+      line(plot, rect, span, {bound, bound}, pen, QStringLiteral("the paper's bound +-%1").arg(bound), boundListed ? nullptr : legend);
+      boundListed = true;
       line(plot, rect, span, {-bound, -bound}, pen, QString(), nullptr);
     }
     timeAxis(rect, tr);
@@ -126,6 +130,7 @@ void errorFigure(QCustomPlot& plot, const CaseView& view, double bound) {
     if (transient) notes << transientText;
     if (!notes.isEmpty()) noteIn(plot, rect, 0.01, 0.02, Qt::AlignTop | Qt::AlignLeft, notes.join(QLatin1Char('\n')));
   }
+  arrangeLegend(legend);
 }
 
 void monteCarloFigure(QCustomPlot& plot, const MonteCarloView& view) {
@@ -136,7 +141,8 @@ void monteCarloFigure(QCustomPlot& plot, const MonteCarloView& view) {
   const std::vector<QCPAxisRect*> rects = layout(
       plot, QStringLiteral("Monte Carlo identification (Theorem 2): %1").arg(runCaption(first)), spread ? 2 : 1, false);
   QCPAxisRect* left = rects[0];
-  QCPLegend* legend = legendIn(plot, left, Qt::AlignTop | Qt::AlignRight);
+  // One legend below the panels, for both: it hides no curve in the window.
+  QCPLegend* legend = legendBelow(plot);
   shadeWindow(plot, left, first.windowBegin, first.windowEnd);
   double magnitude = 0.0;
   for (const CaseView& c : view.curves)
@@ -156,7 +162,10 @@ void monteCarloFigure(QCustomPlot& plot, const MonteCarloView& view) {
   timeAxis(left, first.result->tracking);
   left->axis(QCPAxis::atLeft)->setLabel(QStringLiteral("C x - y_d (undisturbed plant)"));
   left->axis(QCPAxis::atLeft)->setRange(-1.6 * magnitude, 1.6 * magnitude);
-  if (!spread) return;
+  if (!spread) {
+    arrangeLegend(legend);
+    return;
+  }
 
   // The spread over seeds: a box per M of max_abs_error, with the 1/sqrt(M) law through the
   // median of the smallest M.
@@ -183,13 +192,13 @@ void monteCarloFigure(QCustomPlot& plot, const MonteCarloView& view) {
     }
   }
   boxes->setName(QStringLiteral("max |C x - y_d| over %1 seeds").arg(byM.begin()->second.size()));
-  QCPLegend* legendRight = legendIn(plot, right, Qt::AlignTop | Qt::AlignRight);
-  boxes->addToLegend(legendRight);
+  boxes->addToLegend(legend);
   for (double x = std::log10(std::max(firstM, 1)); x <= std::log10(byM.rbegin()->first) + 1e-9; x += 0.02) {
     lawKeys << x;
     lawValues << firstMedian / std::sqrt(std::pow(10.0, x) / firstM);
   }
-  line(plot, right, lawKeys, lawValues, QPen(s.bound, s.referenceLine, Qt::DashLine), QStringLiteral("1 / sqrt(M) law"), legendRight);
+  line(plot, right, lawKeys, lawValues, QPen(s.bound, s.referenceLine, Qt::DashLine), QStringLiteral("1 / sqrt(M) law"), legend);
+  arrangeLegend(legend);
   QSharedPointer<QCPAxisTickerText> ticker(new QCPAxisTickerText);
   for (const auto& [M, values] : byM) ticker->addTick(std::log10(M), QString::number(M));
   right->axis(QCPAxis::atBottom)->setTicker(ticker);

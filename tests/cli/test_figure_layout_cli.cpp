@@ -61,5 +61,21 @@ TEST_F(FigureLayout, ANoiseFreeErrorFigureHasOnePanelADisturbedOneTwo) {
   EXPECT_EQ(bottomAxes(loadPng(reportFile(QStringLiteral("fig4-tracking.png")))).size(), 1u);
 }
 
+TEST_F(FigureLayout, TheLegendsOfTheTimeFiguresLieBelowThePlotAreas) {
+  // Tracking, error and Monte Carlo figures: every legend box lies below the lowest panel's
+  // bottom axis, so that none covers a curve inside the evaluation window.
+  for (const char* name : {"fig1-tracking.png", "fig2-error.png", "fig3-monte-carlo.png", "fig4-tracking.png", "fig5-error.png"}) {
+    const QImage image = loadPng(reportFile(QString::fromLatin1(name)));
+    const std::vector<BottomAxis> axes = bottomAxes(image);
+    ASSERT_FALSE(axes.empty()) << name;
+    const std::vector<QRect> boxes = legendBoxes(image);
+    ASSERT_FALSE(boxes.empty()) << name;  // a box may be found twice, by its two-pixel edges
+    for (const QRect& box : boxes) {
+      EXPECT_GT(box.top(), axes.back().row) << name << ": legend at y " << box.top() << "-" << box.bottom();
+      EXPECT_LT(box.bottom(), image.height()) << name;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace koopinv::testing::report_cli
