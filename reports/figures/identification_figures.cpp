@@ -31,21 +31,36 @@ void diagnosticsFigure(QCustomPlot& plot, const CaseView& view) {
   double smallest = cutoff;
   for (Eigen::Index i = 0; i < fit.singularValues.size(); ++i)
     if (fit.singularValues(i) > 0.0) smallest = std::min(smallest, fit.singularValues(i));
+  // The axis ends a decade below the smallest positive value: what lies below it (exact zeros,
+  // the round-off of a rank-deficient O) cannot be drawn on a log axis. Those values are marked
+  // on the lower edge by a triangle pointing down, the curve through the others has a gap there.
   const double floor = smallest / 10.0;
-  QVector<double> index, values;
+  const double top = (fit.singularValues.size() ? fit.singularValues(0) : 1.0) * 100.0;
+  const double edge = floor * std::pow(top / floor, 0.03);  // 3% of the axis above its lower end
+  QVector<double> index, values, belowIndex, belowValues;
   for (Eigen::Index i = 0; i < fit.singularValues.size(); ++i) {
     index << static_cast<double>(i + 1);
-    // Exact zeros cannot be drawn on a log axis: they sit on its floor.
-    values << std::max(fit.singularValues(i), floor);
+    const bool below = !(fit.singularValues(i) >= floor);
+    values << (below ? std::numeric_limits<double>::quiet_NaN() : fit.singularValues(i));
+    if (below) {
+      belowIndex << static_cast<double>(i + 1);
+      belowValues << edge;
+    }
   }
   QCPGraph* sv = line(plot, left, index, values, QPen(s.input, s.line), QStringLiteral("singular values of O"), legend);
   sv->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssCircle, s.input, Qt::white, 5));
   line(plot, left, {0.5, index.size() + 0.5}, {cutoff, cutoff}, QPen(s.bound, s.referenceLine, Qt::DashLine),
        QStringLiteral("threshold %1 x s1: rank %2").arg(fit.threshold).arg(fit.rank), legend);
+  if (!belowIndex.isEmpty()) {
+    QCPGraph* marks = line(plot, left, belowIndex, belowValues, QPen(Qt::NoPen),
+                           QStringLiteral("below the axis (zero): %1 values").arg(belowIndex.size()), legend);
+    marks->setLineStyle(QCPGraph::lsNone);
+    marks->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssTriangleInverted, s.clean, s.clean, 7));
+  }
   QCPAxis* y = left->axis(QCPAxis::atLeft);
   logScale(y);
   y->setLabel(QStringLiteral("singular value"));
-  y->setRange(floor, (fit.singularValues.size() ? fit.singularValues(0) : 1.0) * 100.0);
+  y->setRange(floor, top);
   left->axis(QCPAxis::atBottom)->setLabel(QStringLiteral("index i"));
   left->axis(QCPAxis::atBottom)->setRange(0.5, index.size() + 0.5);
 

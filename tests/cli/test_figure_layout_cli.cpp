@@ -3,7 +3,9 @@
 // paper`, real offscreen rendering): the panels found by their axis lines, their ticks, the
 // legends' boxes by their border colour (tests/cli/figure_layout_pixels.h).
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -75,6 +77,41 @@ TEST_F(FigureLayout, TheLegendsOfTheTimeFiguresLieBelowThePlotAreas) {
       EXPECT_LT(box.bottom(), image.height()) << name;
     }
   }
+}
+
+TEST_F(FigureLayout, SingularValuesBelowTheLogAxisAreMarkedOnItsLowerEdge) {
+  // The premise, from the sidecar: paper-nominal's O has rank 2 of 42, and the values the log
+  // axis cannot show (it ends a decade below the smallest positive one) are its exact zeros.
+  const auto series = sidecarSeries(jsonObject(readFile(reportFile(QStringLiteral("fig6-identification.json")))));
+  ASSERT_FALSE(series.empty());
+  const std::vector<double>& sv = series[0].second;
+  ASSERT_EQ(sv.size(), 42u);
+  double smallest = std::numeric_limits<double>::infinity();
+  for (double v : sv)
+    if (v > 0.0) smallest = std::min(smallest, v);
+  int below = 0;
+  for (double v : sv) below += !(v >= smallest / 10.0);
+  ASSERT_GT(below, 0);
+  // The marks: orange (the style's C x colour, drawn nowhere else in the figure) triangles in
+  // a band just above the left panel's bottom axis, one group of columns per value.
+  const QImage image = loadPng(reportFile(QStringLiteral("fig6-identification.png")));
+  const std::vector<BottomAxis> axes = sideBySideAxes(image);
+  ASSERT_EQ(axes.size(), 2u);
+  const auto orange = [](QRgb p) { return qRed(p) > 150 && qGreen(p) > 40 && qGreen(p) < 170 && qBlue(p) < 110 && qRed(p) - qBlue(p) > 100; };
+  // The triangles point down and touch at their wide tops: each row of the band is counted in
+  // groups of orange columns, and the row where they are most (near the tips) gives the marks.
+  int groups = 0;
+  for (int y = axes[0].row - 40; y < axes[0].row; ++y) {
+    int inRow = 0;
+    bool previous = false;
+    for (int x = axes[0].left + 3; x < axes[0].right; ++x) {
+      const bool any = orange(image.pixel(x, y));
+      inRow += any && !previous;
+      previous = any;
+    }
+    groups = std::max(groups, inRow);
+  }
+  EXPECT_EQ(groups, below);
 }
 
 }  // namespace
