@@ -196,6 +196,18 @@ FigureComparison compareFigureFiles(const QString& reference, const QString& can
   return result;
 }
 
+QStringList textFieldsAlone(const std::vector<SidecarNote>& notes) {
+  // The fields whose words a figure draws (its title names the study, run and seed; the caption
+  // is the report's), as against those that name the software that drew it.
+  static const QStringList text{QStringLiteral("caption"), QStringLiteral("runs"), QStringLiteral("report"), QStringLiteral("figure")};
+  QStringList fields;
+  for (const SidecarNote& n : notes) {
+    if (!text.contains(n.field)) return {};
+    fields << n.field;
+  }
+  return fields;
+}
+
 QStringList describeComparison(const FigureComparison& c) {
   QStringList lines;
   const auto pixelLine = [&](const PageComparison& page) {
@@ -279,10 +291,16 @@ QStringList describeComparison(const FigureComparison& c) {
     }
   }
   if (d.verdict != DataVerdict::differs && !c.pixelsIdentical) {
-    lines << (d.notes.empty()
-                  ? QStringLiteral("the plotted numbers are the same: the pixels changed in the rendering alone (the sidecars name the "
-                                   "same software: another machine's fonts or FreeType?)")
-                  : QStringLiteral("the plotted numbers are the same: the pixels changed in the rendering alone (see the notes)"));
+    if (const QStringList text = textFieldsAlone(d.notes); !text.isEmpty()) {
+      lines << QStringLiteral("only text changed (the title or caption: the sidecars differ in %1 alone, the software is the same): "
+                              "the plotted numbers are the same")
+                   .arg(text.join(QStringLiteral(", ")));
+    } else {
+      lines << (d.notes.empty()
+                    ? QStringLiteral("the plotted numbers are the same: the pixels changed in the rendering alone (the sidecars name the "
+                                     "same software: another machine's fonts or FreeType?)")
+                    : QStringLiteral("the plotted numbers are the same: the pixels changed in the rendering alone (see the notes)"));
+    }
   }
   for (const SidecarNote& n : d.notes) lines << QStringLiteral("note: %1: %2 -> %3").arg(n.field, n.reference, n.candidate);
   return lines;

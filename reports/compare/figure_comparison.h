@@ -78,6 +78,12 @@ FigureComparison compareFigureFiles(const QString& reference, const QString& can
 FigureComparison compareFigureFiles(const QString& reference, const QString& candidate, const CompareOptions& options, WorkPool* pool,
                                     SidecarCache* sidecars);
 
+/// The fields among `notes` (sidecar fields other than the series that differ) when every one
+/// of them is text a figure draws (caption, runs, report, figure: its title and caption), and
+/// none names the software that drew it; else empty. With identical data, such a pair differs in
+/// its text alone: `koopinv compare` says "only text changed".
+QStringList textFieldsAlone(const std::vector<SidecarNote>& notes);
+
 /// The verdict of a comparison in words, one line each, as `koopinv compare` prints it and the
 /// summary page shows it: the pixels (per page of a PDF), the data, the notes.
 QStringList describeComparison(const FigureComparison& comparison);

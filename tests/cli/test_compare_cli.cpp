@@ -216,9 +216,34 @@ struct Reports {
     return textAliased_;
   }
 
+  /// The same data with another title: the run's study renamed in the database (SQLite's own
+  /// C API), drawn, and named back (PNG only). The titles, captions and the sidecars' "runs"
+  /// name the new study; every series is the same.
+  const QString& retitled() {
+    if (retitled_.isEmpty()) {
+      reference();
+      StoredSeries(db).write("y_d", original_);
+      const auto rename = [&](const char* sql) {
+        sqlite3* handle = nullptr;
+        ASSERT_EQ(sqlite3_open_v2(db.toUtf8().constData(), &handle, SQLITE_OPEN_READWRITE, nullptr), SQLITE_OK);
+        sqlite3_busy_timeout(handle, 10000);
+        EXPECT_EQ(sqlite3_exec(handle, sql, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(handle);
+        EXPECT_EQ(sqlite3_changes(handle), 1);
+        sqlite3_close(handle);
+      };
+      rename("UPDATE runs SET study = 'paper-disturbed-renamed' WHERE id = 1");
+      const Outcome report = koopinv(dir.path(), {QStringLiteral("report"), QStringLiteral("1"), QStringLiteral("--out"),
+                                                  QStringLiteral("retitled"), QStringLiteral("--format"), QStringLiteral("png")});
+      EXPECT_EQ(report.exitCode, 0) << report.err.toStdString();
+      rename("UPDATE runs SET study = 'paper-disturbed' WHERE id = 1");
+      retitled_ = path(QStringLiteral("retitled/paper-disturbed-renamed-1"));
+    }
+    return retitled_;
+  }
+
  private:
   std::vector<double> original_;
-  QString reference_, changed_, tiny_, textAliased_;
+  QString reference_, changed_, tiny_, textAliased_, retitled_;
 };
 
 Reports& reports() {
@@ -348,6 +373,22 @@ TEST(Compare, AChangeTooSmallForAnyPixelIsCaughtByTheDataCheckAlone) {
                                          r.path(QStringLiteral("c-tiny2"))}, 0);
   EXPECT_EQ(figure(loose, QStringLiteral("fig1-tracking.png"))[QStringLiteral("data")][QStringLiteral("verdict")].toString(),
             QStringLiteral("within tolerance"));
+}
+
+TEST(Compare, AFigureWhoseTextAloneChangedSaysOnlyTextChanged) {
+  Reports& r = reports();
+  // The study renamed: the title and caption change, the data and the software do not.
+  const Outcome retitled = compare({in(r.reference(), "fig1-tracking.png"), in(r.retitled(), "fig1-tracking.png"),
+                                    QStringLiteral("--out"), r.path(QStringLiteral("c-retitled"))});
+  EXPECT_TRUE(retitled.out.contains("data identical (4 series, every hash equal)")) << retitled.out.toStdString();
+  EXPECT_TRUE(retitled.out.contains("only text changed (the title or caption: the sidecars differ in runs")) << retitled.out.toStdString();
+  EXPECT_FALSE(retitled.out.contains("rendering alone")) << retitled.out.toStdString();
+  EXPECT_TRUE(retitled.out.contains("note: runs:")) << retitled.out.toStdString();
+  // Text drawn otherwise (another machine's fontconfig), the sidecars the same: not "only text".
+  const Outcome aliased = compare({in(r.reference(), "fig1-tracking.png"), in(r.textAliased(), "fig1-tracking.png"),
+                                   QStringLiteral("--out"), r.path(QStringLiteral("c-aliased-text"))});
+  EXPECT_FALSE(aliased.out.contains("only text changed")) << aliased.out.toStdString();
+  EXPECT_TRUE(aliased.out.contains("rendering alone")) << aliased.out.toStdString();
 }
 
 TEST(Compare, AChangeOfTheRenderingAloneHasIdenticalDataAndAPixelDifference) {
