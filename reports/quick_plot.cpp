@@ -58,10 +58,6 @@ QByteArray quickPlotBytes(const QuickPlot& plot, QuickPlotFormat format) {
   std::size_t next = 0;
   if (!values.empty()) drawPanel(figure, rects[next++], plot, values, QString());
   if (!errors.empty()) drawPanel(figure, rects[next], plot, errors, QStringLiteral("error"));
-  if (panels == 2) {  // the panels share the time axis, aligned
-    QCPMarginGroup* group = new QCPMarginGroup(&figure);
-    for (QCPAxisRect* rect : rects) rect->setMarginGroup(QCP::msLeft | QCP::msRight, group);
-  }
   if (format == QuickPlotFormat::pdf) return plotPdf(figure, s.logicalSize, plot.title, plot.created);
   QImage image;
   rasterFigure(figure, image, s.pngSize);

@@ -220,7 +220,8 @@ TEST(Calibration, OnePixelMovesAreAboveTheDefaultTolerance) {
 }
 
 // Drift by a tenth of a pixel (what other font metrics do to a layout) and the antialiasing of
-// small elements are rasterisation noise: below.
+// small or sparse elements (the window's shading, the zero line, the grid) are rasterisation
+// noise: below.
 TEST(Calibration, SubPixelDriftIsBelowTheDefaultTolerance) {
   EXPECT_GT(subPixel(0.05), 0.0);
   EXPECT_LT(subPixel(0.05), kDefaultTolerance);
@@ -229,19 +230,20 @@ TEST(Calibration, SubPixelDriftIsBelowTheDefaultTolerance) {
   EXPECT_GT(subPixel(0.25), kDefaultTolerance);  // a quarter pixel is as much as a curve moved by one
   EXPECT_LT(tracking("Figure 1, antialiasing of the window shading off", antialiasingOff(QCP::aeItems)), kDefaultTolerance);
   EXPECT_LT(tracking("Figure 1, antialiasing of the zero line on", antialiasingOn(QCP::aeZeroLine)), kDefaultTolerance);
-  EXPECT_LT(tracking("Figure 1, antialiasing of the legend on", antialiasingOn(QCP::aeLegend)), kDefaultTolerance);
+  EXPECT_LT(tracking("Figure 1, antialiasing of the grid on", antialiasingOn(QCP::aeGrid)), kDefaultTolerance);
 }
 
 // Decision: antialiasing switched for the curves or for everything changes the dense figures of
 // koopinv more than moving a curve by one pixel does, so no tolerance can pass it and still catch
 // that move. It is above the default, on purpose: the pixel check fails, and the data check says
-// "data identical" (the rendering alone changed) with the sidecar fields that changed.
+// "data identical" (the rendering alone changed) with the sidecar fields that changed. So is the
+// legend's, since it stands below the panels across the figure's width, a row of text and lines.
 TEST(Calibration, AntialiasingSwitchedForTheCurvesOrEverythingIsAboveTheDefaultTolerance) {
   const Figures& f = figures();
   EXPECT_GT(tracking("Figure 1, antialiasing of the curves off", antialiasingOff(QCP::aePlottables)), curveShift());
   EXPECT_GT(tracking("Figure 1, antialiasing of everything off", antialiasingOff(QCP::aeAll)), curveShift());
   EXPECT_GT(tracking("Figure 1, antialiasing of everything on", antialiasingOn(QCP::aeAll)), curveShift());
-  EXPECT_GT(tracking("Figure 1, antialiasing of the grid on", antialiasingOn(QCP::aeGrid)), kDefaultTolerance);
+  EXPECT_GT(tracking("Figure 1, antialiasing of the legend on", antialiasingOn(QCP::aeLegend)), kDefaultTolerance);
   EXPECT_GT(measured("Figure 2, antialiasing of everything off", [&] { return tweaked(f.fig2, f.error, antialiasingOff(QCP::aeAll)); }),
             kDefaultTolerance);
   EXPECT_GT(measured("diagnostics, antialiasing of everything off",
