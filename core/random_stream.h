@@ -16,11 +16,10 @@
 /// nothing, and the stream of repetition m is the same whichever M a case asks for: the Monte
 /// Carlo cases are nested.
 ///
-/// The mapping is computed without converting an integer to a double (uniformFromBits), so a
-/// loop drawing for many streams at once (uniformVariates) runs in vector registers; the numbers
-/// are those of the formula above, bit for bit.
+/// The mapping is computed without converting an integer to a double (uniformFromBits), so the
+/// step loop draws for a block of streams at once in vector registers (uniformVariateLanes); the
+/// numbers are those of the formula above, bit for bit.
 
-#include <cstddef>
 #include <cstdint>
 #include <cstring>
 
@@ -96,14 +95,6 @@ template <class D, class U>
   U bits = keys + increment;
   detail::mixInPlace(bits);
   uniformFromBitsOf(bits, out);
-}
-
-/// out[i] = uniformVariate(keys[i], channel, draw) for i < count: the draws of many streams at
-/// once, in a loop the compiler vectorises (the increment n kGamma is the same for all).
-[[gnu::always_inline]] inline void uniformVariates(const std::uint64_t* keys, std::size_t count, Channel channel,
-                                                   std::uint64_t draw, double* out) {
-  const std::uint64_t increment = drawIncrement(channel, draw);
-  for (std::size_t i = 0; i < count; ++i) out[i] = uniformFromBits(detail::mix(keys[i] + increment));
 }
 
 }  // namespace koopinv

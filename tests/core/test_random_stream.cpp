@@ -114,18 +114,54 @@ TEST(RandomStream, MappingWithoutConversionIsTheFormulaBitForBit) {
   EXPECT_TRUE(sameBytes(uniformFromBits(1ULL << 63), 0.0));
 }
 
+/// V lanes of GCC's vector extension, as the step loop declares them (core/simulation.cpp).
+template <int V>
+struct Lanes {
+  typedef double D __attribute__((vector_size(8 * V)));
+  typedef std::uint64_t I __attribute__((vector_size(8 * V)));
+};
+template <>
+struct Lanes<1> {
+  using D = double;
+  using I = std::uint64_t;
+};
+
+/// uniformVariateLanes on the V keys from `keys`: out[i] for i < V.
+template <int V>
+void variateLanes(const std::uint64_t* keys, std::uint64_t increment, double* out) {
+  typename Lanes<V>::I key;
+  std::memcpy(&key, keys, sizeof key);
+  typename Lanes<V>::D xi;
+  uniformVariateLanes(key, increment, xi);
+  std::memcpy(out, &xi, sizeof xi);
+}
+
 TEST(RandomStream, VariatesOfManyStreamsAreThoseOfEach) {
-  // uniformVariates for every count up to 37 (the vector loops and their remainders): the
-  // numbers of uniformVariate, key by key.
+  // uniformVariateLanes, as the step loop draws a block's variates, on 1, 2, 4 and 8 lanes: the
+  // numbers of uniformVariate, key by key, on blocks starting at each of 37 streams, both channels.
   std::vector<std::uint64_t> keys;
-  for (std::uint64_t e = 0; e < 37; ++e) keys.push_back(streamKey(5, Phase::identification, 1, e));
-  for (std::size_t count = 0; count <= keys.size(); ++count) {
-    for (const Channel c : {Channel::process, Channel::measurement}) {
-      for (const std::uint64_t draw : {0ULL, 1ULL, 10000ULL, 1ULL << 50}) {
-        std::vector<double> out(count + 1, 7.0);
-        uniformVariates(keys.data(), count, c, draw, out.data());
-        for (std::size_t i = 0; i < count; ++i) ASSERT_EQ(out[i], uniformVariate(keys[i], c, draw)) << count << ", " << i;
-        EXPECT_EQ(out[count], 7.0);  // nothing past count is written
+  for (std::uint64_t e = 0; e < 40; ++e) keys.push_back(streamKey(5, Phase::identification, 1, e));
+  for (const Channel c : {Channel::process, Channel::measurement}) {
+    for (const std::uint64_t draw : {0ULL, 1ULL, 10000ULL, 1ULL << 50}) {
+      const std::uint64_t increment = drawIncrement(c, draw);
+      for (std::size_t first = 0; first < 37; ++first) {
+        double out[8];
+        const auto check = [&](int lanes) {
+          for (int i = 0; i < lanes; ++i)
+            ASSERT_EQ(out[i], uniformVariate(keys[first + i], c, draw)) << lanes << " lanes, stream " << first + i;
+        };
+        variateLanes<1>(keys.data() + first, increment, out);
+        check(1);
+        variateLanes<2>(keys.data() + first, increment, out);
+        check(2);
+        if (first + 4 <= keys.size()) {
+          variateLanes<4>(keys.data() + first, increment, out);
+          check(4);
+        }
+        if (first + 8 <= keys.size()) {
+          variateLanes<8>(keys.data() + first, increment, out);
+          check(8);
+        }
       }
     }
   }
