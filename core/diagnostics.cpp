@@ -65,6 +65,21 @@ Eigen::MatrixXd spanOf(const Eigen::MatrixXd& basis, double rankThreshold) {
 
 std::string field(const char* path, double value) { return std::string(path) + " = " + num(value); }
 
+/// The disturbance-no-effect warnings of `path` (identification.disturbance or
+/// tracking.disturbance): w with G = 0, and h with an output that is zero `where`.
+void disturbanceWarnings(const char* path, const Disturbance& dist, const Plant* plant, bool zeroOutput, const char* where,
+                         std::vector<Warning>& warnings) {
+  if (plant && dist.w > 0.0 && plant->G.cwiseAbs().maxCoeff() == 0.0)
+    warnings.push_back({"disturbance-no-effect",
+                        field((std::string(path) + ".w").c_str(), dist.w) +
+                            " does nothing: the plant's disturbance input G is zero. Give plant.G (for a transfer "
+                            "function, \"input\" puts the disturbance at the input), or set w to 0"});
+  if (dist.h > 0.0 && zeroOutput)
+    warnings.push_back({"disturbance-no-effect", field((std::string(path) + ".h").c_str(), dist.h) +
+                                                     " does nothing: the output noise is h |C x| xi, and the output is zero " +
+                                                     where});
+}
+
 }  // namespace
 
 IdentificationDiagnosis diagnoseIdentification(const Plant* plant, const Reference& training, const ExperimentPlan& plan,
@@ -148,21 +163,17 @@ IdentificationDiagnosis diagnoseIdentification(const Plant* plant, const Referen
                  "), and O holds it as if it were the steady response; " + change});
       }
     }
-    if (plan.disturbance.w > 0.0 && plant->G.cwiseAbs().maxCoeff() == 0.0) {
-      d.warnings.push_back(
-          {"disturbance-no-effect",
-           field("identification.disturbance.w", plan.disturbance.w) +
-               " does nothing: the plant's disturbance input G is zero. Give plant.G (for a transfer function, "
-               "\"input\" puts the disturbance at the input), or set w to 0"});
-    }
   }
-  if (plan.disturbance.h > 0.0 && zero) {
-    d.warnings.push_back(
-        {"disturbance-no-effect",
-         field("identification.disturbance.h", plan.disturbance.h) +
-             " does nothing: the output noise is h |C x| xi, and the output is zero at every sample time"});
-  }
+  disturbanceWarnings("identification.disturbance", plan.disturbance, plant, zero, "at every sample time", d.warnings);
   return d;
+}
+
+std::vector<Eigen::Index> spreadSteps(Eigen::Index first, Eigen::Index last) {
+  std::vector<Eigen::Index> steps;
+  if (last < first) return steps;
+  const Eigen::Index stride = (last - first + kDiagnosisPoints) / kDiagnosisPoints;  // ceil(count / points)
+  for (Eigen::Index k = first; k <= last; k += stride) steps.push_back(k);
+  return steps;
 }
 
 Eigen::MatrixXd trainingSpan(const Reference& training, const ExperimentPlan& plan, double rankThreshold) {
@@ -189,13 +200,9 @@ EntryDiagnosis diagnoseEntry(const ExperimentPlan& plan, const OperatorFit& fit,
                              Eigen::Index windowBegin, Eigen::Index windowEnd) {
   EntryDiagnosis d;
   if (fit.K.size() == 0 || windowEnd < windowBegin) return d;
-  // Phi_test on the window, at most kPoints grid points evenly spread: the basis is as smooth as
-  // the reference, and the measures are RMS over the window.
-  constexpr Eigen::Index kPoints = 400;
-  const Eigen::Index count = windowEnd - windowBegin + 1;
-  const Eigen::Index stride = (count + kPoints - 1) / kPoints;
-  std::vector<Eigen::Index> steps;
-  for (Eigen::Index k = windowBegin; k <= windowEnd; k += stride) steps.push_back(k);
+  // Phi_test on the window, at most kDiagnosisPoints grid points evenly spread: the basis is as
+  // smooth as the reference, and the measures are RMS over the window.
+  const std::vector<Eigen::Index> steps = spreadSteps(windowBegin, windowEnd);
   const Eigen::MatrixXd& v = values.values;
   const Eigen::MatrixXd phi = basisAt(plan.shape, plan.dtSteps, steps, [&](Eigen::Index k, int order) {
     return v(order, k - values.lo);
@@ -242,15 +249,8 @@ EntryDiagnosis diagnoseEntry(const ExperimentPlan& plan, const OperatorFit& fit,
 std::vector<Warning> trackingDisturbanceWarnings(const Plant& plant, const Disturbance& dist,
                                                  const Eigen::Ref<const Eigen::RowVectorXd>& yClean) {
   std::vector<Warning> warnings;
-  if (dist.w > 0.0 && plant.G.cwiseAbs().maxCoeff() == 0.0)
-    warnings.push_back({"disturbance-no-effect",
-                        field("tracking.disturbance.w", dist.w) +
-                            " does nothing: the plant's disturbance input G is zero. Give plant.G (for a transfer "
-                            "function, \"input\" puts the disturbance at the input), or set w to 0"});
-  if (dist.h > 0.0 && (yClean.size() == 0 || yClean.cwiseAbs().maxCoeff() == 0.0))
-    warnings.push_back({"disturbance-no-effect",
-                        field("tracking.disturbance.h", dist.h) +
-                            " does nothing: the output noise is h |C x| xi, and the output is zero over the horizon"});
+  disturbanceWarnings("tracking.disturbance", dist, &plant, yClean.size() == 0 || yClean.cwiseAbs().maxCoeff() == 0.0,
+                      "over the horizon", warnings);
   return warnings;
 }
 

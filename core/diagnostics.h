@@ -76,6 +76,13 @@ IdentificationDiagnosis diagnoseIdentification(const Plant* plant, const Referen
                                                double rankThreshold, const Eigen::Ref<const Eigen::MatrixXd>& O,
                                                const OperatorFit& fit);
 
+/// The most points of a window (or of a trajectory) the test basis is measured at.
+inline constexpr Eigen::Index kDiagnosisPoints = 400;
+
+/// The grid indices first..last, every one up to kDiagnosisPoints of them, else evenly spread
+/// with one stride so that there are at most kDiagnosisPoints.
+std::vector<Eigen::Index> spreadSteps(Eigen::Index first, Eigen::Index last);
+
 /// The span of the training reference's basis at the plan's sample times: an orthonormal
 /// p x rank basis, rank by the relative threshold (IdentificationDiagnosis::span).
 Eigen::MatrixXd trainingSpan(const Reference& training, const ExperimentPlan& plan, double rankThreshold);

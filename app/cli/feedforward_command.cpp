@@ -27,13 +27,13 @@ namespace koopinv::app {
 namespace {
 
 /// Warns on stderr when the trajectory's basis lies outside the span K was trained on
-/// (core/diagnostics.h, outside-training): the basis at no more than 400 evenly spread points.
+/// (core/diagnostics.h, outside-training): the basis at the columns spreadSteps picks, as run does.
 void warnOutsideTraining(const CaseSpec& spec, const Eigen::MatrixXd& basis) {
   const ExperimentPlan plan = experimentPlan(spec);
   const Eigen::MatrixXd span = trainingSpan(trainingReference(spec), plan, spec.identification.rankThreshold);
-  const Eigen::Index stride = std::max<Eigen::Index>(1, (basis.cols() + 399) / 400);
-  Eigen::MatrixXd points(basis.rows(), (basis.cols() + stride - 1) / stride);
-  for (Eigen::Index c = 0, j = 0; c < basis.cols(); c += stride, ++j) points.col(j) = basis.col(c);
+  const std::vector<Eigen::Index> columns = spreadSteps(0, basis.cols() - 1);
+  Eigen::MatrixXd points(basis.rows(), static_cast<Eigen::Index>(columns.size()));
+  for (std::size_t j = 0; j < columns.size(); ++j) points.col(static_cast<Eigen::Index>(j)) = basis.col(columns[j]);
   if (const std::optional<Warning> warning = outsideTraining(span, points))
     writeErr(QStringLiteral("koopinv: warning: feedforward: %1 [%2]\n")
                  .arg(QString::fromStdString(warning->message), QString::fromStdString(warning->code)));
