@@ -127,6 +127,9 @@ QString plantSummary(const PlantProperties& p) {
 
 namespace {
 
+/// Whether two plants are the one the summary has described already: the same A, B and C.
+bool samePlant(const Plant& a, const Plant& b) { return a.A == b.A && a.B == b.B && a.C == b.C; }
+
 /// A run of more than kCompactEntries entries: a table of max_abs_error, one row per case and
 /// one column per test reference, after the plants.
 constexpr std::size_t kCompactEntries = 8;
@@ -137,7 +140,7 @@ QString compactTable(const RunResult& run) {
   std::vector<const Plant*> plants;
   for (const std::size_t c : run.caseOf) {
     const Plant& plant = study.cases[c].plant;
-    if (std::none_of(plants.begin(), plants.end(), [&](const Plant* p) { return p->A == plant.A && p->B == plant.B && p->C == plant.C; })) {
+    if (std::none_of(plants.begin(), plants.end(), [&](const Plant* p) { return samePlant(*p, plant); })) {
       plants.push_back(&plant);
       out += QStringLiteral("  plant: ") + plantSummary(analysePlant(plant)) + QLatin1Char('\n');
     }
@@ -194,9 +197,7 @@ QString runSummary(const RunResult& run) {
   for (std::size_t i = 0; i < run.cases.size(); ++i) {
     const CaseSpec& spec = study.cases[run.caseOf[i]];
     const CaseResult& result = run.cases[i];
-    const bool samePlant = previous && previous->A == spec.plant.A && previous->B == spec.plant.B &&
-                           previous->C == spec.plant.C;
-    if (!samePlant) out += QStringLiteral("  plant: ") + plantSummary(analysePlant(spec.plant)) + QLatin1Char('\n');
+    if (!previous || !samePlant(*previous, spec.plant)) out += QStringLiteral("  plant: ") + plantSummary(analysePlant(spec.plant)) + QLatin1Char('\n');
     previous = &spec.plant;
 
     const OperatorFit& fit = result.fit;
