@@ -7,6 +7,7 @@
 # encoder; the curves' strips against whole lines.
 add_executable(koopinv_report_tests
   test_report.cpp
+  test_pdf_date.cpp
   test_png_encoding.cpp
   test_plot_helpers.cpp
   test_error_figure.cpp

@@ -3,7 +3,8 @@
 /// The real koopinv binary as an end-to-end test runs it: in a working directory of the test's
 /// own, on a machine without a display (no DISPLAY, WAYLAND_DISPLAY or QT_QPA_PLATFORM: koopinv
 /// must choose the offscreen platform itself), with KOOPINV_DB inside that directory so that a
-/// command without --db never reaches a database outside it. Needs KOOPINV_BINARY defined.
+/// command without --db never reaches a database outside it. koopinvIn needs KOOPINV_BINARY
+/// defined (the end-to-end tests); runProgram and jsonObject serve any test.
 
 #include <map>
 
@@ -36,6 +37,7 @@ inline Outcome runProgram(const QString& program, const QStringList& arguments, 
           process.readAllStandardError()};
 }
 
+#ifdef KOOPINV_BINARY
 /// koopinv ARGUMENTS in `dir` (see the file comment); `more` adds environment variables.
 inline Outcome koopinvIn(const QString& dir, const QStringList& arguments, const std::map<QString, QString>& more = {}) {
   QProcessEnvironment environment = QProcessEnvironment::systemEnvironment();
@@ -44,6 +46,7 @@ inline Outcome koopinvIn(const QString& dir, const QStringList& arguments, const
   for (const auto& [name, value] : more) environment.insert(name, value);
   return runProgram(QStringLiteral(KOOPINV_BINARY), arguments, dir, environment);
 }
+#endif
 
 /// The JSON object of `bytes`, failing the test when it is not one.
 inline QJsonObject jsonObject(const QByteArray& bytes) {
