@@ -34,7 +34,7 @@ koopinv_cli_test(koopinv_figure_layout_cli_tests SOURCES test_figure_layout_cli.
 
 # koopinv compare on real reports, the database changed with SQLite itself to make a report
 # whose data differs.
-koopinv_cli_test(koopinv_compare_cli_tests SOURCES test_compare_cli.cpp
+koopinv_cli_test(koopinv_compare_cli_tests SOURCES test_compare_cli.cpp test_compare_folders_cli.cpp
                  LIBRARIES Qt6::Core Qt6::Gui SQLite::SQLite3 TIMEOUT 120)
 
 # The golden figures of the paper's studies, drawn again and compared (assets/golden/README.md).
